@@ -1,0 +1,16 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(dgvmsg)
+
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+
+add_message_files(
+  FILES
+  DriverNode.msg
+  DriverVelocity.msg
+  Encounter.msg
+  EncounterV.msg
+)
+
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs)

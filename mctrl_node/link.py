@@ -1,0 +1,265 @@
+"""The serial link to the controller: owns the port, reads feedback, reconnects.
+
+No ROS here. One reader thread opens the port (exclusively), feeds a FeedbackParser and
+hands each frame to a callback; when the port is missing, busy or not permitted it says
+why once and retries every ``retry_interval`` seconds, and when the port vanishes while
+running (USB unplugged) it closes it and does the same. ``write()`` is safe from any
+thread; ``close(final)`` writes a last frame, flushes it, and latches the link shut so
+nothing is written after it.
+"""
+from __future__ import annotations
+
+import errno
+import logging
+import threading
+import time
+from typing import Callable, Optional
+
+import serial
+
+from . import protocol
+
+LOG = logging.getLogger(__name__)
+
+READ_TIMEOUT = 0.05
+WRITE_TIMEOUT = 0.2
+RETRY_INTERVAL = 1.0
+#: Upper bound of one read; a full line-rate second at 115200 baud is ~11.5 kB.
+READ_CHUNK = 4096
+
+FrameCallback = Callable[[protocol.Feedback, float], None]
+StateCallback = Callable[[bool], None]
+
+
+class LinkError(Exception):
+    """The port cannot be used; the message says what to do about it."""
+
+
+def explain_open_error(port: str, err: Exception) -> str:
+    """A one-line reason and fix for a failed open of ``port``."""
+    code = getattr(err, "errno", None)
+    text = str(err)
+    if code == errno.ENOENT or "No such file" in text:
+        return ("serial port {} does not exist: check the cable and the port name "
+                "(ls /dev/ttyUSB* /dev/ttyACM* /dev/serial/by-id/)".format(port))
+    if code == errno.EACCES or "Permission denied" in text:
+        return ("permission denied on {}: add yourself to the dialout group "
+                "(sudo usermod -aG dialout $USER, then log in again)".format(port))
+    if code in (errno.EAGAIN, errno.EWOULDBLOCK, errno.EBUSY) or "exclusively lock" in text:
+        return ("serial port {} is in use by another program (another MCtrlNode, a serial "
+                "terminal, ModemManager?): find it with 'fuser -v {}'".format(port, port))
+    return "cannot open serial port {}: {}".format(port, text)
+
+
+class LinkStats:
+    """Counters of the link; read them from any thread (plain ints)."""
+
+    __slots__ = ("frames_written", "write_failures", "connects", "disconnects",
+                 "last_frame_time", "frames_read")
+
+    def __init__(self) -> None:
+        self.frames_written = 0
+        self.write_failures = 0
+        self.connects = 0
+        self.disconnects = 0
+        self.frames_read = 0
+        #: time.monotonic() of the last valid feedback frame, or None.
+        self.last_frame_time: Optional[float] = None
+
+
+class SerialLink:
+    """The port to the controller and the thread that reads it."""
+
+    def __init__(self, port: str, baud: int = protocol.BAUD_DEFAULT, *,
+                 on_frame: FrameCallback, on_connection: Optional[StateCallback] = None,
+                 parser: Optional[protocol.FeedbackParser] = None,
+                 retry_interval: float = RETRY_INTERVAL, read_timeout: float = READ_TIMEOUT,
+                 write_timeout: float = WRITE_TIMEOUT,
+                 logger: logging.Logger = LOG) -> None:
+        self.port = port
+        self.baud = baud
+        self.parser = parser if parser is not None else protocol.FeedbackParser()
+        self.stats = LinkStats()
+        self._on_frame = on_frame
+        self._on_connection = on_connection
+        self._retry = retry_interval
+        self._read_timeout = read_timeout
+        self._write_timeout = write_timeout
+        self._log = logger
+        self._serial: Optional[serial.Serial] = None
+        self._lock = threading.Lock()      # guards _serial for writers and _closed
+        self._closed = False
+        self._stop = threading.Event()
+        self._thread: Optional[threading.Thread] = None
+        self._last_error: Optional[str] = None
+        #: time.monotonic() of the current connection's start, or None while not connected.
+        self.connected_since: Optional[float] = None
+
+    # --- lifecycle -----------------------------------------------------------------------
+    def start(self) -> None:
+        """Start the reader thread; it opens the port and keeps it open."""
+        if self._thread is not None:
+            raise RuntimeError("link already started")
+        self._thread = threading.Thread(target=self._run, name="mctrl-link-reader", daemon=True)
+        self._thread.start()
+
+    def open_once(self) -> None:
+        """Open the port now or raise LinkError (for tools that should fail fast)."""
+        err = self._try_open()
+        if err is not None:
+            raise LinkError(err)
+
+    def close(self, final: Optional[bytes] = None, timeout: float = 2.0) -> bool:
+        """Write ``final`` (a stop frame) and flush it, then shut the link for good.
+
+        After this returns no thread can write again. Returns True if ``final`` reached
+        the port (False: no port open, or the write failed).
+        """
+        sent = False
+        with self._lock:
+            if not self._closed:
+                self._closed = True
+                if final is not None:
+                    sent = self._write_locked(final, flush=True)
+        self._stop.set()
+        ser = self._serial
+        if ser is not None:
+            try:
+                ser.cancel_read()
+            except (OSError, serial.SerialException):
+                pass
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join(timeout)
+        else:
+            self._close_port()
+        return sent
+
+    stop = close
+
+    @property
+    def connected(self) -> bool:
+        return self.connected_since is not None
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    # --- writing -------------------------------------------------------------------------
+    def write(self, frame: bytes) -> bool:
+        """Send one frame; False if the port is not open, closed for good, or failed."""
+        with self._lock:
+            if self._closed:
+                return False
+            return self._write_locked(frame, flush=False)
+
+    def _write_locked(self, frame: bytes, flush: bool) -> bool:
+        ser = self._serial
+        if ser is None or self.connected_since is None:
+            self.stats.write_failures += 1
+            return False
+        try:
+            ser.write(frame)
+            if flush:
+                ser.flush()
+        except serial.SerialTimeoutException:
+            self.stats.write_failures += 1
+            self._log.warning("write to %s timed out: the line is saturated or stuck", self.port)
+            return False
+        except (OSError, serial.SerialException) as err:
+            self.stats.write_failures += 1
+            self._log.warning("write to %s failed (%s): reconnecting", self.port, err)
+            self._broken()
+            return False
+        self.stats.frames_written += 1
+        return True
+
+    def _broken(self) -> None:
+        """Tell the reader the port is gone; the reader owns closing and reopening."""
+        self.connected_since = None
+        ser = self._serial
+        if ser is not None:
+            try:
+                ser.cancel_read()
+            except (OSError, serial.SerialException):
+                pass
+
+    # --- reading -------------------------------------------------------------------------
+    def _try_open(self) -> Optional[str]:
+        """Open the port; None on success, else the one-line reason."""
+        try:
+            ser = serial.Serial(self.port, self.baud, timeout=self._read_timeout,
+                                write_timeout=self._write_timeout, exclusive=True)
+        except (OSError, serial.SerialException, ValueError) as err:
+            return explain_open_error(self.port, err)
+        self.parser.reset()
+        with self._lock:
+            self._serial = ser
+            self.connected_since = time.monotonic()
+        self.stats.connects += 1
+        return None
+
+    def _close_port(self) -> None:
+        with self._lock:
+            ser, self._serial = self._serial, None
+            was_connected = self.connected_since is not None
+            self.connected_since = None
+        if ser is not None:
+            try:
+                ser.close()
+            except (OSError, serial.SerialException):
+                pass
+        if was_connected and self._on_connection is not None:
+            self._on_connection(False)
+
+    def _run(self) -> None:
+        try:
+            while not self._stop.is_set():
+                if self._serial is None:
+                    err = self._try_open()
+                    if err is not None:
+                        if err != self._last_error:
+                            self._log.error("%s; retrying every %.0f s", err, self._retry)
+                            self._last_error = err
+                        self._stop.wait(self._retry)
+                        continue
+                    if self._last_error is not None or self.stats.connects > 1:
+                        self._log.info("serial port %s open again", self.port)
+                    else:
+                        self._log.info("serial port %s open at %d baud", self.port, self.baud)
+                    self._last_error = None
+                    if self._on_connection is not None:
+                        self._on_connection(True)
+                self._read_some()
+        finally:
+            self._close_port()
+
+    def _read_some(self) -> None:
+        ser = self._serial
+        assert ser is not None
+        try:
+            data = ser.read(min(max(ser.in_waiting, 1), READ_CHUNK))
+        except (OSError, serial.SerialException, TypeError) as err:
+            # TypeError: pyserial's read after a concurrent close; treat as a lost port.
+            if self._stop.is_set():
+                return
+            self.stats.disconnects += 1
+            self._log.error("serial port %s lost (%s): retrying every %.0f s",
+                            self.port, err, self._retry)
+            self._last_error = "lost"
+            self._close_port()
+            self._stop.wait(self._retry)
+            return
+        if self.connected_since is None and not self._stop.is_set():
+            # A writer found the port broken; reopen it.
+            self.stats.disconnects += 1
+            self._close_port()
+            return
+        if not data:
+            return
+        now = time.monotonic()
+        frames = self.parser.feed(data)
+        if frames:
+            self.stats.frames_read += len(frames)
+            self.stats.last_frame_time = now
+            for fb in frames:
+                self._on_frame(fb, now)
