@@ -35,7 +35,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    # roslaunch appends __name:=... and __log:=...; they are not ours.
+    args = build_parser().parse_args([a for a in argv if ":=" not in a])
     if args.rate <= 0:
         print("mctrl-sim: --rate must be > 0", file=sys.stderr)
         return 2

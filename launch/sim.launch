@@ -1,0 +1,12 @@
+<!-- The emulated controller and the node together, no hardware needed:
+     roslaunch MCtrlNode sim.launch
+     The emulator keeps a stable symlink (arg link) to its pty, which the node opens. -->
+<launch>
+  <arg name="link" default="/tmp/mctrl-sim-tty" doc="symlink the emulator creates for its pty"/>
+  <arg name="rate" default="20" doc="feedback frames per second"/>
+
+  <node pkg="MCtrlNode" type="mctrl-sim" name="mctrl_sim" output="screen" required="true"
+        args="--link $(arg link) --rate $(arg rate)"/>
+  <node pkg="MCtrlNode" type="MCtrlNode" name="MCtrlNode" output="screen"
+        args="$(arg link) 115200 1 1"/>
+</launch>

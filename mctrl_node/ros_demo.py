@@ -1,0 +1,179 @@
+"""``make demo`` / ``make sim``: the node driving an emulated controller, no hardware.
+
+Starts a private roscore on a free loopback port, the emulator on a pty, and the node
+exactly as the vendor documents it (``rosrun MCtrlNode MCtrlNode <tty> 115200 1 1``),
+then drives a short script over ``/CtrlCmd`` while printing a live table. ``--hold``
+leaves everything running until Ctrl-C for trying the vendor's rostopic commands.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import sys
+import tempfile
+import threading
+import time
+from typing import List, Optional, TextIO, Tuple
+
+from . import emulator, harness, protocol
+
+#: (seconds, left RPM, right RPM, what)
+SCRIPT: List[Tuple[float, int, int, str]] = [
+    (2.5, 600, 600, "forward"),
+    (2.5, 500, -500, "turn left on the spot"),
+    (2.5, -600, -600, "reverse"),
+    (1.5, 0, 0, "stop"),
+]
+
+
+class Table:
+    """The live table: refreshes in place on a terminal, plain lines otherwise."""
+
+    HEADER = "{:<22} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>6}".format(
+        "phase", "cmd L", "cmd R", "enc LF", "enc RF", "enc LB", "enc RB", "fb/s")
+
+    def __init__(self, stream: TextIO = sys.stdout) -> None:
+        self.stream = stream
+        self.tty = stream.isatty()
+        self._printed_header = False
+        self._rows = 0
+
+    def row(self, phase: str, left: int, right: int, enc: Tuple[int, ...], rate: float) -> None:
+        line = "{:<22} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>6.1f}".format(
+            phase[:22], left, right, *enc, rate)
+        if not self._printed_header:
+            print(self.HEADER, file=self.stream)
+            self._printed_header = True
+        self._rows += 1
+        if self.tty:
+            self.stream.write("\r\x1b[K" + line)
+        elif self._rows % 5 == 1:  # a log file gets two lines a second, not ten
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+    def end(self) -> None:
+        if self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+class Monitor:
+    """Subscribes /DriverEncounterS and keeps the latest counts and the frame rate."""
+
+    def __init__(self) -> None:
+        import rospy
+        from dgvmsg.msg import EncounterV
+        self.encoders: Tuple[int, ...] = (0, 0, 0, 0)
+        self._times: List[float] = []
+        self._lock = threading.Lock()
+        self.messages = 0
+        rospy.Subscriber("/DriverEncounterS", EncounterV, self._cb, queue_size=50)
+
+    def _cb(self, msg) -> None:
+        now = time.monotonic()
+        with self._lock:
+            self.encoders = tuple(e.encounter for e in msg.cnt)
+            self._times.append(now)
+            self._times = [t for t in self._times if now - t <= 1.0]
+            self.messages += 1
+
+    def rate(self) -> float:
+        now = time.monotonic()
+        with self._lock:
+            return float(len([t for t in self._times if now - t <= 1.0]))
+
+
+def command(pub, left: int, right: int) -> None:
+    from dgvmsg.msg import DriverNode, DriverVelocity
+    pub.publish(DriverVelocity(driver=[DriverNode(add=100, VRPM=left),
+                                       DriverNode(add=101, VRPM=right)]))
+
+
+def run(hold: bool) -> int:
+    workdir = tempfile.mkdtemp(prefix="mctrl-demo-")
+    core = harness.RosCore(log_dir=workdir)
+    print("demo: starting roscore on {}".format(core.uri), flush=True)
+    core.start()
+    os.environ.update(core.env())
+    emu = emulator.Emulator(link_path=os.path.join(workdir, "ttyMCTRL")).start()
+    node_cmd = ["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"]
+    print("demo: emulated controller on {} -> {}".format(emu.path, emu.slave_name))
+    print("demo: " + " ".join(node_cmd), flush=True)
+    node = harness.spawn(node_cmd, core.env(), os.path.join(workdir, "node.log"))
+    status = 1
+    try:
+        import rospy
+        rospy.init_node("mctrl_demo", anonymous=True, disable_signals=True)
+        from dgvmsg.msg import DriverVelocity
+        pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
+        mon = Monitor()
+        if not emu.wait_for(lambda: bool(emu.received), 20.0):
+            raise RuntimeError("the node sent nothing to the controller; see " + workdir)
+        end = time.monotonic() + 10.0
+        while pub.get_num_connections() == 0 or mon.messages == 0:
+            if time.monotonic() > end or node.poll() is not None:
+                raise RuntimeError("the node did not come up; see {}/node.log".format(workdir))
+            time.sleep(0.05)
+        table = Table()
+        for seconds, left, right, phase in SCRIPT:
+            t_end = time.monotonic() + seconds
+            while time.monotonic() < t_end:
+                command(pub, left, right)   # 10 Hz, like `rostopic pub -r 10`
+                table.row(phase, left, right, mon.encoders, mon.rate())
+                time.sleep(0.1)
+        table.end()
+        moved = emu.encoders
+        print("demo: wheels travelled LF {} RF {} LB {} RB {} mm; {} control frames received, "
+              "{} feedback frames sent".format(*(protocol.encoder_delta(e, 0) for e in moved),
+                                               len(emu.received), emu.frames_sent))
+        if hold:
+            hold_until_interrupt(core, emu, table, mon)
+        status = 0
+    except KeyboardInterrupt:
+        status = 0
+    except RuntimeError as err:
+        print("demo: " + str(err), file=sys.stderr)
+    finally:
+        harness.stop_process(node, signal.SIGINT)
+        last = emu.last_command()
+        if last is not None:
+            print("demo: node stopped; last frame on the wire: {} ({})".format(
+                protocol.hexdump(protocol.encode_command(
+                    last.left_rpm, last.right_rpm, left_state=last.left_state,
+                    right_state=last.right_state, front_bumper=last.front_bumper_enabled,
+                    rear_bumper=last.rear_bumper_enabled)),
+                "stop" if last.is_stop else "NOT A STOP"))
+            if not last.is_stop:
+                status = 1
+        emu.stop()
+        core.stop()
+    return status
+
+
+def hold_until_interrupt(core: harness.RosCore, emu: emulator.Emulator, table: Table,
+                         mon: Monitor) -> None:
+    print("\nsim: running until Ctrl-C. In another shell:\n"
+          "  export ROS_MASTER_URI={} ROS_IP=127.0.0.1\n"
+          "  source {}/scripts/rosenv\n"
+          "  rostopic echo /DriverEncounterS\n"
+          "  rostopic pub -r 10 /CtrlCmd dgvmsg/DriverVelocity \"driver:\n"
+          "  - add: 100\n    VRPM: 100\n  - add: 101\n    VRPM: 100\n  \"\n".format(
+              core.uri, os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+          flush=True)
+    while True:
+        cmd = emu.command
+        table.row("sim (Ctrl-C ends)", cmd.left_rpm if cmd else 0, cmd.right_rpm if cmd else 0,
+                  mon.encoders, mon.rate())
+        time.sleep(0.25)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--hold", action="store_true", help="keep running until Ctrl-C (make sim)")
+    args = p.parse_args(argv)
+    return run(args.hold)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

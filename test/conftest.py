@@ -1,0 +1,85 @@
+"""Shared fixtures: a private roscore, a rospy client, the emulator, the node under test."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from typing import Callable, Dict, Iterator, List, Optional
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+from mctrl_node import emulator, harness  # noqa: E402
+
+
+def wait_until(predicate: Callable[[], bool], timeout: float = 5.0, step: float = 0.01) -> bool:
+    """Poll ``predicate`` until it holds or ``timeout`` passes."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(step)
+    return predicate()
+
+
+@pytest.fixture(scope="session")
+def roscore(tmp_path_factory: pytest.TempPathFactory) -> Iterator[harness.RosCore]:
+    core = harness.RosCore(log_dir=str(tmp_path_factory.mktemp("roscore")))
+    core.start()
+    saved = dict(os.environ)
+    os.environ.update(core.env())
+    yield core
+    core.stop()
+    os.environ.clear()
+    os.environ.update(saved)
+
+
+@pytest.fixture(scope="session")
+def rosclient(roscore: harness.RosCore):
+    """This test process as a rospy node (one per process, so session-wide)."""
+    import rospy
+    rospy.init_node("mctrl_test", anonymous=True, disable_signals=True)
+    return rospy
+
+
+@pytest.fixture
+def emu(tmp_path) -> Iterator[emulator.Emulator]:
+    e = emulator.Emulator(link_path=str(tmp_path / "ttyMCTRL"))
+    e.start()
+    yield e
+    e.stop()
+
+
+class NodeProcess:
+    """The node started as the vendor does: ``rosrun MCtrlNode MCtrlNode ARGS``."""
+
+    def __init__(self, proc: "subprocess.Popen[bytes]", log: str) -> None:
+        self.proc = proc
+        self.log_path = log
+
+    def log(self) -> str:
+        with open(self.log_path, encoding="utf-8", errors="replace") as f:
+            return f.read()
+
+    def stop(self, sig: int = signal.SIGINT) -> Optional[int]:
+        return harness.stop_process(self.proc, sig, timeout=15.0)
+
+
+@pytest.fixture
+def start_node(roscore: harness.RosCore, tmp_path) -> Iterator[Callable[..., NodeProcess]]:
+    started: List[NodeProcess] = []
+
+    def start(*args: str, env: Optional[Dict[str, str]] = None) -> NodeProcess:
+        log = str(tmp_path / "node{}.log".format(len(started)))
+        cmd = ["rosrun", "MCtrlNode", "MCtrlNode"] + list(args)
+        node = NodeProcess(harness.spawn(cmd, env or roscore.env(), log), log)
+        started.append(node)
+        return node
+
+    yield start
+    for node in started:
+        node.stop()

@@ -1,0 +1,151 @@
+"""The link layer against the emulator: frames both ways, reconnects, errors, shutdown."""
+from __future__ import annotations
+
+import errno
+import logging
+import os
+import threading
+import time
+from typing import List
+
+import pytest
+import serial
+
+from conftest import wait_until
+from mctrl_node import emulator, link as lk, protocol as p
+
+
+class Recorder:
+    def __init__(self) -> None:
+        self.frames: List[p.Feedback] = []
+        self.states: List[bool] = []
+
+    def frame(self, fb: p.Feedback, t: float) -> None:
+        self.frames.append(fb)
+
+    def state(self, up: bool) -> None:
+        self.states.append(up)
+
+
+@pytest.fixture
+def rec() -> Recorder:
+    return Recorder()
+
+
+def make(path: str, rec: Recorder, **kw) -> lk.SerialLink:
+    return lk.SerialLink(path, on_frame=rec.frame, on_connection=rec.state, **kw)
+
+
+def test_reads_feedback_and_writes_commands(emu: emulator.Emulator, rec: Recorder) -> None:
+    ln = make(emu.path, rec)
+    ln.start()
+    try:
+        assert wait_until(lambda: len(rec.frames) >= 3, 3.0)
+        assert ln.write(p.encode_command(12, 34))
+        assert emu.wait_for(lambda: emu.last_command() is not None
+                            and emu.last_command().right_rpm == 34, 2.0)
+        assert rec.states == [True] and ln.connected
+    finally:
+        ln.close()
+
+
+def test_close_writes_the_final_frame_then_nothing(emu: emulator.Emulator, rec: Recorder) -> None:
+    ln = make(emu.path, rec)
+    ln.start()
+    assert wait_until(lambda: ln.connected, 3.0)
+    assert ln.close(final=p.stop_frame())
+    assert emu.wait_for(lambda: len(emu.received) == 1, 1.0)
+    assert not ln.write(p.encode_command(100, 100))
+    assert not ln._thread.is_alive()
+    time.sleep(0.1)
+    assert [r.command for r in emu.received] == [p.decode_command(p.stop_frame())]
+
+
+def test_close_is_prompt_while_the_reader_blocks(emu: emulator.Emulator, rec: Recorder) -> None:
+    emu.silent = True
+    ln = make(emu.path, rec, read_timeout=5.0)   # only cancel_read() can end this read
+    ln.start()
+    assert wait_until(lambda: ln.connected, 3.0)
+    time.sleep(0.1)
+    t0 = time.monotonic()
+    ln.close()
+    assert time.monotonic() - t0 < 1.0
+    assert not ln._thread.is_alive()
+
+
+def test_missing_port_is_explained_once_and_retried(tmp_path, rec: Recorder, caplog) -> None:
+    path = str(tmp_path / "ttyLATER")
+    log = logging.getLogger("test.link.missing")
+    ln = make(path, rec, retry_interval=0.2, logger=log)
+    with caplog.at_level(logging.INFO, logger="test.link.missing"):
+        ln.start()
+        try:
+            time.sleep(0.7)                       # several retries
+            errors = [r for r in caplog.records if r.levelno >= logging.ERROR]
+            assert len(errors) == 1
+            assert path in errors[0].getMessage() and "does not exist" in errors[0].getMessage()
+            emu = emulator.Emulator(link_path=path).start()
+            try:
+                assert wait_until(lambda: len(rec.frames) > 0, 3.0)
+            finally:
+                emu.stop()
+        finally:
+            ln.close()
+
+
+def test_unplug_then_replug_resumes(emu: emulator.Emulator, rec: Recorder) -> None:
+    ln = make(emu.path, rec, retry_interval=0.2)
+    ln.start()
+    try:
+        assert wait_until(lambda: len(rec.frames) > 0, 3.0)
+        emu.unplug()
+        assert wait_until(lambda: not ln.connected, 2.0)
+        assert not ln.write(p.stop_frame())
+        time.sleep(0.5)
+        emu.replug()
+        t0 = time.monotonic()
+        n = len(rec.frames)
+        assert wait_until(lambda: len(rec.frames) > n, 3.0)
+        assert time.monotonic() - t0 < 2.0
+        assert rec.states == [True, False, True]
+        assert ln.stats.disconnects == 1 and ln.stats.connects == 2
+    finally:
+        ln.close()
+
+
+def test_second_opener_is_refused_with_a_clear_reason(emu: emulator.Emulator, rec: Recorder) -> None:
+    first = make(emu.path, rec)
+    first.start()
+    try:
+        assert wait_until(lambda: first.connected, 3.0)
+        second = make(emu.path, Recorder())
+        with pytest.raises(lk.LinkError, match="in use by another program"):
+            second.open_once()
+        n = len(rec.frames)
+        assert wait_until(lambda: len(rec.frames) > n + 2, 2.0)   # the first is unharmed
+    finally:
+        first.close()
+
+
+@pytest.mark.parametrize("err,needle", [
+    (serial.SerialException(errno.ENOENT, "could not open port /dev/ttyUSB9: No such file"),
+     "does not exist"),
+    (serial.SerialException(errno.EACCES, "could not open port /dev/ttyUSB9: Permission denied"),
+     "dialout group"),
+    (serial.SerialException(errno.EAGAIN, "Could not exclusively lock port /dev/ttyUSB9"),
+     "in use by another program"),
+    (serial.SerialException(errno.EBUSY, "could not open port: Device or resource busy"),
+     "in use by another program"),
+    (serial.SerialException(errno.EIO, "could not open port: I/O error"), "cannot open serial port"),
+])
+def test_open_errors_say_what_to_do(err: Exception, needle: str) -> None:
+    text = lk.explain_open_error("/dev/ttyUSB9", err)
+    assert needle in text and "/dev/ttyUSB9" in text and "\n" not in text
+
+
+def test_not_a_tty_is_explained(tmp_path, rec: Recorder) -> None:
+    f = tmp_path / "plainfile"
+    f.write_bytes(b"")
+    ln = make(str(f), rec)
+    with pytest.raises(lk.LinkError, match=str(f)):
+        ln.open_once()
