@@ -6,6 +6,7 @@ import signal
 import subprocess
 import sys
 import time
+import xmlrpc.client
 from typing import Callable, Dict, Iterator, List, Optional
 
 import pytest
@@ -74,6 +75,8 @@ def start_node(roscore: harness.RosCore, tmp_path) -> Iterator[Callable[..., Nod
     started: List[NodeProcess] = []
 
     def start(*args: str, env: Optional[Dict[str, str]] = None) -> NodeProcess:
+        # `_param:=value` arguments persist on the parameter server: start each node clean.
+        xmlrpc.client.ServerProxy(roscore.uri).deleteParam("/mctrl_test", "/MCtrlNode")
         log = str(tmp_path / "node{}.log".format(len(started)))
         cmd = ["rosrun", "MCtrlNode", "MCtrlNode"] + list(args)
         node = NodeProcess(harness.spawn(cmd, env or roscore.env(), log), log)
