@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import struct
-from typing import Callable, Dict, Generic, Iterable, List, NamedTuple, Tuple, TypeVar
+from typing import Callable, Dict, Generic, Iterable, List, NamedTuple, Optional, Tuple, TypeVar
 
 BAUD_DEFAULT = 115200
 #: Bits per byte on the wire at 8N1 (start + 8 data + stop).
@@ -102,7 +102,7 @@ class Command(NamedTuple):
 
 
 def encode_command(left_rpm: float, right_rpm: float, *,
-                   left_state: int | None = None, right_state: int | None = None,
+                   left_state: Optional[int] = None, right_state: Optional[int] = None,
                    front_bumper: bool = True, rear_bumper: bool = True) -> bytes:
     """Build the 14-byte control frame.
 

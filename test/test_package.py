@@ -1,0 +1,91 @@
+"""The package itself: message compatibility, Python 3.8 syntax, layout, build errors."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from conftest import ROOT
+
+VENDOR_MD5 = {
+    "dgvmsg/DriverVelocity": "97330beae4312907dc78de56d0603bd5",
+    "dgvmsg/EncounterV": "2da812357f3c8c503991e46840b0a125",
+}
+VENDOR_FIELDS = {
+    "DriverNode": [("string", "name"), ("int32", "add"), ("int32", "VRPM"), ("float64", "Vspeed")],
+    "DriverVelocity": [("dgvmsg/DriverNode[]", "driver")],
+    "Encounter": [("std_msgs/Header", "header"), ("int32", "devadd"), ("time", "now"),
+                  ("uint32", "encounter"), ("uint16", "DrivStatus")],
+    "EncounterV": [("dgvmsg/Encounter[]", "cnt")],
+}
+
+
+@pytest.mark.parametrize("msg_type,md5", sorted(VENDOR_MD5.items()))
+def test_message_md5_sums_equal_the_vendors(msg_type: str, md5: str) -> None:
+    import dgvmsg.msg
+    cls = getattr(dgvmsg.msg, msg_type.split("/")[1])
+    assert cls._md5sum == md5
+    out = subprocess.run(["rosmsg", "md5", msg_type], capture_output=True, text=True, timeout=30)
+    assert out.stdout.strip() == md5
+
+
+@pytest.mark.parametrize("name", sorted(VENDOR_FIELDS))
+def test_message_fields_are_the_vendors(name: str) -> None:
+    import dgvmsg.msg
+    cls = getattr(dgvmsg.msg, name)
+    assert list(zip(cls._slot_types, cls.__slots__)) == [
+        (t.replace("std_msgs/Header", "std_msgs/Header"), f) for t, f in VENDOR_FIELDS[name]]
+
+
+def test_exactly_four_messages() -> None:
+    assert sorted(os.listdir(os.path.join(ROOT, "dgvmsg", "msg"))) == \
+        sorted(n + ".msg" for n in VENDOR_FIELDS)
+
+
+def test_runtime_code_runs_on_python_3_8() -> None:
+    vermin = shutil.which("vermin") or os.path.join(ROOT, ".venv", "bin", "vermin")
+    out = subprocess.run([vermin, "--no-tips", "--eval-annotations", "--backport", "typing",
+                          "--violations", "-t=3.8-", "mctrl_node", "scripts"], cwd=ROOT,
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "Analyzing" in out.stdout
+
+
+def test_nothing_below_the_node_imports_rospy() -> None:
+    low = ["protocol.py", "link.py", "control.py", "emulator.py", "emulator_cli.py", "harness.py"]
+    for name in low:
+        text = open(os.path.join(ROOT, "mctrl_node", name), encoding="utf-8").read()
+        assert "import rospy" not in text and "from rospy" not in text, name
+
+
+def test_package_xml_names_the_vendor_package() -> None:
+    root = ET.parse(os.path.join(ROOT, "package.xml")).getroot()
+    assert root.get("format") == "3" and root.findtext("name") == "MCtrlNode"
+    deps = {e.text for e in root if e.tag.endswith("depend")}
+    assert {"dgvmsg", "rospy", "python3-serial"} <= deps
+    msgs = ET.parse(os.path.join(ROOT, "dgvmsg", "package.xml")).getroot()
+    assert msgs.findtext("name") == "dgvmsg"
+
+
+def test_missing_dgvmsg_link_gives_a_clear_cmake_error(tmp_path) -> None:
+    src = tmp_path / "ws" / "src"
+    pkg = src / "MCtrlNode"
+    pkg.mkdir(parents=True)
+    for entry in ("CMakeLists.txt", "package.xml", "setup.py", "mctrl_node", "scripts", "launch"):
+        os.symlink(os.path.join(ROOT, entry), str(pkg / entry))
+    env = dict(os.environ)
+    # only the system's ROS: not the project's own workspace, where dgvmsg is built
+    for var in ("CMAKE_PREFIX_PATH", "ROS_PACKAGE_PATH", "PYTHONPATH", "LD_LIBRARY_PATH",
+                "PKG_CONFIG_PATH"):
+        parts = [p for p in env.get(var, "").split(":") if p and "build/ws" not in p]
+        env[var] = ":".join(parts)
+    out = subprocess.run(["catkin_make", "-C", str(tmp_path / "ws"), "-DPYTHON_EXECUTABLE=/usr/bin/python3"],
+                         cwd=str(tmp_path / "ws"), env=env, capture_output=True, text=True,
+                         timeout=300)
+    text = out.stdout + out.stderr
+    assert out.returncode != 0
+    assert "the message package 'dgvmsg' was not found" in text
+    assert "ln -s {}/dgvmsg {}/dgvmsg".format(pkg, src) in text, text
