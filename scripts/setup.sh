@@ -29,7 +29,10 @@ DEBIAN_PKGS="python3-rospy python3-rostopic python3-roslaunch python3-rosbag pyt
   python3-rosnode python3-rosmaster python3-rosparam python3-rosservice rosbash catkin
   ros-message-generation ros-message-runtime python3-std-msgs ros-std-msgs libstd-msgs-dev
   python3-serial python3-venv python3-pip"
-NOETIC_PKGS="ros-noetic-ros-base ros-noetic-std-msgs python3-serial python3-venv python3-pip"
+NOETIC_PKGS="ros-noetic-rospy ros-noetic-rostopic ros-noetic-roslaunch ros-noetic-rosbag
+  ros-noetic-rosmsg ros-noetic-rosnode ros-noetic-rosbash ros-noetic-catkin
+  ros-noetic-message-generation ros-noetic-message-runtime ros-noetic-std-msgs
+  python3-serial python3-venv python3-pip"
 
 missing_pkgs() {
   local p
