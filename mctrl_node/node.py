@@ -13,6 +13,7 @@ import sys
 import time
 from typing import Any, Dict, List, NamedTuple, Optional, Sequence
 
+import rosgraph
 import rospy
 from dgvmsg.msg import DriverVelocity, Encounter, EncounterV
 
@@ -270,6 +271,17 @@ class MCtrlNode:
             self.log.info("stop frame sent, serial port closed")
 
 
+def wait_for_master(poll: float = 1.0) -> None:
+    """Block until the ROS master answers, saying once what we wait for (as roscpp does)."""
+    uri = rosgraph.get_master_uri()
+    if rosgraph.is_master_online(uri):
+        return
+    print("MCtrlNode: waiting for the ROS master at {} (is roscore running? is "
+          "ROS_MASTER_URI right?)".format(uri), file=sys.stderr, flush=True)
+    while not rosgraph.is_master_online(uri):
+        time.sleep(poll)
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     argv = rospy.myargv(sys.argv if argv is None else argv)
     if len(argv) > 1 and argv[1] in ("-h", "--help"):
@@ -282,7 +294,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     except UsageError as err:
         print("MCtrlNode: {}. {}".format(err, USAGE), file=sys.stderr)
         return 2
-    rospy.init_node(NODE_NAME)
+    try:
+        wait_for_master()
+        rospy.init_node(NODE_NAME)
+    except KeyboardInterrupt:
+        return 130
+    except rospy.ROSInitException as err:
+        print("MCtrlNode: cannot start the ROS node: {}".format(err), file=sys.stderr)
+        return 1
     try:
         settings = make_settings(read_private_params(), args)
     except UsageError as err:

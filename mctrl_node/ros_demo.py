@@ -21,7 +21,7 @@ from . import emulator, harness, protocol
 #: (seconds, left RPM, right RPM, what)
 SCRIPT: List[Tuple[float, int, int, str]] = [
     (2.5, 600, 600, "forward"),
-    (2.5, 500, -500, "turn left on the spot"),
+    (2.5, -500, 500, "turn left on the spot"),
     (2.5, -600, -600, "reverse"),
     (1.5, 0, 0, "stop"),
 ]

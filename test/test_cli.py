@@ -6,6 +6,7 @@ import time
 
 import pytest
 
+from conftest import wait_until
 from mctrl_node import node as n
 
 
@@ -81,3 +82,21 @@ def _no_master_env():
     env = dict(os.environ)
     env["ROS_MASTER_URI"] = "http://127.0.0.1:9/"   # nothing listens: must not be needed
     return env
+
+
+def test_waits_for_the_master_then_starts(tmp_path, emu) -> None:
+    from mctrl_node import harness
+    core = harness.RosCore(log_dir=str(tmp_path))
+    proc = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"],
+                         core.env(), str(tmp_path / "node.log"))
+    try:
+        log = lambda: open(str(tmp_path / "node.log")).read()  # noqa: E731
+        assert wait_until(lambda: "waiting for the ROS master at " + core.uri in log(), 20.0)
+        assert proc.poll() is None
+        core.start()
+        assert emu.wait_for(lambda: len(emu.received) > 0, 20.0), log()
+        assert "Traceback" not in log()
+    finally:
+        harness.stop_process(proc)
+        core.stop()
+
