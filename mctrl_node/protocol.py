@@ -94,6 +94,13 @@ class Command(NamedTuple):
     def rear_bumper_enabled(self) -> bool:
         return bool(self.control & CTRL_REAR_BUMPER)
 
+    def encode(self) -> bytes:
+        """This command as a frame again (reserved bits as zero)."""
+        return encode_command(self.left_rpm, self.right_rpm, left_state=self.left_state,
+                              right_state=self.right_state,
+                              front_bumper=self.front_bumper_enabled,
+                              rear_bumper=self.rear_bumper_enabled)
+
     @property
     def is_stop(self) -> bool:
         """Both sides at 0 RPM and not running."""

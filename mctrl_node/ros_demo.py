@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import os
 import signal
+import subprocess
 import sys
 import tempfile
 import threading
@@ -90,65 +91,80 @@ def command(pub, left: int, right: int) -> None:
                                        DriverNode(add=101, VRPM=right)]))
 
 
+def _interrupt(signum: int, _frame: object) -> None:
+    raise KeyboardInterrupt
+
+
 def run(hold: bool) -> int:
+    # Ctrl-C, SIGTERM and a closed terminal all end in the same clean-up below, even when
+    # a non-interactive shell started us with SIGINT ignored.
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _interrupt)
     workdir = tempfile.mkdtemp(prefix="mctrl-demo-")
     core = harness.RosCore(log_dir=workdir)
-    print("demo: starting roscore on {}".format(core.uri), flush=True)
-    core.start()
-    os.environ.update(core.env())
-    emu = emulator.Emulator(link_path=os.path.join(workdir, "ttyMCTRL")).start()
-    node_cmd = ["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"]
-    print("demo: emulated controller on {} -> {}".format(emu.path, emu.slave_name))
-    print("demo: " + " ".join(node_cmd), flush=True)
-    node = harness.spawn(node_cmd, core.env(), os.path.join(workdir, "node.log"))
+    emu: Optional[emulator.Emulator] = None
+    node = None
     status = 1
     try:
-        import rospy
-        rospy.init_node("mctrl_demo", anonymous=True, disable_signals=True)
-        from dgvmsg.msg import DriverVelocity
-        pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
-        mon = Monitor()
-        if not emu.wait_for(lambda: bool(emu.received), 20.0):
-            raise RuntimeError("the node sent nothing to the controller; see " + workdir)
-        end = time.monotonic() + 10.0
-        while pub.get_num_connections() == 0 or mon.messages == 0:
-            if time.monotonic() > end or node.poll() is not None:
-                raise RuntimeError("the node did not come up; see {}/node.log".format(workdir))
-            time.sleep(0.05)
-        table = Table()
-        for seconds, left, right, phase in SCRIPT:
-            t_end = time.monotonic() + seconds
-            while time.monotonic() < t_end:
-                command(pub, left, right)   # 10 Hz, like `rostopic pub -r 10`
-                table.row(phase, left, right, mon.encoders, mon.rate())
-                time.sleep(0.1)
-        table.end()
-        moved = emu.encoders
-        print("demo: wheels travelled LF {} RF {} LB {} RB {} mm; {} control frames received, "
-              "{} feedback frames sent".format(*(protocol.encoder_delta(e, 0) for e in moved),
-                                               len(emu.received), emu.frames_sent))
-        if hold:
-            hold_until_interrupt(core, emu, table, mon)
+        print("demo: starting roscore on {}".format(core.uri), flush=True)
+        core.start()
+        os.environ.update(core.env())
+        emu = emulator.Emulator(link_path=os.path.join(workdir, "ttyMCTRL")).start()
+        node_cmd = ["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"]
+        print("demo: emulated controller on {} -> {}".format(emu.path, emu.slave_name))
+        print("demo: " + " ".join(node_cmd), flush=True)
+        node = harness.spawn(node_cmd, core.env(), os.path.join(workdir, "node.log"))
+        drive(emu, node, workdir, hold, core)
         status = 0
     except KeyboardInterrupt:
-        status = 0
+        status = 0 if hold else 130
     except RuntimeError as err:
         print("demo: " + str(err), file=sys.stderr)
     finally:
-        harness.stop_process(node, signal.SIGINT)
-        last = emu.last_command()
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+            signal.signal(sig, signal.SIG_IGN)   # a second Ctrl-C must not cut the clean-up
+        if node is not None:
+            harness.stop_process(node, signal.SIGINT)
+        last = emu.last_command() if emu is not None else None
         if last is not None:
             print("demo: node stopped; last frame on the wire: {} ({})".format(
-                protocol.hexdump(protocol.encode_command(
-                    last.left_rpm, last.right_rpm, left_state=last.left_state,
-                    right_state=last.right_state, front_bumper=last.front_bumper_enabled,
-                    rear_bumper=last.rear_bumper_enabled)),
-                "stop" if last.is_stop else "NOT A STOP"))
+                protocol.hexdump(last.encode()), "stop" if last.is_stop else "NOT A STOP"))
             if not last.is_stop:
                 status = 1
-        emu.stop()
+        if emu is not None:
+            emu.stop()
         core.stop()
     return status
+
+
+def drive(emu: emulator.Emulator, node: "subprocess.Popen[bytes]", workdir: str, hold: bool,
+          core: harness.RosCore) -> None:
+    """The scripted drive over /CtrlCmd with the live table; then, with hold, wait."""
+    import rospy
+    rospy.init_node("mctrl_demo", anonymous=True, disable_signals=True)
+    from dgvmsg.msg import DriverVelocity
+    pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
+    mon = Monitor()
+    if not emu.wait_for(lambda: bool(emu.received), 20.0):
+        raise RuntimeError("the node sent nothing to the controller; see " + workdir)
+    end = time.monotonic() + 10.0
+    while pub.get_num_connections() == 0 or mon.messages == 0:
+        if time.monotonic() > end or node.poll() is not None:
+            raise RuntimeError("the node did not come up; see {}/node.log".format(workdir))
+        time.sleep(0.05)
+    table = Table()
+    for seconds, left, right, phase in SCRIPT:
+        t_end = time.monotonic() + seconds
+        while time.monotonic() < t_end:
+            command(pub, left, right)   # 10 Hz, like `rostopic pub -r 10`
+            table.row(phase, left, right, mon.encoders, mon.rate())
+            time.sleep(0.1)
+    table.end()
+    print("demo: wheels travelled LF {} RF {} LB {} RB {} mm; {} control frames received, "
+          "{} feedback frames sent".format(*(protocol.encoder_delta(e, 0) for e in emu.encoders),
+                                           len(emu.received), emu.frames_sent))
+    if hold:
+        hold_until_interrupt(core, emu, table, mon)
 
 
 def hold_until_interrupt(core: harness.RosCore, emu: emulator.Emulator, table: Table,

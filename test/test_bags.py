@@ -86,10 +86,7 @@ def test_ctrlcmd_bag_produces_its_wire_frames(rosclient, emu: emulator.Emulator,
 
 
 def _hex(c: p.Command) -> str:
-    return p.hexdump(p.encode_command(c.left_rpm, c.right_rpm, left_state=c.left_state,
-                                      right_state=c.right_state,
-                                      front_bumper=c.front_bumper_enabled,
-                                      rear_bumper=c.rear_bumper_enabled))
+    return p.hexdump(c.encode())
 
 
 def _last_hex(emu: emulator.Emulator, t0: float) -> str:

@@ -53,11 +53,7 @@ def cmd(pub, *pairs) -> None:
 
 
 def frames_since(emu: emulator.Emulator, t: float) -> List[str]:
-    return [p.hexdump(p.encode_command(c.left_rpm, c.right_rpm, left_state=c.left_state,
-                                       right_state=c.right_state,
-                                       front_bumper=c.front_bumper_enabled,
-                                       rear_bumper=c.rear_bumper_enabled))
-            for c in emu.commands_since(t)]
+    return [p.hexdump(c.encode()) for c in emu.commands_since(t)]
 
 
 def sides_since(emu: emulator.Emulator, t: float):

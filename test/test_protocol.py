@@ -39,6 +39,7 @@ def test_encode_command_known_values(left: int, right: int, kw: dict, expected: 
 @pytest.mark.parametrize("left,right,kw,expected", COMMAND_TABLE)
 def test_decode_command_inverts_encode(left: int, right: int, kw: dict, expected: str) -> None:
     c = p.decode_command(h(expected))
+    assert p.hexdump(c.encode()) == expected
     assert (c.left_rpm, c.right_rpm) == (left, right)
     assert c.front_bumper_enabled == kw.get("front_bumper", True)
     assert c.rear_bumper_enabled == kw.get("rear_bumper", True)
