@@ -16,6 +16,13 @@
   <exec_depend>dgvmsg</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>diagnostic_updater</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
   <exec_depend>python3-serial</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <test_depend>rostopic</test_depend>

@@ -2,168 +2,63 @@
 
 ``rosrun MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]]``. Subscribes
 ``CtrlCmd`` (dgvmsg/DriverVelocity: add 100 = left side, 101 = right side, VRPM = motor
-RPM) and publishes ``DriverEncounterS`` (dgvmsg/EncounterV) for every feedback frame.
-The serial work lives in ``link``, the timing in ``control``; this module only binds
-them to ROS.
+RPM) and publishes ``DriverEncounterS`` (dgvmsg/EncounterV) for every feedback frame,
+as the vendor's node does; beyond it, ``cmd_vel``, odometry, battery, bumpers and
+diagnostics in standard messages. The serial work lives in ``link``, the timing in
+``control``, the parameters in ``settings``; this module binds them to ROS.
 """
 from __future__ import annotations
 
 import logging
+import math
 import sys
 import time
-from typing import Any, Dict, List, NamedTuple, Optional, Sequence
+from typing import Any, Dict, List, Optional
 
 import rosgraph
 import rospy
 from dgvmsg.msg import DriverVelocity, Encounter, EncounterV
+from geometry_msgs.msg import Twist
+from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse
 
-from . import control, protocol
+from . import control, kinematics, protocol
 from .link import SerialLink
+from .settings import USAGE, Settings, UsageError, make_settings, positional, unknown
 
 NODE_NAME = "MCtrlNode"
-USAGE = ("usage: rosrun MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]]"
-         "  (defaults: /dev/ttyUSB0 115200 1 1; DIR: 1 = as commanded, -1 or 0 = inverted)")
 ADDR_LEFT = 100
 ADDR_RIGHT = 101
 #: devadd of the four encoders in a feedback frame's order: LF, RF, LB, RB.
 ENCODER_ADDRS = (100, 101, 102, 103)
 WARN_PERIOD = 5.0
 
-DEFAULTS: Dict[str, Any] = {
-    "port": "/dev/ttyUSB0",
-    "baud": protocol.BAUD_DEFAULT,
-    "left_dir": 1,
-    "right_dir": 1,
-    "rate": 10.0,
-    "cmd_timeout": 0.5,
-    "max_rpm": protocol.RPM_MAX,
-    "front_bumper": True,
-    "rear_bumper": True,
-    "frame_id": "base_link",
-    "feedback_length_bytes": sorted(protocol.FEEDBACK_LENGTH_BYTES),
-}
-
-
-class UsageError(Exception):
-    """A bad command line or parameter: one line for the user, exit status 2."""
-
-
-class Settings(NamedTuple):
-    port: str
-    baud: int
-    left_dir: int
-    right_dir: int
-    rate: float
-    cmd_timeout: float
-    max_rpm: int
-    front_bumper: bool
-    rear_bumper: bool
-    frame_id: str
-    feedback_length_bytes: List[int]
-
-
-def parse_direction(value: Any, name: str) -> int:
-    """``1`` = as commanded; ``-1`` or ``0`` = inverted (the vendor's two-valued flag)."""
-    text = str(value).strip()
-    if isinstance(value, bool) or text not in ("1", "-1", "0", "+1"):
-        raise UsageError("{} must be 1 (as commanded) or -1/0 (inverted), got {!r}"
-                         .format(name, value))
-    return 1 if int(text) == 1 else -1
-
-
-def parse_baud(value: Any) -> int:
-    try:
-        baud = int(str(value).strip())
-    except ValueError:
-        raise UsageError("BAUD must be a number such as 115200, got {!r}".format(value)) from None
-    if baud <= 0:
-        raise UsageError("BAUD must be positive, got {!r}".format(value))
-    return baud
-
-
-def positional(argv: Sequence[str]) -> Dict[str, Any]:
-    """The vendor's positional arguments (after rospy.myargv) as parameter overrides."""
-    args = list(argv[1:])
-    if len(args) > 4:
-        raise UsageError("too many arguments: {}".format(" ".join(args)))
-    for a in args:
-        if a.startswith("-") and a not in ("-1", "-0"):
-            raise UsageError("unknown option {!r}".format(a))
-    names = ("port", "baud", "left_dir", "right_dir")
-    return dict(zip(names, args))
-
-
-def _number(value: Any, name: str, *, minimum: float = 0.0, integer: bool = False) -> Any:
-    try:
-        num = int(value) if integer else float(value)
-    except (TypeError, ValueError):
-        raise UsageError("~{} must be a number, got {!r}".format(name, value)) from None
-    if isinstance(value, bool) or num < minimum:
-        raise UsageError("~{} must be a number >= {}, got {!r}".format(name, minimum, value))
-    return num
-
-
-def _flag(value: Any, name: str) -> bool:
-    if isinstance(value, bool):
-        return value
-    text = str(value).strip().lower()
-    if text in ("true", "1", "yes", "on"):
-        return True
-    if text in ("false", "0", "no", "off"):
-        return False
-    raise UsageError("~{} must be true or false, got {!r}".format(name, value))
-
-
-def make_settings(params: Dict[str, Any], args: Dict[str, Any]) -> Settings:
-    """Merge defaults, private parameters and positional arguments (which win)."""
-    merged = dict(DEFAULTS)
-    merged.update({k: v for k, v in params.items() if k in DEFAULTS})
-    merged.update(args)
-    lengths = merged["feedback_length_bytes"]
-    if not isinstance(lengths, (list, tuple)) or not all(
-            isinstance(v, int) and 0 <= v <= 255 for v in lengths):
-        raise UsageError("~feedback_length_bytes must be a list of byte values, got {!r}"
-                         .format(lengths))
-    rate = _number(merged["rate"], "rate")
-    if rate <= 0:
-        raise UsageError("~rate must be > 0 Hz, got {!r}".format(merged["rate"]))
-    return Settings(
-        port=str(merged["port"]),
-        baud=parse_baud(merged["baud"]),
-        left_dir=parse_direction(merged["left_dir"], "LEFT_DIR"),
-        right_dir=parse_direction(merged["right_dir"], "RIGHT_DIR"),
-        rate=rate,
-        cmd_timeout=_number(merged["cmd_timeout"], "cmd_timeout"),
-        max_rpm=_number(merged["max_rpm"], "max_rpm", integer=True),
-        front_bumper=_flag(merged["front_bumper"], "front_bumper"),
-        rear_bumper=_flag(merged["rear_bumper"], "rear_bumper"),
-        frame_id=str(merged["frame_id"]),
-        feedback_length_bytes=list(lengths),
-    )
-
 
 def read_private_params() -> Dict[str, Any]:
-    """Every private parameter of this node, by its short name."""
+    """Every private parameter of this node, by its name below ``~``."""
     ns = rospy.get_name() + "/"
     out: Dict[str, Any] = {}
     for full in rospy.get_param_names():
-        if full.startswith(ns) and "/" not in full[len(ns):]:
+        if full.startswith(ns):
             out[full[len(ns):]] = rospy.get_param(full)
     return out
 
 
 class MCtrlNode:
-    """Binds the link and the writer to the vendor's topics."""
+    """Binds the link, the writer and the state publishers to ROS."""
 
     def __init__(self, settings: Settings) -> None:
+        from .ros_diagnostics import Diagnostics
+        from .ros_state import StatePublisher
         self.settings = s = settings
         self.log = logging.getLogger("rosout.mctrl")
-        if s.max_rpm > protocol.RPM_MAX:
-            rospy.logwarn("~max_rpm %d is above the protocol limit; using %d",
-                          s.max_rpm, protocol.RPM_MAX)
-        self.drive = control.Drive(left_dir=s.left_dir, right_dir=s.right_dir,
-                                   max_rpm=s.max_rpm, cmd_timeout=s.cmd_timeout,
-                                   front_bumper=s.front_bumper, rear_bumper=s.rear_bumper)
+        geometry = kinematics.Geometry(s.wheel_diameter, s.gear_ratio, s.wheel_separation,
+                                       s.wheel_separation_multiplier, s.mm_per_count)
+        self.drive = control.Drive(
+            left_dir=s.left_dir, right_dir=s.right_dir, max_rpm=s.max_rpm,
+            cmd_timeout=s.cmd_timeout, front_bumper=s.front_bumper, rear_bumper=s.rear_bumper,
+            geometry=geometry, idle_mode=s.idle_mode,
+            limits=kinematics.Limits(s.max_linear_velocity, s.max_angular_velocity,
+                                     s.max_linear_acceleration, s.max_angular_acceleration))
         self.link = SerialLink(s.port, s.baud, on_frame=self._on_frame,
                                on_connection=self._on_connection,
                                parser=protocol.FeedbackParser(s.feedback_length_bytes),
@@ -171,11 +66,17 @@ class MCtrlNode:
         self.writer = control.Writer(self.drive, self.link.write,
                                      lambda: self.link.connected_since, rate=s.rate,
                                      min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
+        self.odometry = kinematics.Odometry(geometry, left_dir=s.left_dir,
+                                            right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
         self.feedback: Optional[protocol.Feedback] = None
         self._seq = 0
         self._shut = False
         self._pub = rospy.Publisher("DriverEncounterS", EncounterV, queue_size=10)
-        self._sub: Optional[rospy.Subscriber] = None
+        self.state = StatePublisher(s, self.odometry)
+        self.diagnostics = Diagnostics(s, self.link, self.drive, self.writer, self.odometry,
+                                       lambda: self.feedback)
+        self._subs: List[rospy.Subscriber] = []
+        self._services: List[rospy.Service] = []
 
     def start(self) -> None:
         s = self.settings
@@ -186,11 +87,23 @@ class MCtrlNode:
         if s.rate < 2.0:
             rospy.logwarn("~rate %.2f Hz is below 2 Hz: the controller stops the chassis "
                           "after 500 ms without a frame", s.rate)
+        if s.max_rpm > protocol.RPM_MAX:
+            rospy.logwarn("~max_rpm %d is above the protocol limit; using %d",
+                          s.max_rpm, protocol.RPM_MAX)
         rospy.on_shutdown(self.shutdown)
         self.link.start()
         self.writer.start()
-        self._sub = rospy.Subscriber("CtrlCmd", DriverVelocity, self._on_cmd, queue_size=1,
-                                     tcp_nodelay=True)
+        self._subs = [
+            rospy.Subscriber("CtrlCmd", DriverVelocity, self._on_cmd, queue_size=1,
+                             tcp_nodelay=True),
+            rospy.Subscriber("cmd_vel", Twist, self._on_cmd_vel, queue_size=1,
+                             tcp_nodelay=True),
+        ]
+        self._services = [
+            rospy.Service("~set_motors_enabled", SetBool, self._on_set_enabled),
+            rospy.Service("~reset_odometry", Empty, self._on_reset_odometry),
+        ]
+        self.diagnostics.start()
         rospy.loginfo("MCtrlNode: %s at %d baud, directions left %+d right %+d, "
                       "keepalive %.1f Hz, command timeout %.2f s", s.port, s.baud,
                       s.left_dir, s.right_dir, s.rate, s.cmd_timeout)
@@ -199,42 +112,70 @@ class MCtrlNode:
     def _on_cmd(self, msg: DriverVelocity) -> None:
         now = time.monotonic()
         left = right = None
-        unknown = []
+        unknown_addrs = []
         for d in msg.driver:
             if d.add == ADDR_LEFT:
                 left = d.VRPM
             elif d.add == ADDR_RIGHT:
                 right = d.VRPM
             else:
-                unknown.append(d.add)
-        if unknown:
+                unknown_addrs.append(d.add)
+        if unknown_addrs:
             rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd: ignoring address(es) {} (only 100 = "
-                                   "left and 101 = right are used)".format(unknown[:5]))
+                                   "left and 101 = right are used)".format(unknown_addrs[:5]))
         if left is None and right is None:
             return
         limit = self.drive.max_rpm
         if (left is not None and abs(left) > limit) or (right is not None and abs(right) > limit):
             rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd: VRPM beyond +-{} clamped".format(limit))
-        self.drive.update(left, right, now)
+        if self.drive.update(left, right, now):
+            self.writer.poke()
+        else:
+            rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd ignored: motors are disabled "
+                                   "(call ~set_motors_enabled true)")
+
+    def _on_cmd_vel(self, msg: Twist) -> None:
+        now = time.monotonic()
+        v, w = msg.linear.x, msg.angular.z
+        if not (math.isfinite(v) and math.isfinite(w)):
+            rospy.logwarn_throttle(WARN_PERIOD, "cmd_vel: rejected a non-finite command "
+                                   "(linear.x={}, angular.z={})".format(v, w))
+            return
+        if self.drive.update_velocity(v, w, now):
+            self.writer.poke()
+        else:
+            rospy.logwarn_throttle(WARN_PERIOD, "cmd_vel ignored: motors are disabled "
+                                   "(call ~set_motors_enabled true)")
+
+    def _on_set_enabled(self, req: Any) -> SetBoolResponse:
+        self.drive.set_enabled(bool(req.data), time.monotonic())
         self.writer.poke()
+        text = "motors enabled" if req.data else "motors disabled: coasting, commands ignored"
+        rospy.loginfo("~set_motors_enabled: %s", text)
+        return SetBoolResponse(success=True, message=text)
+
+    def _on_reset_odometry(self, _req: Any) -> EmptyResponse:
+        self.state.reset_odometry()
+        rospy.loginfo("~reset_odometry: pose reset to zero")
+        return EmptyResponse()
 
     def _on_connection(self, up: bool) -> None:
         if up:
             self.writer.poke()   # first frame at once: a stop, until a fresh command
 
     # --- wire -> ROS -------------------------------------------------------------------
-    def _on_frame(self, fb: protocol.Feedback, _t: float) -> None:
+    def _on_frame(self, fb: protocol.Feedback, t: float) -> None:
         stamp = rospy.Time.now()
         prev = self.feedback
         self.feedback = fb
         self._seq += 1
         out = EncounterV()
-        lost = fb.driver_lost
-        for addr, count, down in zip(ENCODER_ADDRS, fb.encoders, lost):
+        frame_id = self.settings.frame_id
+        for addr, count, down in zip(ENCODER_ADDRS, fb.encoders, fb.driver_lost):
             e = Encounter()
             e.header.seq = self._seq
             e.header.stamp = stamp
-            e.header.frame_id = self.settings.frame_id
+            e.header.frame_id = frame_id
             e.devadd = addr
             e.now = stamp
             e.encounter = count
@@ -242,6 +183,7 @@ class MCtrlNode:
             out.cnt.append(e)
         try:
             self._pub.publish(out)
+            self.state.on_frame(fb, t, stamp)
         except rospy.ROSException:
             return  # shutting down
         self._warn_on_change(prev, fb)
@@ -265,8 +207,9 @@ class MCtrlNode:
         self._shut = True
         sent = self.link.close(final=self.drive.stop_frame())
         self.writer.stop()
-        if self._sub is not None:
-            self._sub.unregister()
+        self.diagnostics.stop()
+        for sub in self._subs:
+            sub.unregister()
         if sent:
             self.log.info("stop frame sent, serial port closed")
 
@@ -302,12 +245,15 @@ def main(argv: Optional[List[str]] = None) -> int:
     except rospy.ROSInitException as err:
         print("MCtrlNode: cannot start the ROS node: {}".format(err), file=sys.stderr)
         return 1
+    params = read_private_params()
     try:
-        settings = make_settings(read_private_params(), args)
+        settings = make_settings(params, args)
     except UsageError as err:
         rospy.logfatal("%s", err)
         print("MCtrlNode: {}. {}".format(err, USAGE), file=sys.stderr)
         return 2
+    for name in unknown(params):
+        rospy.logwarn("unknown parameter ~%s is ignored (a typo? see config/mctrl.yaml)", name)
     node = MCtrlNode(settings)
     node.start()
     try:

@@ -1,0 +1,257 @@
+"""The node's parameters: one table of names, defaults, units and checks.
+
+No ROS here. ``config/mctrl.yaml`` and the README list the same names (a test keeps
+them in step). Positional arguments (the vendor's command line) win over parameters.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Any, Callable, Dict, List, Sequence, Tuple
+
+from . import protocol
+
+USAGE = ("usage: rosrun MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]]"
+         "  (defaults: /dev/ttyUSB0 115200 1 1; DIR: 1 = as commanded, -1 or 0 = inverted)")
+POSITIONAL = ("port", "baud", "left_dir", "right_dir")
+#: Private parameters read by libraries we use, not unknown to us.
+FOREIGN_PARAMS = frozenset({"diagnostic_period"})
+BATTERY_CHEMISTRIES = ("Li-ion", "LiPo", "LiFe", "LiMn", "NiMH", "NiCd", "unknown")
+
+
+class UsageError(Exception):
+    """A bad command line or parameter: one line for the user, exit status 2."""
+
+
+Check = Callable[[Any, str], Any]
+
+
+def direction(value: Any, name: str) -> int:
+    """``1`` = as commanded; ``-1`` or ``0`` = inverted (the vendor's two-valued flag)."""
+    text = str(value).strip()
+    if isinstance(value, bool) or text not in ("1", "-1", "0", "+1"):
+        raise UsageError("{} must be 1 (as commanded) or -1/0 (inverted), got {!r}"
+                         .format(name.upper(), value))
+    return 1 if int(text) == 1 else -1
+
+
+def baud(value: Any, name: str) -> int:
+    try:
+        rate = int(str(value).strip())
+    except ValueError:
+        raise UsageError("BAUD must be a number such as 115200, got {!r}".format(value)) from None
+    if rate <= 0:
+        raise UsageError("BAUD must be positive, got {!r}".format(value))
+    return rate
+
+
+def _real(value: Any, name: str) -> float:
+    if isinstance(value, bool):
+        raise UsageError("~{} must be a number, got {!r}".format(name, value))
+    try:
+        num = float(value)
+    except (TypeError, ValueError):
+        raise UsageError("~{} must be a number, got {!r}".format(name, value)) from None
+    if not math.isfinite(num):
+        raise UsageError("~{} must be finite, got {!r}".format(name, value))
+    return num
+
+
+def non_negative(value: Any, name: str) -> float:
+    num = _real(value, name)
+    if num < 0:
+        raise UsageError("~{} must be >= 0, got {!r}".format(name, value))
+    return num
+
+
+def positive(value: Any, name: str) -> float:
+    num = _real(value, name)
+    if num <= 0:
+        raise UsageError("~{} must be > 0, got {!r}".format(name, value))
+    return num
+
+
+def rpm_limit(value: Any, name: str) -> int:
+    """Whole RPM > 0; above the protocol's 3500 the node warns and uses 3500."""
+    return int(positive(value, name))
+
+
+def percentage(value: Any, name: str) -> float:
+    num = _real(value, name)
+    if not 0 <= num <= 100:
+        raise UsageError("~{} must be within 0..100 %, got {!r}".format(name, value))
+    return num
+
+
+def flag(value: Any, name: str) -> bool:
+    if isinstance(value, bool):
+        return value
+    text = str(value).strip().lower()
+    if text in ("true", "1", "yes", "on"):
+        return True
+    if text in ("false", "0", "no", "off"):
+        return False
+    raise UsageError("~{} must be true or false, got {!r}".format(name, value))
+
+
+def text(value: Any, name: str) -> str:
+    if not isinstance(value, (str, int, float)) or isinstance(value, bool):
+        raise UsageError("~{} must be a string, got {!r}".format(name, value))
+    return str(value)
+
+
+def frame_name(value: Any, name: str) -> str:
+    out = text(value, name).strip()
+    if not out:
+        raise UsageError("~{} must not be empty".format(name))
+    return out
+
+
+def one_of(*choices: str) -> Check:
+    def check(value: Any, name: str) -> str:
+        if value not in choices:
+            raise UsageError("~{} must be one of {}, got {!r}".format(
+                name, ", ".join(choices), value))
+        return str(value)
+    return check
+
+
+def byte_list(value: Any, name: str) -> Tuple[int, ...]:
+    if not isinstance(value, (list, tuple)) or not value or not all(
+            isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= 255 for v in value):
+        raise UsageError("~{} must be a list of byte values, got {!r}".format(name, value))
+    return tuple(value)
+
+
+def floats(count: int) -> Check:
+    def check(value: Any, name: str) -> Tuple[float, ...]:
+        if not isinstance(value, (list, tuple)) or len(value) != count:
+            raise UsageError("~{} must be a list of {} numbers, got {!r}".format(
+                name, count, value))
+        return tuple(non_negative(v, name) for v in value)
+    return check
+
+
+def names(count: int) -> Check:
+    def check(value: Any, name: str) -> Tuple[str, ...]:
+        if not isinstance(value, (list, tuple)) or len(value) != count or not all(
+                isinstance(v, str) and v for v in value):
+            raise UsageError("~{} must be a list of {} names, got {!r}".format(
+                name, count, value))
+        return tuple(value)
+    return check
+
+
+def _p(default: Any, check: Check, unit: str, doc: str) -> Any:
+    if isinstance(default, (list, tuple)):
+        return field(default_factory=lambda: tuple(default),
+                     metadata={"check": check, "unit": unit, "doc": doc})
+    return field(default=default, metadata={"check": check, "unit": unit, "doc": doc})
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Every parameter of the node, checked. Field order is the YAML's order."""
+
+    # serial link and vendor arguments
+    port: str = _p("/dev/ttyUSB0", frame_name, "", "serial port of the controller")
+    baud: int = _p(protocol.BAUD_DEFAULT, baud, "baud", "baud rate, 8N1")
+    left_dir: int = _p(1, direction, "", "1 = left side as commanded, -1 (or 0) = inverted")
+    right_dir: int = _p(1, direction, "", "1 = right side as commanded, -1 (or 0) = inverted")
+    feedback_length_bytes: Tuple[int, ...] = _p(
+        sorted(protocol.FEEDBACK_LENGTH_BYTES), byte_list, "",
+        "feedback length bytes accepted (the manual says 0x2D = 45, its table implies 49)")
+    # commands
+    rate: float = _p(10.0, positive, "Hz", "keepalive: control frames per second, always")
+    cmd_timeout: float = _p(0.5, non_negative, "s",
+                            "no command for this long: both sides to 0 RPM; 0 = off")
+    max_rpm: int = _p(protocol.RPM_MAX, rpm_limit, "RPM",
+                      "motor RPM limit of both sources (protocol limit 3500)")
+    front_bumper: bool = _p(True, flag, "", "enable the controller's front bumper sensor")
+    rear_bumper: bool = _p(True, flag, "", "enable the controller's rear bumper sensor")
+    idle_mode: str = _p("brake", one_of("brake", "free"), "",
+                        "a side at 0 RPM: brake (motor state Stop) or free (coast)")
+    # chassis geometry (PROTOCOL.md section 4)
+    wheel_diameter: float = _p(0.26, positive, "m", "wheel diameter")
+    gear_ratio: float = _p(16.0, positive, "", "gearbox ratio, motor turns per wheel turn")
+    wheel_separation: float = _p(0.5, positive, "m",
+                                 "distance between left and right wheels: MEASURE IT")
+    wheel_separation_multiplier: float = _p(1.0, positive, "",
+                                            "skid-steer slip correction of the separation")
+    mm_per_count: float = _p(1.0, positive, "mm", "wheel travel per encoder count")
+    # cmd_vel limits (0 = no limit); they keep the commanded arc
+    max_linear_velocity: float = _p(1.2, non_negative, "m/s", "cmd_vel linear limit")
+    max_angular_velocity: float = _p(2.5, non_negative, "rad/s", "cmd_vel angular limit")
+    max_linear_acceleration: float = _p(1.0, non_negative, "m/s^2", "cmd_vel linear ramp")
+    max_angular_acceleration: float = _p(4.0, non_negative, "rad/s^2", "cmd_vel angular ramp")
+    # state out
+    frame_id: str = _p("base_link", frame_name, "", "header.frame_id of DriverEncounterS")
+    odom_frame: str = _p("odom", frame_name, "", "frame of odom and parent of the TF")
+    base_frame: str = _p("base_link", frame_name, "", "child frame of odom and the TF")
+    publish_tf: bool = _p(True, flag, "", "broadcast odom -> base_link (false: an EKF owns TF)")
+    pose_covariance_diagonal: Tuple[float, ...] = _p(
+        [0.001, 0.001, 1e6, 1e6, 1e6, 0.01], floats(6), "",
+        "odom pose covariance diagonal: x y z roll pitch yaw")
+    twist_covariance_diagonal: Tuple[float, ...] = _p(
+        [0.001, 0.001, 1e6, 1e6, 1e6, 0.01], floats(6), "",
+        "odom twist covariance diagonal: x y z roll pitch yaw")
+    joint_names: Tuple[str, ...] = _p(
+        ["front_left_wheel_joint", "front_right_wheel_joint", "rear_left_wheel_joint",
+         "rear_right_wheel_joint"], names(4), "", "joint_states names: LF RF LB RB")
+    status_period: float = _p(1.0, positive, "s",
+                              "period of battery, temperature and humidity messages")
+    battery_design_capacity: float = _p(20.0, positive, "Ah", "battery design capacity")
+    battery_chemistry: str = _p("Li-ion", one_of(*BATTERY_CHEMISTRIES), "",
+                                "battery technology for BatteryState")
+    battery_warn_percentage: float = _p(30.0, percentage, "%", "diagnostics WARN below this")
+    battery_error_percentage: float = _p(15.0, percentage, "%", "diagnostics ERROR below this")
+    feedback_timeout: float = _p(0.5, positive, "s",
+                                 "no valid feedback for this long with the port open: ERROR")
+
+
+PARAM_NAMES: Tuple[str, ...] = tuple(f.name for f in fields(Settings))
+
+
+def defaults() -> Dict[str, Any]:
+    """Every parameter's default, by name."""
+    return {f.name: getattr(Settings(), f.name) for f in fields(Settings)}
+
+
+def describe() -> List[Tuple[str, Any, str, str]]:
+    """(name, default, unit, doc) for every parameter, in order."""
+    d = Settings()
+    return [(f.name, getattr(d, f.name), f.metadata["unit"], f.metadata["doc"])
+            for f in fields(Settings)]
+
+
+def positional(argv: Sequence[str]) -> Dict[str, Any]:
+    """The vendor's positional arguments (after rospy.myargv) as parameter overrides."""
+    args = list(argv[1:])
+    if len(args) > len(POSITIONAL):
+        raise UsageError("too many arguments: {}".format(" ".join(args)))
+    for a in args:
+        if a.startswith("-") and a not in ("-1", "-0"):
+            raise UsageError("unknown option {!r}".format(a))
+    return dict(zip(POSITIONAL, args))
+
+
+def make_settings(params: Dict[str, Any], args: Dict[str, Any]) -> Settings:
+    """Check and merge private parameters and positional arguments (which win)."""
+    values: Dict[str, Any] = {}
+    for f in fields(Settings):
+        if f.name in args:
+            raw = args[f.name]
+        elif f.name in params:
+            raw = params[f.name]
+        else:
+            continue
+        values[f.name] = f.metadata["check"](raw, f.name)
+    s = Settings(**values)
+    if s.battery_error_percentage > s.battery_warn_percentage:
+        raise UsageError("~battery_error_percentage must not exceed ~battery_warn_percentage")
+    return s
+
+
+def unknown(params: Dict[str, Any]) -> List[str]:
+    """Private parameters that nothing here reads: typos, most likely."""
+    return sorted(k for k in params if k not in PARAM_NAMES and k not in FOREIGN_PARAMS)
