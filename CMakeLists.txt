@@ -21,7 +21,7 @@ catkin_python_setup()
 catkin_package(CATKIN_DEPENDS dgvmsg rospy std_msgs)
 
 catkin_install_python(
-  PROGRAMS scripts/MCtrlNode scripts/mctrl-sim
+  PROGRAMS scripts/MCtrlNode scripts/mctrl-sim scripts/mctrl-tool
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,12 +1,16 @@
 <!-- The emulated controller and the node together, no hardware needed:
-     roslaunch MCtrlNode sim.launch
-     The emulator keeps a stable symlink (arg link) to its pty, which the node opens. -->
+       roslaunch MCtrlNode sim.launch
+     The emulator keeps a stable symlink (arg link) to its pty, which the node opens;
+     the node loads config/mctrl.yaml as launch/mctrl.launch does. -->
 <launch>
   <arg name="link" default="/tmp/mctrl-sim-tty" doc="symlink the emulator creates for its pty"/>
   <arg name="rate" default="20" doc="feedback frames per second"/>
+  <arg name="config" default="$(find MCtrlNode)/config/mctrl.yaml" doc="parameter file"/>
 
   <node pkg="MCtrlNode" type="mctrl-sim" name="mctrl_sim" output="screen" required="true"
         args="--link $(arg link) --rate $(arg rate)"/>
   <node pkg="MCtrlNode" type="MCtrlNode" name="MCtrlNode" output="screen"
-        args="$(arg link) 115200 1 1"/>
+        args="$(arg link) 115200 1 1">
+    <rosparam command="load" file="$(arg config)"/>
+  </node>
 </launch>

@@ -179,7 +179,12 @@ class Drive:
         return left, right
 
     def _ramp(self, now: float) -> Tuple[int, int]:
-        dt = 0.0 if self._ramp_t is None else min(max(now - self._ramp_t, 0.0), 0.5)
+        # A ramp under way continues from its last step; a new one starts when its
+        # command arrived, not at the keepalive frame before it.
+        start = self._ramp_t if self._ramp_t is not None else now
+        if not self._ramping:
+            start = max(start, self._vel_stamp)
+        dt = min(max(now - start, 0.0), 0.5)
         self._ramp_t = now
         tv, tw = self._target
         v, w = kinematics.limit_acceleration(self._v, self._w, tv, tw, dt, self.limits)

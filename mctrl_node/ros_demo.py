@@ -8,6 +8,7 @@ leaves everything running until Ctrl-C for trying the vendor's rostopic commands
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import signal
 import subprocess
@@ -22,7 +23,7 @@ from . import emulator, harness, protocol
 #: (seconds, left RPM, right RPM, what)
 SCRIPT: List[Tuple[float, int, int, str]] = [
     (2.5, 600, 600, "forward"),
-    (2.5, -500, 500, "turn left on the spot"),
+    (1.8, -300, 300, "turn left on the spot"),
     (2.5, -600, -600, "reverse"),
     (1.5, 0, 0, "stop"),
 ]
@@ -31,8 +32,9 @@ SCRIPT: List[Tuple[float, int, int, str]] = [
 class Table:
     """The live table: refreshes in place on a terminal, plain lines otherwise."""
 
-    HEADER = "{:<22} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>6}".format(
-        "phase", "cmd L", "cmd R", "enc LF", "enc RF", "enc LB", "enc RB", "fb/s")
+    HEADER = "{:<22} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>6} {:>7} {:>7} {:>6}".format(
+        "phase", "cmd L", "cmd R", "enc LF", "enc RF", "enc LB", "enc RB", "fb/s",
+        "odom x", "odom y", "yaw")
 
     def __init__(self, stream: TextIO = sys.stdout) -> None:
         self.stream = stream
@@ -40,9 +42,10 @@ class Table:
         self._printed_header = False
         self._rows = 0
 
-    def row(self, phase: str, left: int, right: int, enc: Tuple[int, ...], rate: float) -> None:
-        line = "{:<22} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>6.1f}".format(
-            phase[:22], left, right, *enc, rate)
+    def row(self, phase: str, left: int, right: int, mon: "Monitor") -> None:
+        x, y, yaw = mon.pose
+        line = "{:<22} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>6.1f} {:>7.3f} {:>7.3f} {:>5.0f}d"\
+            .format(phase[:22], left, right, *mon.encoders, mon.rate(), x, y, math.degrees(yaw))
         if not self._printed_header:
             print(self.HEADER, file=self.stream)
             self._printed_header = True
@@ -60,16 +63,23 @@ class Table:
 
 
 class Monitor:
-    """Subscribes /DriverEncounterS and keeps the latest counts and the frame rate."""
+    """Subscribes /DriverEncounterS and /odom; keeps the latest counts, pose, frame rate."""
 
     def __init__(self) -> None:
         import rospy
         from dgvmsg.msg import EncounterV
+        from nav_msgs.msg import Odometry
         self.encoders: Tuple[int, ...] = (0, 0, 0, 0)
+        self.pose: Tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._times: List[float] = []
         self._lock = threading.Lock()
         self.messages = 0
         rospy.Subscriber("/DriverEncounterS", EncounterV, self._cb, queue_size=50)
+        rospy.Subscriber("/odom", Odometry, self._odom, queue_size=5)
+
+    def _odom(self, msg) -> None:
+        p, q = msg.pose.pose.position, msg.pose.pose.orientation
+        self.pose = (p.x, p.y, 2.0 * math.atan2(q.z, q.w))
 
     def _cb(self, msg) -> None:
         now = time.monotonic()
@@ -91,6 +101,18 @@ def command(pub, left: int, right: int) -> None:
                                        DriverNode(add=101, VRPM=right)]))
 
 
+CONFIG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                      "config", "mctrl.yaml")
+
+
+def load_config(core: harness.RosCore) -> None:
+    """The node's parameters from config/mctrl.yaml, as launch/mctrl.launch loads them."""
+    out = subprocess.run(["rosparam", "load", CONFIG, "/MCtrlNode"], env=core.env(),
+                         capture_output=True, text=True, timeout=30)
+    if out.returncode != 0:
+        raise RuntimeError("rosparam load {} failed: {}".format(CONFIG, out.stderr.strip()))
+
+
 def _interrupt(signum: int, _frame: object) -> None:
     raise KeyboardInterrupt
 
@@ -109,6 +131,7 @@ def run(hold: bool) -> int:
         print("demo: starting roscore on {}".format(core.uri), flush=True)
         core.start()
         os.environ.update(core.env())
+        load_config(core)
         emu = emulator.Emulator(link_path=os.path.join(workdir, "ttyMCTRL")).start()
         node_cmd = ["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"]
         print("demo: emulated controller on {} -> {}".format(emu.path, emu.slave_name))
@@ -157,12 +180,17 @@ def drive(emu: emulator.Emulator, node: "subprocess.Popen[bytes]", workdir: str,
         t_end = time.monotonic() + seconds
         while time.monotonic() < t_end:
             command(pub, left, right)   # 10 Hz, like `rostopic pub -r 10`
-            table.row(phase, left, right, mon.encoders, mon.rate())
+            table.row(phase, left, right, mon)
             time.sleep(0.1)
     table.end()
     print("demo: wheels travelled LF {} RF {} LB {} RB {} mm; {} control frames received, "
           "{} feedback frames sent".format(*(protocol.encoder_delta(e, 0) for e in emu.encoders),
                                            len(emu.received), emu.frames_sent))
+    x, y, yaw = mon.pose
+    print("demo: odometry x {:.3f} m y {:.3f} m yaw {:.1f} deg; the emulator's true pose "
+          "x {:.3f} m y {:.3f} m yaw {:.1f} deg".format(
+              x, y, math.degrees(yaw), emu.pose.x, emu.pose.y,
+              math.degrees(math.atan2(math.sin(emu.pose.theta), math.cos(emu.pose.theta)))))
     if hold:
         hold_until_interrupt(core, emu, table, mon)
 
@@ -180,7 +208,7 @@ def hold_until_interrupt(core: harness.RosCore, emu: emulator.Emulator, table: T
     while True:
         cmd = emu.command
         table.row("sim (Ctrl-C ends)", cmd.left_rpm if cmd else 0, cmd.right_rpm if cmd else 0,
-                  mon.encoders, mon.rate())
+                  mon)
         time.sleep(0.25)
 
 

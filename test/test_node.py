@@ -61,8 +61,10 @@ def sides_since(emu: emulator.Emulator, t: float):
 
 
 def up(node, emu: emulator.Emulator, pub=None, timeout: float = 20.0) -> None:
-    """Wait until the node writes to the port (and, given a publisher, is subscribed)."""
+    """Wait until the node writes to the port and has subscribed (and, given a publisher,
+    until it is connected to the node)."""
     assert emu.wait_for(lambda: len(emu.received) > 0, timeout), node.log()
+    assert wait_until(lambda: "keepalive" in node.log(), timeout), node.log()
     if pub is not None:
         assert wait_until(lambda: pub.get_num_connections() > 0, timeout), node.log()
         time.sleep(0.2)  # the connection's header exchange finishes after the count rises

@@ -1,0 +1,20 @@
+<!-- MCtrlNode with every parameter from config/mctrl.yaml:
+       roslaunch MCtrlNode mctrl.launch port:=/dev/mctrl
+       roslaunch MCtrlNode mctrl.launch port:=/dev/ttyUSB1 ns:=robot1 frame_prefix:=robot1/
+     Topics are relative: with ns:=robot1 they are /robot1/CtrlCmd, /robot1/odom, ... -->
+<launch>
+  <arg name="port" default="/dev/ttyUSB0" doc="serial port of the F407 controller"/>
+  <arg name="ns" default="/" doc="namespace of the node and its topics (one per chassis)"/>
+  <arg name="frame_prefix" default="" doc="prefix of the odom and base frames, e.g. robot1/"/>
+  <arg name="config" default="$(find MCtrlNode)/config/mctrl.yaml" doc="parameter file"/>
+
+  <group ns="$(arg ns)">
+    <node pkg="MCtrlNode" type="MCtrlNode" name="MCtrlNode" output="screen" required="true">
+      <rosparam command="load" file="$(arg config)"/>
+      <param name="port" value="$(arg port)"/>
+      <param name="odom_frame" value="$(arg frame_prefix)odom"/>
+      <param name="base_frame" value="$(arg frame_prefix)base_link"/>
+      <param name="frame_id" value="$(arg frame_prefix)base_link"/>
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,436 @@
+"""Beyond the vendor: cmd_vel, odometry, limits, state topics, diagnostics, services."""
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import threading
+import time
+from typing import Dict, List, Optional
+
+import pytest
+
+from conftest import ROOT, wait_until
+from mctrl_node import emulator, kinematics, protocol as p
+from test_node import sides_since, up
+
+GEO = kinematics.Geometry()
+
+
+class Latest:
+    """Subscribes a topic and keeps every message (bounded) for assertions."""
+
+    def __init__(self, rospy, topic: str, cls) -> None:
+        self.msgs: List = []
+        self._lock = threading.Lock()
+        self.sub = rospy.Subscriber(topic, cls, self._cb, queue_size=100)
+
+    def _cb(self, m) -> None:
+        with self._lock:
+            self.msgs.append(m)
+            del self.msgs[:-500]
+
+    @property
+    def last(self):
+        with self._lock:
+            return self.msgs[-1] if self.msgs else None
+
+    def clear(self) -> None:
+        with self._lock:
+            self.msgs.clear()
+
+    def close(self) -> None:
+        self.sub.unregister()
+
+
+@pytest.fixture(scope="module")
+def cmd_vel(rosclient):
+    from geometry_msgs.msg import Twist
+    return rosclient.Publisher("/cmd_vel", Twist, queue_size=1, tcp_nodelay=True)
+
+
+def twist(v: float, w: float):
+    from geometry_msgs.msg import Twist
+    t = Twist()
+    t.linear.x, t.angular.z = v, w
+    return t
+
+
+def drive_for(pub, v: float, w: float, seconds: float, rate: float = 20.0) -> None:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        pub.publish(twist(v, w))
+        time.sleep(1.0 / rate)
+
+
+def yaw(q) -> float:
+    return 2.0 * math.atan2(q.z, q.w)
+
+
+def angle_diff(a: float, b: float) -> float:
+    return math.atan2(math.sin(a - b), math.cos(a - b))
+
+
+# --- odometry on a 2 m square, with an encoder wrap in the middle --------------------------
+@pytest.fixture(scope="module")
+def square_run(rosclient, roscore, tmp_path_factory, cmd_vel):
+    """Drive a 2 m square through cmd_vel while rosbag records; returns what happened
+    (everything it started is stopped again before the tests look at it)."""
+    from nav_msgs.msg import Odometry
+    tmp = tmp_path_factory.mktemp("square")
+    start = 2 ** 32 - 1500                       # the counts wrap after 1.5 m
+    emu = emulator.Emulator(link_path=str(tmp / "tty"), encoders=(start,) * 4).start()
+    xmlrpc_delete(roscore)
+    node = subprocess.Popen(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"],
+                            env=roscore.env(), stdout=open(str(tmp / "node.log"), "wb"),
+                            stderr=subprocess.STDOUT, start_new_session=True)
+    bag = str(tmp / "square.bag")
+    rec = subprocess.Popen(["rosbag", "record", "-O", bag, "/odom", "/joint_states", "/battery"],
+                           env=roscore.env(), stdout=subprocess.DEVNULL,
+                           stderr=subprocess.DEVNULL, start_new_session=True)
+    odom = Latest(rosclient, "/odom", Odometry)
+    try:
+        assert emu.wait_for(lambda: len(emu.received) > 0, 20.0)
+        assert wait_until(lambda: cmd_vel.get_num_connections() > 0 and odom.last is not None,
+                          20.0)
+        time.sleep(1.0)                           # rosbag subscribed too
+        for _ in range(4):
+            drive_for(cmd_vel, 0.5, 0.0, 4.0)     # 2 m (ramps at 1 m/s^2 take a little)
+            drive_for(cmd_vel, 0.0, 0.0, 0.6)
+            drive_for(cmd_vel, 0.0, 1.0, math.pi / 2)
+            drive_for(cmd_vel, 0.0, 0.0, 0.6)
+        assert wait_until(lambda: emu.rpm == [0.0, 0.0], 5.0)
+        time.sleep(0.5)
+        return {"pose": emu.pose, "encoders": emu.encoders, "odom": odom.last, "bag": bag,
+                "start": start, "tmp": tmp}
+    finally:
+        odom.close()
+        for proc in (rec, node):                  # SIGINT closes the bag and stops the node
+            os.killpg(proc.pid, signal.SIGINT)
+            proc.wait(20)
+        emu.stop()
+
+
+def xmlrpc_delete(roscore) -> None:
+    import xmlrpc.client
+    xmlrpc.client.ServerProxy(roscore.uri).deleteParam("/mctrl_test", "/MCtrlNode")
+
+
+def test_square_odometry_matches_the_emulators_truth(square_run) -> None:
+    truth, o = square_run["pose"], square_run["odom"]
+    pos = o.pose.pose.position
+    err_xy = math.hypot(pos.x - truth.x, pos.y - truth.y)
+    err_th = abs(angle_diff(yaw(o.pose.pose.orientation), truth.theta))
+    print("square: odom ({:.4f}, {:.4f}, {:.4f}) truth ({:.4f}, {:.4f}, {:.4f}) "
+          "error {:.4f} m {:.4f} rad".format(pos.x, pos.y, yaw(o.pose.pose.orientation),
+                                             truth.x, truth.y, truth.theta, err_xy, err_th))
+    assert err_xy < 0.01 and err_th < 0.03
+    # it really was a closed tour of several metres that wrapped the counters
+    assert math.hypot(truth.x, truth.y) < 0.5 and abs(angle_diff(truth.theta, 0.0)) < 0.3
+    travelled = (square_run["encoders"][1] - square_run["start"]) % 2 ** 32
+    assert travelled > 7000
+    assert square_run["encoders"][1] < square_run["start"]   # wrapped past 2^32
+
+
+def test_plot_of_the_recorded_bag(square_run) -> None:
+    out = str(square_run["tmp"] / "run.png")
+    res = subprocess.run([os.path.join(ROOT, ".venv", "bin", "python"),
+                          os.path.join(ROOT, "scripts", "mctrl-tool"), "plot",
+                          square_run["bag"], "-o", out], capture_output=True, text=True,
+                         timeout=120)
+    assert res.returncode == 0, res.stderr
+    with open(out, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    assert os.path.getsize(out) > 20000
+    assert "path" in res.stdout and "odom" in res.stdout
+    length = float(res.stdout.split("path ")[1].split(" m")[0])
+    assert 7.0 < length < 9.0
+
+
+# --- limits --------------------------------------------------------------------------------
+def test_saturation_keeps_the_ratio_of_the_sides(roscore, emu, start_node, cmd_vel) -> None:
+    node = start_node(emu.path, "115200", "1", "1", "_max_linear_velocity:=0",
+                      "_max_angular_velocity:=0", "_max_linear_acceleration:=0",
+                      "_max_angular_acceleration:=0", "_max_rpm:=3000")
+    up(node, emu, cmd_vel)
+    v, w = 3.0, 2.0
+    want_l, want_r = GEO.rpm_for(v, w)
+    t0 = time.monotonic()
+    cmd_vel.publish(twist(v, w))
+    assert emu.wait_for(lambda: any(s != (0, 0) for s in sides_since(emu, t0)), 3.0)
+    l, r = next(s for s in sides_since(emu, t0) if s != (0, 0))
+    assert max(abs(l), abs(r)) == 3000
+    assert abs(l / r - want_l / want_r) <= 0.01 * abs(want_l / want_r)
+
+
+def test_velocity_limits_keep_the_arc(roscore, emu, start_node, cmd_vel) -> None:
+    node = start_node(emu.path, "115200", "1", "1", "_max_linear_velocity:=0.5",
+                      "_max_angular_velocity:=1.0", "_max_linear_acceleration:=0",
+                      "_max_angular_acceleration:=0")
+    up(node, emu, cmd_vel)
+    t0 = time.monotonic()
+    cmd_vel.publish(twist(1.0, 1.0))             # linear is 2x over, angular 1x: scale 0.5
+    assert emu.wait_for(lambda: any(s != (0, 0) for s in sides_since(emu, t0)), 3.0)
+    l, r = next(s for s in sides_since(emu, t0) if s != (0, 0))
+    want = GEO.rpm_for(0.5, 0.5)
+    assert abs(l - want[0]) <= 1 and abs(r - want[1]) <= 1
+
+
+def test_acceleration_limit_holds(roscore, emu, start_node, cmd_vel) -> None:
+    node = start_node(emu.path, "115200", "1", "1", "_max_linear_acceleration:=0.5")
+    up(node, emu, cmd_vel)
+    t0 = time.monotonic()
+    drive_for(cmd_vel, 1.0, 0.0, 2.6)
+    k = 60.0 / GEO.m_per_motor_rev                 # RPM per m/s
+    target = round(1.0 * k)
+    frames = [(r.time, r.command.left_rpm) for r in emu.received if r.time >= t0]
+    assert frames[-1][1] == target                 # reached 1 m/s after ~2 s
+    for t, rpm in frames:                          # never faster than 0.5 m/s^2 from t0
+        assert rpm <= 0.5 * k * (t - t0) + 2, (t - t0, rpm)
+    reached = next(t for t, rpm in frames if rpm == target)
+    assert reached - t0 >= 2.0 - 0.05
+    mid = [rpm for t, rpm in frames if 0.9 <= t - t0 <= 1.1]
+    assert mid and all(0 < rpm < target for rpm in mid)   # a ramp, sent while it ramps
+
+
+def test_non_finite_cmd_vel_is_rejected(roscore, emu, start_node, cmd_vel) -> None:
+    node = start_node(emu.path, "115200", "1", "1", "_max_linear_acceleration:=0")
+    up(node, emu, cmd_vel)
+    t0 = time.monotonic()
+    cmd_vel.publish(twist(0.3, 0.0))
+    assert emu.wait_for(lambda: any(s != (0, 0) for s in sides_since(emu, t0)), 3.0)
+    t_cmd = time.monotonic()
+    for bad in (float("nan"), float("inf"), -float("inf")):
+        cmd_vel.publish(twist(bad, 0.0))
+        time.sleep(0.1)
+    assert wait_until(lambda: "rejected a non-finite command" in node.log(), 3.0)
+    # they did not count as commands: the timeout of the good one still stops the robot
+    assert emu.wait_for(lambda: emu.last_command().is_stop, 2.0)
+    t_stop = next(r.time for r in emu.received if r.time > t_cmd and r.command.is_stop)
+    assert t_stop - t_cmd < 0.9
+
+
+def test_the_most_recent_source_drives(roscore, emu, start_node, cmd_vel, rosclient) -> None:
+    from dgvmsg.msg import DriverNode, DriverVelocity
+    ctrl = rosclient.Publisher("/CtrlCmd", DriverVelocity, queue_size=1)
+    node = start_node(emu.path, "115200", "1", "1", "_max_linear_acceleration:=0",
+                      "_cmd_timeout:=0")
+    up(node, emu, cmd_vel)
+    assert wait_until(lambda: ctrl.get_num_connections() > 0, 10.0)
+    time.sleep(0.2)
+    t0 = time.monotonic()
+    ctrl.publish(DriverVelocity(driver=[DriverNode(add=100, VRPM=111),
+                                        DriverNode(add=101, VRPM=222)]))
+    assert emu.wait_for(lambda: (111, 222) in sides_since(emu, t0), 3.0)
+    t1 = time.monotonic()
+    cmd_vel.publish(twist(0.2, 0.0))
+    want = round(GEO.rpm_for(0.2, 0.0)[0])
+    assert emu.wait_for(lambda: (want, want) in sides_since(emu, t1), 3.0)
+    t2 = time.monotonic()
+    ctrl.publish(DriverVelocity(driver=[DriverNode(add=100, VRPM=-50)]))
+    assert emu.wait_for(lambda: (-50, 0) in sides_since(emu, t2), 3.0)   # right from 0
+    ctrl.unregister()
+
+
+# --- services and idle modes ----------------------------------------------------------------
+def call(roscore, service: str, *args: str) -> str:
+    out = subprocess.run(["rosservice", "call", service] + list(args), env=roscore.env(),
+                         capture_output=True, text=True, timeout=30)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def test_set_motors_enabled_and_idle_free(roscore, emu, start_node, cmd_vel) -> None:
+    node = start_node(emu.path, "115200", "1", "1", "_idle_mode:=free", "_cmd_timeout:=0",
+                      "_max_linear_acceleration:=0")
+    up(node, emu, cmd_vel)
+    c = emu.last_command()
+    assert (c.left_state, c.right_state) == (p.MOTOR_FREE, p.MOTOR_FREE)   # idle = coast
+    t0 = time.monotonic()
+    cmd_vel.publish(twist(0.2, 0.0))
+    assert emu.wait_for(lambda: emu.last_command().left_rpm > 0, 3.0)
+    assert "motors disabled" in call(roscore, "/MCtrlNode/set_motors_enabled", "false")
+    t1 = time.monotonic()
+    assert emu.wait_for(lambda: emu.last_command().left_rpm == 0, 2.0)
+    cmd_vel.publish(twist(0.4, 0.0))             # ignored while disabled
+    time.sleep(0.4)
+    assert all(c.left_state == p.MOTOR_FREE and c.left_rpm == 0
+               for c in emu.commands_since(t1 + 0.1))
+    call(roscore, "/MCtrlNode/set_motors_enabled", "true")
+    t2 = time.monotonic()
+    time.sleep(0.4)
+    assert set(sides_since(emu, t2)) == {(0, 0)}   # no stale command resumes
+    cmd_vel.publish(twist(0.2, 0.0))
+    assert emu.wait_for(lambda: emu.last_command().left_rpm > 0, 3.0)
+    assert t0 < t1 < t2
+
+
+def test_reset_odometry(roscore, emu, start_node, cmd_vel, rosclient) -> None:
+    from nav_msgs.msg import Odometry
+    odom = Latest(rosclient, "/odom", Odometry)
+    try:
+        node = start_node(emu.path, "115200", "1", "1")
+        up(node, emu, cmd_vel)
+        drive_for(cmd_vel, 0.5, 0.0, 1.0)
+        assert wait_until(lambda: odom.last is not None
+                          and odom.last.pose.pose.position.x > 0.2, 3.0)
+        assert emu.wait_for(lambda: emu.rpm == [0.0, 0.0], 3.0)
+        call(roscore, "/MCtrlNode/reset_odometry")
+        odom.clear()
+        assert wait_until(lambda: odom.last is not None, 3.0)
+        assert abs(odom.last.pose.pose.position.x) < 0.005
+    finally:
+        odom.close()
+
+
+def test_unknown_parameters_are_warned(roscore, emu, start_node) -> None:
+    node = start_node(emu.path, "115200", "1", "1", "_wheel_seperation:=0.4", "_rate:=12")
+    up(node, emu)
+    assert wait_until(lambda: "unknown parameter ~wheel_seperation" in node.log(), 5.0)
+    assert "~rate" not in node.log()
+
+
+# --- state topics and diagnostics -------------------------------------------------------------
+class Diag:
+    def __init__(self, rosclient) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+        self.latest: Dict[str, object] = {}
+        self._lock = threading.Lock()
+        self.sub = rosclient.Subscriber("/diagnostics", DiagnosticArray, self._cb, queue_size=50)
+
+    def _cb(self, m) -> None:
+        with self._lock:
+            for s in m.status:
+                self.latest[s.name] = (time.monotonic(), s)
+
+    def status(self, name: str):
+        with self._lock:
+            item = self.latest.get("MCtrlNode: " + name)
+        return None if item is None else item[1]
+
+    def level(self, name: str) -> Optional[int]:
+        s = self.status(name)
+        return None if s is None else s.level
+
+    def value(self, name: str, key: str) -> Optional[str]:
+        s = self.status(name)
+        return None if s is None else {kv.key: kv.value for kv in s.values}.get(key)
+
+
+def test_state_topics_and_diagnostic_levels(roscore, emu, start_node, rosclient) -> None:
+    from sensor_msgs.msg import BatteryState, RelativeHumidity, Temperature
+    from std_msgs.msg import Bool
+    subs = {name: Latest(rosclient, "/" + name, cls) for name, cls in (
+        ("battery", BatteryState), ("temperature", Temperature), ("humidity", RelativeHumidity),
+        ("bumper/front", Bool), ("bumper/rear", Bool), ("rc_override", Bool))}
+    diag = Diag(rosclient)
+    try:
+        emu.set(soc=55, voltage_raw=377, current_raw=-230, cycles=42, temperature=-3,
+                humidity=64)
+        node = start_node(emu.path, "115200", "1", "1")
+        up(node, emu)
+        assert wait_until(lambda: subs["battery"].last is not None and
+                          diag.level("battery") is not None, 5.0)
+        b = subs["battery"].last
+        assert b.percentage == pytest.approx(0.55) and b.voltage == pytest.approx(37.7)
+        assert b.current == pytest.approx(-2.3) and b.present and math.isnan(b.charge)
+        assert b.power_supply_status == BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
+        assert b.power_supply_technology == BatteryState.POWER_SUPPLY_TECHNOLOGY_LION
+        assert b.design_capacity == pytest.approx(20.0)
+        assert wait_until(lambda: subs["temperature"].last is not None, 3.0)
+        assert subs["temperature"].last.temperature == -3.0
+        assert subs["humidity"].last.relative_humidity == pytest.approx(0.64)
+        assert [subs[n].last.data for n in ("bumper/front", "bumper/rear", "rc_override")] \
+            == [False, False, False]
+        assert diag.level("battery") == 0 and diag.value("battery", "cycle count") == "42"
+
+        emu.set(soc=25, obstacle=p.OBST_FRONT, comm1=p.COMM1_RC | 0b0100, current_raw=120)
+        assert wait_until(lambda: diag.level("battery") == 1, 4.0)
+        assert wait_until(lambda: subs["bumper/front"].last.data, 2.0)
+        assert subs["rc_override"].last.data and not subs["bumper/rear"].last.data
+        assert wait_until(lambda: diag.level("motor drivers") == 2, 3.0)
+        assert "LB" in diag.status("motor drivers").message
+        assert diag.level("RC override") == 1 and diag.level("bumpers") == 1
+        assert wait_until(lambda: subs["battery"].last.power_supply_status ==
+                          BatteryState.POWER_SUPPLY_STATUS_CHARGING, 3.0)
+        emu.set(soc=10)
+        assert wait_until(lambda: diag.level("battery") == 2, 4.0)
+        # latched flags: a late subscriber gets the current state at once
+        late = rosclient.wait_for_message("/bumper/front", Bool, 5.0)
+        assert late.data
+
+        emu.set(comm2=p.COMM2_SENSOR1 | p.COMM2_BMS)
+        assert wait_until(lambda: diag.level("BMS and sensors") == 1, 4.0)
+        subs["temperature"].clear()
+        time.sleep(1.5)
+        assert subs["temperature"].last is None               # sensor lost: not published
+        assert not subs["battery"].last.present and math.isnan(subs["battery"].last.voltage)
+    finally:
+        for s in subs.values():
+            s.close()
+        diag.sub.unregister()
+
+
+def test_silent_controller_turns_the_link_error_within_1_s(roscore, emu, start_node,
+                                                            rosclient) -> None:
+    diag = Diag(rosclient)
+    try:
+        node = start_node(emu.path, "115200", "1", "1")
+        up(node, emu)
+        assert wait_until(lambda: diag.level("serial link") == 0, 5.0)
+        emu.silent = True
+        t0 = time.monotonic()
+        assert wait_until(lambda: diag.level("serial link") == 2, 3.0)
+        assert time.monotonic() - t0 < 1.0
+        assert "silent" in diag.status("serial link").message
+        n = len(emu.received)
+        assert emu.wait_for(lambda: len(emu.received) > n + 3, 2.0)   # commands still sent
+        emu.silent = False
+        assert wait_until(lambda: diag.level("serial link") == 0, 3.0)
+        emu.corrupt_next(3, "length")
+        assert wait_until(lambda: diag.value("serial link", "rejected length values")
+                          == "0x30 x3", 4.0)
+    finally:
+        diag.sub.unregister()
+
+
+# --- several chassis on one master ------------------------------------------------------------
+def test_two_chassis_in_two_namespaces(roscore, tmp_path, rosclient) -> None:
+    from geometry_msgs.msg import Twist
+    from nav_msgs.msg import Odometry
+    emus = [emulator.Emulator(link_path=str(tmp_path / "tty{}".format(i))).start()
+            for i in (1, 2)]
+    procs = []
+    try:
+        for i, e in enumerate(emus, 1):
+            log = open(str(tmp_path / "launch{}.log".format(i)), "wb")
+            procs.append(subprocess.Popen(
+                ["roslaunch", "MCtrlNode", "mctrl.launch", "port:=" + e.path,
+                 "ns:=robot{}".format(i), "frame_prefix:=robot{}/".format(i)],
+                env=roscore.env(), stdout=log, stderr=subprocess.STDOUT,
+                start_new_session=True))
+            log.close()
+        for e in emus:
+            assert e.wait_for(lambda: len(e.received) > 0, 30.0)
+        pub = rosclient.Publisher("/robot1/cmd_vel", Twist, queue_size=1)
+        assert wait_until(lambda: pub.get_num_connections() > 0, 15.0)
+        time.sleep(0.3)
+        t0 = time.monotonic()
+        end = t0 + 1.0
+        while time.monotonic() < end:
+            pub.publish(twist(0.3, 0.0))
+            time.sleep(0.05)
+        assert any(c.left_rpm > 0 for c in emus[0].commands_since(t0))
+        assert all(c.left_rpm == 0 for c in emus[1].commands_since(t0))
+        o2 = rosclient.wait_for_message("/robot2/odom", Odometry, 10.0)
+        assert o2.header.frame_id == "robot2/odom" and o2.child_frame_id == "robot2/base_link"
+        pub.unregister()
+    finally:
+        for pr in procs:
+            os.killpg(pr.pid, signal.SIGINT)
+        for pr in procs:
+            pr.wait(30)
+        for e in emus:
+            assert e.last_command().is_stop
+            e.stop()
