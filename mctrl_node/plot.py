@@ -25,7 +25,8 @@ def _load(path: str, topics: Tuple[str, str, str]) -> Dict[str, List[Tuple[float
     try:
         with AnyReader([Path(path)], default_typestore=get_typestore(Stores.ROS1_NOETIC)) as r:
             conns = [c for c in r.connections if c.topic in out]
-            for conn, t, raw in r.messages(connections=conns):
+            # an empty list would mean "every connection" to rosbags
+            for conn, t, raw in (r.messages(connections=conns) if conns else ()):
                 out[conn.topic].append((t * 1e-9, r.deserialize(raw, conn.msgtype)))
     except (OSError, ValueError, AnyReaderError, ReaderError) as err:
         raise PlotError("cannot read {}: {}".format(path, err)) from err

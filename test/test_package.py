@@ -89,3 +89,40 @@ def test_missing_dgvmsg_link_gives_a_clear_cmake_error(tmp_path) -> None:
     assert out.returncode != 0
     assert "the message package 'dgvmsg' was not found" in text
     assert "ln -s {}/dgvmsg {}/dgvmsg".format(pkg, src) in text, text
+
+
+def test_config_yaml_lists_every_parameter_with_its_default() -> None:
+    import yaml
+    from mctrl_node import settings
+    with open(os.path.join(ROOT, "config", "mctrl.yaml")) as f:
+        text = f.read()
+    data = yaml.safe_load(text)
+    want = {k: list(v) if isinstance(v, tuple) else v for k, v in settings.defaults().items()}
+    assert set(data) == set(want) | settings.FOREIGN_PARAMS
+    for name, value in want.items():
+        assert data[name] == value, name
+    # every parameter has a comment line above it
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
+        if line and not line.startswith("#"):
+            assert lines[i - 1].startswith("# "), line
+
+
+def test_readme_parameter_table_lists_every_parameter() -> None:
+    from mctrl_node import settings
+    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+        readme = f.read()
+    missing = [n for n in settings.PARAM_NAMES if "`~{}`".format(n) not in readme]
+    assert not missing, missing
+
+
+def test_udev_rules_cover_what_the_readme_promises() -> None:
+    with open(os.path.join(ROOT, "udev", "99-mctrl.rules")) as f:
+        rules = [ln for ln in f.read().splitlines() if ln and not ln.startswith("#")]
+    tty = [r for r in rules if 'SUBSYSTEM=="tty"' in r]
+    assert tty and all('SYMLINK+="mctrl"' in r and 'GROUP="dialout"' in r and
+                       'ENV{ID_MM_DEVICE_IGNORE}="1"' in r for r in tty)
+    assert any('ATTR{latency_timer}="1"' in r and "ftdi_sio" in r for r in rules)
+    for r in rules:   # every clause is KEY==value, KEY=value or KEY+=value
+        for clause in r.split(", "):
+            assert any(op in clause for op in ("==", "+=", "=")), clause

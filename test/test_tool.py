@@ -1,0 +1,118 @@
+"""mctrl-tool against the emulator, and its offline commands (no ROS)."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import ROOT, wait_until
+from mctrl_node import emulator, harness, protocol as p
+
+TOOL = [sys.executable, os.path.join(ROOT, "scripts", "mctrl-tool")]
+
+
+def run(*args: str, timeout: float = 30.0) -> subprocess.CompletedProcess:
+    return subprocess.run(TOOL + list(args), capture_output=True, text=True, timeout=timeout)
+
+
+def test_encode_prints_the_manuals_frames() -> None:
+    assert run("encode", "--rpm", "100", "100").stdout.strip() == \
+        "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"
+    assert run("encode", "--rpm", "0", "0").stdout.strip() == \
+        "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"
+    free = run("encode", "--rpm", "0", "50", "--free", "--no-bumpers").stdout.split()
+    assert free[3:5] == ["00", "07"]
+
+
+def test_decode_explains_both_kinds_of_frame() -> None:
+    out = run("decode", "66", "AA", "0B", "03", "05", "FF", "9C", "00", "64", "00", "00", "00",
+              "00", "22")
+    assert out.returncode == 0
+    assert "L_Speed    -100 RPM" in out.stdout and "checksum   0x22  ok" in out.stdout
+    fb = p.encode_feedback(p.make_feedback((5, 6, 7, 8), soc=42, comm1=p.COMM1_RC | 2,
+                                           obstacle=p.OBST_REAR, temperature=-7))
+    out = run("decode", p.hexdump(fb))
+    assert out.returncode == 0
+    for needle in ("LF 5 RF 6 LB 7 RB 8", "42 %", "rear TRIGGERED", "lost: RF", "has control",
+                   "-7 degC"):
+        assert needle in out.stdout, needle
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["decode", "66", "AA", "0B", "03", "05", "00", "64", "00", "64", "00", "00", "00", "00", "EC"],
+     "WRONG"),
+    (["decode", "12", "34"], "not a frame"),
+    (["decode", "zz"], "not hex"),
+    (["decode", "66", "AA", "0B"], "a control frame has 14"),
+    (["drive", "/dev/ttyMCTRL-none", "--rpm", "1", "1"], "does not exist"),
+    (["monitor", "/dev/ttyMCTRL-none"], "does not exist"),
+])
+def test_errors_are_one_clear_line(args, needle) -> None:
+    out = run(*args)
+    assert out.returncode == 1
+    assert needle in out.stdout + out.stderr
+    assert "Traceback" not in out.stderr
+
+
+def test_usage_errors_exit_2() -> None:
+    out = run("drive", "/dev/null", "--rpm", "fast", "1")
+    assert out.returncode == 2 and "whole number" in out.stderr
+
+
+def test_monitor_shows_decoded_feedback(emu: emulator.Emulator, tmp_path) -> None:
+    emu.set(soc=64, obstacle=p.OBST_FRONT)
+    log = str(tmp_path / "monitor.log")
+    proc = harness.spawn(TOOL + ["monitor", emu.path, "--for", "8"], dict(os.environ), log)
+    lines = lambda: open(log).read().strip().splitlines()  # noqa: E731
+    try:
+        assert wait_until(lambda: any("bat 64%" in ln for ln in lines()), 5.0)
+        emu.corrupt_next(2, "checksum")      # the port is open: both reach the tool
+        assert wait_until(lambda: "csum err 2" in lines()[-1], 5.0), lines()
+        last = lines()[-1]
+        assert "bump F-" in last and "fr/s" in last and "len err 0" in last
+    finally:
+        harness.stop_process(proc)
+    assert proc.returncode == 0
+
+
+def test_drive_sends_every_100_ms_then_stops(emu: emulator.Emulator) -> None:
+    t0 = time.monotonic()
+    out = run("drive", emu.path, "--rpm", "300", "-200", "--for", "1.0")
+    assert out.returncode == 0, out.stderr
+    cmds = emu.commands_since(t0)
+    running = [c for c in cmds if (c.left_rpm, c.right_rpm) == (300, -200)]
+    assert 8 <= len(running) <= 12
+    assert cmds[-1].is_stop and "stop frame sent" in out.stdout
+
+
+def test_drive_stops_on_ctrl_c(emu: emulator.Emulator, tmp_path) -> None:
+    proc = harness.spawn(TOOL + ["drive", emu.path, "--rpm", "500", "500"], dict(os.environ),
+                         str(tmp_path / "drive.log"))
+    assert emu.wait_for(lambda: emu.last_command() is not None
+                        and emu.last_command().left_rpm == 500, 10.0)
+    os.killpg(proc.pid, signal.SIGINT)
+    assert proc.wait(10) == 0
+    assert emu.wait_for(lambda: emu.last_command().is_stop, 2.0)
+
+
+def test_stop_command(emu: emulator.Emulator) -> None:
+    out = run("stop", emu.path)
+    assert out.returncode == 0 and "stop frame sent" in out.stdout
+    assert emu.wait_for(lambda: emu.last_command() is not None and emu.last_command().is_stop, 2)
+
+
+def test_a_busy_port_is_refused(emu: emulator.Emulator) -> None:
+    import serial
+    with serial.Serial(emu.path, 115200, exclusive=True):
+        out = run("stop", emu.path)
+    assert out.returncode == 1 and "in use by another program" in out.stderr
+
+
+def test_plot_without_the_topics_says_so(tmp_path) -> None:
+    bag = os.path.join(ROOT, "test", "bags", "ctrlcmd.bag")
+    out = run("plot", bag, "-o", str(tmp_path / "x.png"))
+    assert out.returncode == 1 and "has none of /odom" in out.stderr
