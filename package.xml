@@ -24,6 +24,7 @@
   <exec_depend>diagnostic_updater</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>python3-serial</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <test_depend>rostopic</test_depend>
   <test_depend>python3-pytest</test_depend>

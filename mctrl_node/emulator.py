@@ -194,9 +194,27 @@ class Emulator:
     def set_rc(self, active: bool) -> None:
         self.comm1 = (self.comm1 | protocol.COMM1_RC) if active else (self.comm1 & ~protocol.COMM1_RC)
 
-    def inject(self, data: bytes) -> None:
-        """Write raw bytes to the node now (garbage, hand-made frames)."""
-        self._write(data)
+    def inject(self, data: bytes, timeout: float = 2.0) -> None:
+        """Write raw bytes to the node now (garbage, hand-made frames). Unlike the
+        periodic feedback, this waits while the tty's buffer is full (up to ``timeout``)."""
+        end = time.monotonic() + timeout
+        view = memoryview(data)
+        while view:
+            left = self._write(bytes(view), count_drops=False)
+            if not left:
+                return
+            view = view[len(view) - left:]
+            if time.monotonic() > end:
+                self.bytes_dropped += left
+                return
+            master = self._master
+            if master is None:
+                self.bytes_dropped += left
+                return
+            try:
+                select.select([], [master], [], 0.01)
+            except (OSError, ValueError):
+                pass
 
     def corrupt_next(self, count: int = 1, kind: str = "checksum") -> None:
         """Spoil the next ``count`` feedback frames: ``checksum`` or ``length``."""
@@ -352,18 +370,21 @@ class Emulator:
             self._write(bytes(frame))
         self.frames_sent += 1
 
-    def _write(self, data: bytes) -> None:
+    def _write(self, data: bytes, count_drops: bool = True) -> int:
+        """Write what the tty takes now; returns how many bytes it did not take."""
         with self._wlock:
             master = self._master
             if master is None:
-                self.bytes_dropped += len(data)
-                return
-            try:
-                written = os.write(master, data)
-            except BlockingIOError:
                 written = 0
-            except OSError as err:
-                if err.errno not in (errno.EIO, errno.EBADF):
-                    raise
-                written = 0
-            self.bytes_dropped += len(data) - written
+            else:
+                try:
+                    written = os.write(master, data)
+                except BlockingIOError:
+                    written = 0
+                except OSError as err:
+                    if err.errno not in (errno.EIO, errno.EBADF):
+                        raise
+                    written = 0
+            if count_drops:
+                self.bytes_dropped += len(data) - written
+            return len(data) - written

@@ -32,7 +32,29 @@ StateCallback = Callable[[bool], None]
 
 
 class LinkError(Exception):
-    """The port cannot be used; the message says what to do about it."""
+    """The port cannot be used; the message says what to do about it.
+
+    ``busy`` is True when another program holds the port (it is opened exclusively).
+    """
+
+    def __init__(self, message: str, busy: bool = False) -> None:
+        super().__init__(message)
+        self.busy = busy
+
+
+def is_busy_error(err: Exception) -> bool:
+    code = getattr(err, "errno", None)
+    return code in (errno.EAGAIN, errno.EWOULDBLOCK, errno.EBUSY) or "exclusively lock" in str(err)
+
+
+def open_port(port: str, baud: int = protocol.BAUD_DEFAULT, read_timeout: float = READ_TIMEOUT,
+              write_timeout: float = WRITE_TIMEOUT) -> serial.Serial:
+    """Open ``port`` exclusively, 8N1; LinkError with the reason and the fix if it fails."""
+    try:
+        return serial.Serial(port, baud, timeout=read_timeout, write_timeout=write_timeout,
+                             exclusive=True)
+    except (OSError, serial.SerialException, ValueError) as err:
+        raise LinkError(explain_open_error(port, err), busy=is_busy_error(err)) from err
 
 
 def explain_open_error(port: str, err: Exception) -> str:
@@ -45,7 +67,7 @@ def explain_open_error(port: str, err: Exception) -> str:
     if code == errno.EACCES or "Permission denied" in text:
         return ("permission denied on {}: add yourself to the dialout group "
                 "(sudo usermod -aG dialout $USER, then log in again)".format(port))
-    if code in (errno.EAGAIN, errno.EWOULDBLOCK, errno.EBUSY) or "exclusively lock" in text:
+    if is_busy_error(err):
         return ("serial port {} is in use by another program (another MCtrlNode, a serial "
                 "terminal, ModemManager?): find it with 'fuser -v {}'".format(port, port))
     return "cannot open serial port {}: {}".format(port, text)
@@ -92,6 +114,7 @@ class SerialLink:
         self._stop = threading.Event()
         self._thread: Optional[threading.Thread] = None
         self._last_error: Optional[str] = None
+        self._fresh = False   # a new connection the reader has not announced yet
         #: time.monotonic() of the current connection's start, or None while not connected.
         self.connected_since: Optional[float] = None
 
@@ -105,9 +128,16 @@ class SerialLink:
 
     def open_once(self) -> None:
         """Open the port now or raise LinkError (for tools that should fail fast)."""
-        err = self._try_open()
-        if err is not None:
-            raise LinkError(err)
+        self.adopt(open_port(self.port, self.baud, self._read_timeout, self._write_timeout))
+
+    def adopt(self, ser: serial.Serial) -> None:
+        """Use an already open port (before start()); the reader announces it."""
+        self.parser.reset()
+        with self._lock:
+            self._serial = ser
+            self.connected_since = time.monotonic()
+        self.stats.connects += 1
+        self._fresh = True
 
     def close(self, final: Optional[bytes] = None, timeout: float = 2.0) -> bool:
         """Write ``final`` (a stop frame) and flush it, then shut the link for good.
@@ -187,15 +217,9 @@ class SerialLink:
     def _try_open(self) -> Optional[str]:
         """Open the port; None on success, else the one-line reason."""
         try:
-            ser = serial.Serial(self.port, self.baud, timeout=self._read_timeout,
-                                write_timeout=self._write_timeout, exclusive=True)
-        except (OSError, serial.SerialException, ValueError) as err:
-            return explain_open_error(self.port, err)
-        self.parser.reset()
-        with self._lock:
-            self._serial = ser
-            self.connected_since = time.monotonic()
-        self.stats.connects += 1
+            self.open_once()
+        except LinkError as err:
+            return str(err)
         return None
 
     def _close_port(self) -> None:
@@ -222,6 +246,8 @@ class SerialLink:
                             self._last_error = err
                         self._stop.wait(self._retry)
                         continue
+                if self._fresh:
+                    self._fresh = False
                     if self._last_error is not None or self.stats.connects > 1:
                         self._log.info("serial port %s open again", self.port)
                     else:

@@ -13,16 +13,19 @@ import logging
 import math
 import sys
 import time
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import rosgraph
 import rospy
+import serial
+import yaml
 from dgvmsg.msg import DriverVelocity, Encounter, EncounterV
 from geometry_msgs.msg import Twist
 from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse
 
-from . import control, kinematics, protocol
-from .link import SerialLink
+from . import control, kinematics, protocol, settings as sett
+from .link import LinkError, SerialLink, open_port
+from .ros_master import MasterWatch
 from .settings import USAGE, Settings, UsageError, make_settings, positional, unknown
 
 NODE_NAME = "MCtrlNode"
@@ -46,7 +49,7 @@ def read_private_params() -> Dict[str, Any]:
 class MCtrlNode:
     """Binds the link, the writer and the state publishers to ROS."""
 
-    def __init__(self, settings: Settings) -> None:
+    def __init__(self, settings: Settings, opened: Optional[serial.Serial] = None) -> None:
         from .ros_diagnostics import Diagnostics
         from .ros_state import StatePublisher
         self.settings = s = settings
@@ -63,6 +66,11 @@ class MCtrlNode:
                                on_connection=self._on_connection,
                                parser=protocol.FeedbackParser(s.feedback_length_bytes),
                                logger=logging.getLogger("rosout.mctrl_link"))
+        if opened is not None:
+            if opened.port == s.port and opened.baudrate == s.baud:
+                self.link.adopt(opened)
+            else:
+                opened.close()
         self.writer = control.Writer(self.drive, self.link.write,
                                      lambda: self.link.connected_since, rate=s.rate,
                                      min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
@@ -71,12 +79,13 @@ class MCtrlNode:
         self.feedback: Optional[protocol.Feedback] = None
         self._seq = 0
         self._shut = False
-        self._pub = rospy.Publisher("DriverEncounterS", EncounterV, queue_size=10)
+        self._pub = rospy.Publisher("DriverEncounterS", EncounterV, queue_size=50)
         self.state = StatePublisher(s, self.odometry)
         self.diagnostics = Diagnostics(s, self.link, self.drive, self.writer, self.odometry,
                                        lambda: self.feedback)
         self._subs: List[rospy.Subscriber] = []
         self._services: List[rospy.Service] = []
+        self.master_watch = MasterWatch()
 
     def start(self) -> None:
         s = self.settings
@@ -104,6 +113,7 @@ class MCtrlNode:
             rospy.Service("~reset_odometry", Empty, self._on_reset_odometry),
         ]
         self.diagnostics.start()
+        self.master_watch.start()
         rospy.loginfo("MCtrlNode: %s at %d baud, directions left %+d right %+d, "
                       "keepalive %.1f Hz, command timeout %.2f s", s.port, s.baud,
                       s.left_dir, s.right_dir, s.rate, s.cmd_timeout)
@@ -208,6 +218,7 @@ class MCtrlNode:
         sent = self.link.close(final=self.drive.stop_frame())
         self.writer.stop()
         self.diagnostics.stop()
+        self.master_watch.stop()
         for sub in self._subs:
             sub.unregister()
         if sent:
@@ -225,8 +236,56 @@ def wait_for_master(poll: float = 1.0) -> None:
         time.sleep(poll)
 
 
+def early_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Tuple[str, int]:
+    """The port and baud this node will use, found before it registers with the master:
+    positional argument, then ``_port:=`` on the command line, then ~port on the
+    parameter server, then the default (the same order init_node and make_settings use)."""
+    private: Dict[str, Any] = {}
+    for a in full_argv[1:]:
+        if a.startswith("_") and not a.startswith("__") and ":=" in a:
+            key, value = a[1:].split(":=", 1)
+            try:
+                private[key] = yaml.safe_load(value)
+            except yaml.YAMLError:
+                private[key] = value
+    name = rosgraph.names.load_mappings(full_argv).get("__name", NODE_NAME)
+    full = rosgraph.names.ns_join(rosgraph.names.get_ros_namespace(argv=full_argv), name)
+    master = rosgraph.Master(full)
+    defaults = sett.defaults()
+
+    def get(key: str) -> Any:
+        if key in args:
+            return args[key]
+        if key in private:
+            return private[key]
+        try:
+            if master.hasParam(full + "/" + key):
+                return master.getParam(full + "/" + key)
+        except (rosgraph.MasterError, OSError):
+            pass
+        return defaults[key]
+
+    return sett.frame_name(get("port"), "port"), sett.baud(get("baud"), "baud")
+
+
+def claim_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Optional[serial.Serial]:
+    """Open the port before registering: when another driver holds it, fail now, so a
+    second node with the same name does not make the master shut the first one down."""
+    try:
+        port, baud = early_port(full_argv, args)
+    except UsageError:
+        return None   # reported with the other parameters after init_node
+    try:
+        return open_port(port, baud)
+    except LinkError as err:
+        if err.busy:
+            raise
+        return None   # missing or not permitted: the link says why and retries
+
+
 def main(argv: Optional[List[str]] = None) -> int:
-    argv = rospy.myargv(sys.argv if argv is None else argv)
+    full_argv = list(sys.argv if argv is None else argv)
+    argv = rospy.myargv(full_argv)
     if len(argv) > 1 and argv[1] in ("-h", "--help"):
         print(USAGE)
         return 0
@@ -239,9 +298,13 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 2
     try:
         wait_for_master()
+        opened = claim_port(full_argv, args)
         rospy.init_node(NODE_NAME)
     except KeyboardInterrupt:
         return 130
+    except LinkError as err:
+        print("MCtrlNode: {}; not starting a second driver on it.".format(err), file=sys.stderr)
+        return 1
     except rospy.ROSInitException as err:
         print("MCtrlNode: cannot start the ROS node: {}".format(err), file=sys.stderr)
         return 1
@@ -251,10 +314,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     except UsageError as err:
         rospy.logfatal("%s", err)
         print("MCtrlNode: {}. {}".format(err, USAGE), file=sys.stderr)
+        if opened is not None:
+            opened.close()
         return 2
     for name in unknown(params):
         rospy.logwarn("unknown parameter ~%s is ignored (a typo? see config/mctrl.yaml)", name)
-    node = MCtrlNode(settings)
+    node = MCtrlNode(settings, opened)
     node.start()
     try:
         rospy.spin()

@@ -21,6 +21,17 @@ OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.E
 CHECK_PERIOD = 0.1
 
 
+class _Updater(diagnostic_updater.Updater):
+    """diagnostic_updater.Updater that keeps publishing while the master is away (it
+    re-reads ~diagnostic_period from the master before every update)."""
+
+    def _check_diagnostic_period(self) -> None:
+        try:
+            super()._check_diagnostic_period()
+        except OSError:
+            pass
+
+
 class Rate:
     """Events per second of a growing counter, between two readings."""
 
@@ -49,7 +60,7 @@ class Diagnostics:
         self.writer = writer
         self.odometry = odometry
         self.feedback = feedback
-        self.updater = diagnostic_updater.Updater()
+        self.updater = _Updater()
         self.updater.setHardwareID("F407 motion controller on {}".format(s.port))
         self._fb_rate = Rate(lambda: link.stats.frames_read)
         self._cmd_rate = Rate(lambda: drive.commands)

@@ -71,8 +71,8 @@ class StatePublisher:
     def __init__(self, s: Settings, odometry: kinematics.Odometry) -> None:
         self.s = s
         self.odometry = odometry
-        self._odom = rospy.Publisher("odom", Odometry, queue_size=10)
-        self._joints = rospy.Publisher("joint_states", JointState, queue_size=10)
+        self._odom = rospy.Publisher("odom", Odometry, queue_size=50)
+        self._joints = rospy.Publisher("joint_states", JointState, queue_size=50)
         self._battery = rospy.Publisher("battery", BatteryState, queue_size=2)
         self._temperature = rospy.Publisher("temperature", Temperature, queue_size=2)
         self._humidity = rospy.Publisher("humidity", RelativeHumidity, queue_size=2)
