@@ -3,7 +3,7 @@ SHELL := /bin/bash
 RUN := scripts/rosenv
 PYTEST := .venv/bin/python -m pytest
 
-.PHONY: setup demo sim test clean
+.PHONY: setup demo sim test bench soak clean
 
 setup:
 	@bash scripts/setup.sh
@@ -19,3 +19,10 @@ test: setup
 
 clean:
 	rm -rf build .venv .pytest_cache .hypothesis
+
+bench: setup
+	@$(RUN) .venv/bin/python bench/bench.py
+
+soak: setup
+	@MCTRL_SOAK=1 $(RUN) $(PYTEST) test/test_faults.py test/test_fuzz.py
+	@$(RUN) .venv/bin/python test/fuzz_parser.py --runs 1000000

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import errno
 import logging
+import os
+import select
 import threading
 import time
 from typing import Callable, Optional
@@ -152,12 +154,7 @@ class SerialLink:
                 if final is not None:
                     sent = self._write_locked(final, flush=True)
         self._stop.set()
-        ser = self._serial
-        if ser is not None:
-            try:
-                ser.cancel_read()
-            except (OSError, serial.SerialException):
-                pass
+        self._cancel_read()
         if self._thread is not None and self._thread is not threading.current_thread():
             self._thread.join(timeout)
         else:
@@ -206,6 +203,10 @@ class SerialLink:
     def _broken(self) -> None:
         """Tell the reader the port is gone; the reader owns closing and reopening."""
         self.connected_since = None
+        self._cancel_read()
+
+    def _cancel_read(self) -> None:
+        """Wake the reader from a blocking read."""
         ser = self._serial
         if ser is not None:
             try:
@@ -259,11 +260,31 @@ class SerialLink:
         finally:
             self._close_port()
 
+    def _read_available(self, ser: serial.Serial) -> bytes:
+        """Whatever has arrived, waiting at most the read timeout: one select and one
+        read per burst. pyserial's ``read(in_waiting or 1)`` takes two reads for every
+        frame (the first byte, then the rest) and most of the reader's CPU."""
+        fd = getattr(ser, "fd", None)
+        abort = getattr(ser, "pipe_abort_read_r", None)
+        if fd is None or abort is None:        # not pyserial's POSIX port: the portable way
+            return ser.read(min(max(ser.in_waiting, 1), READ_CHUNK))
+        ready, _, _ = select.select([fd, abort], [], [], self._read_timeout)
+        if abort in ready:                     # cancel_read()
+            os.read(abort, 1000)
+            return b""
+        if not ready:
+            return b""
+        data = os.read(fd, READ_CHUNK)
+        if not data:   # readable but empty: the device is gone (USB unplugged)
+            raise serial.SerialException("device reports readiness to read but returned no "
+                                         "data (device disconnected?)")
+        return data
+
     def _read_some(self) -> None:
         ser = self._serial
         assert ser is not None
         try:
-            data = ser.read(min(max(ser.in_waiting, 1), READ_CHUNK))
+            data = self._read_available(ser)
         except (OSError, serial.SerialException, TypeError) as err:
             # TypeError: pyserial's read after a concurrent close; treat as a lost port.
             if self._stop.is_set():

@@ -179,6 +179,15 @@ class MCtrlNode:
         prev = self.feedback
         self.feedback = fb
         self._seq += 1
+        try:
+            if self._pub.get_num_connections():
+                self._pub.publish(self._encounters(fb, stamp))
+            self.state.on_frame(fb, t, stamp)
+        except rospy.ROSException:
+            return  # shutting down
+        self._warn_on_change(prev, fb)
+
+    def _encounters(self, fb: protocol.Feedback, stamp: rospy.Time) -> EncounterV:
         out = EncounterV()
         frame_id = self.settings.frame_id
         for addr, count, down in zip(ENCODER_ADDRS, fb.encoders, fb.driver_lost):
@@ -191,12 +200,7 @@ class MCtrlNode:
             e.encounter = count
             e.DrivStatus = 1 if down else 0
             out.cnt.append(e)
-        try:
-            self._pub.publish(out)
-            self.state.on_frame(fb, t, stamp)
-        except rospy.ROSException:
-            return  # shutting down
-        self._warn_on_change(prev, fb)
+        return out
 
     def _warn_on_change(self, prev: Optional[protocol.Feedback], fb: protocol.Feedback) -> None:
         if prev is not None and prev.comm1 == fb.comm1:
@@ -319,6 +323,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 2
     for name in unknown(params):
         rospy.logwarn("unknown parameter ~%s is ignored (a typo? see config/mctrl.yaml)", name)
+    # The GIL is handed between threads every 5 ms by default; a command waiting for the
+    # writer thread should not wait that long behind the reader.
+    sys.setswitchinterval(0.001)
     node = MCtrlNode(settings, opened)
     node.start()
     try:

@@ -22,14 +22,18 @@ CHECK_PERIOD = 0.1
 
 
 class _Updater(diagnostic_updater.Updater):
-    """diagnostic_updater.Updater that keeps publishing while the master is away (it
-    re-reads ~diagnostic_period from the master before every update)."""
+    """diagnostic_updater.Updater that reads ~diagnostic_period once, at start.
+
+    The stock one asks the master 4 times a second (an XML-RPC call each time when the
+    parameter is not set) and stops publishing when the master is away.
+    """
+
+    def __init__(self, period: float) -> None:
+        super().__init__()
+        self.period = period
 
     def _check_diagnostic_period(self) -> None:
-        try:
-            super()._check_diagnostic_period()
-        except OSError:
-            pass
+        pass
 
 
 class Rate:
@@ -60,7 +64,7 @@ class Diagnostics:
         self.writer = writer
         self.odometry = odometry
         self.feedback = feedback
-        self.updater = _Updater()
+        self.updater = _Updater(float(rospy.get_param("~diagnostic_period", 1.0)))
         self.updater.setHardwareID("F407 motion controller on {}".format(s.port))
         self._fb_rate = Rate(lambda: link.stats.frames_read)
         self._cmd_rate = Rate(lambda: drive.commands)

@@ -103,8 +103,33 @@ class StatePublisher:
             self._publish_status(fb, stamp)
 
     def _publish_odom(self, st: kinematics.OdomState, stamp: rospy.Time) -> None:
+        # Messages are built only for topics somebody listens to: at 20..221 frames/s
+        # building them is most of the node's CPU.
         s = self.s
         qz, qw = math.sin(st.theta / 2.0), math.cos(st.theta / 2.0)
+        if self._odom.get_num_connections():
+            self._odom.publish(self._odometry(st, stamp, qz, qw))
+        if self._tf is not None and self._tf.pub_tf.get_num_connections():
+            tf = TransformStamped()
+            tf.header.stamp = stamp
+            tf.header.frame_id = s.odom_frame
+            tf.child_frame_id = s.base_frame
+            tf.transform.translation.x = st.x
+            tf.transform.translation.y = st.y
+            tf.transform.rotation.z = qz
+            tf.transform.rotation.w = qw
+            self._tf.sendTransform(tf)
+        if self._joints.get_num_connections():
+            j = JointState()
+            j.header.stamp = stamp
+            j.name = list(s.joint_names)
+            j.position = list(st.wheel_pos)
+            j.velocity = list(st.wheel_vel)
+            self._joints.publish(j)
+
+    def _odometry(self, st: kinematics.OdomState, stamp: rospy.Time, qz: float,
+                  qw: float) -> Odometry:
+        s = self.s
         o = Odometry()
         o.header.stamp = stamp
         o.header.frame_id = s.odom_frame
@@ -117,23 +142,7 @@ class StatePublisher:
         o.twist.twist.linear.x = st.v
         o.twist.twist.angular.z = st.w
         o.twist.covariance = self._twist_cov
-        self._odom.publish(o)
-        if self._tf is not None:
-            tf = TransformStamped()
-            tf.header.stamp = stamp
-            tf.header.frame_id = s.odom_frame
-            tf.child_frame_id = s.base_frame
-            tf.transform.translation.x = st.x
-            tf.transform.translation.y = st.y
-            tf.transform.rotation.z = qz
-            tf.transform.rotation.w = qw
-            self._tf.sendTransform(tf)
-        j = JointState()
-        j.header.stamp = stamp
-        j.name = list(s.joint_names)
-        j.position = list(st.wheel_pos)
-        j.velocity = list(st.wheel_vel)
-        self._joints.publish(j)
+        return o
 
     def _publish_flags(self, fb: protocol.Feedback) -> None:
         for name, value in (("bumper/front", fb.front_bumper), ("bumper/rear", fb.rear_bumper),

@@ -81,6 +81,12 @@ if [ ! -f "$stamp" ] || [ "$req" -nt "$stamp" ]; then
     || { tail -20 "$build/pip.log" >&2; die "pip install failed (log: build/pip.log)"; }
   touch "$stamp"
 fi
+# The coverage-guided fuzzer is optional: where no wheel exists, fuzz_parser.py uses hypothesis.
+if [ ! -f "$venv/.atheris.stamp" ]; then
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check atheris >"$build/atheris.log" 2>&1 \
+    || say "atheris does not install here: the fuzzer falls back to hypothesis"
+  touch "$venv/.atheris.stamp"
+fi
 
 # --- 3. private catkin workspace -----------------------------------------------------------
 # build/ws/src/MCtrlNode is a real folder of links to the repository's entries (not a
