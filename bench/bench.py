@@ -187,24 +187,34 @@ def _match_commands(emu: emulator.Emulator, sent: Dict[int, float]) -> List[floa
     return lat
 
 
-def bench_keepalive(rig: Rig, seconds: float, hog: bool) -> Dict[str, float]:
-    """4: gaps between control frames on the wire with no command at all."""
-    hogs = []
-    if hog:
-        hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"])
-                for _ in range(2)]
-    stop = threading.Event()
-    pacer = feedback_pacer(rig.emu, 20.0, stop, {}, start_id=10 ** 8)
-    t0 = time.monotonic()
-    time.sleep(seconds)
-    stop.set()
-    pacer.join()
-    for h in hogs:
-        h.kill()
-        h.wait()
-    times = [r.time for r in rig.emu.received if r.time >= t0]
-    gaps = [b - a for a, b in zip(times, times[1:])]
-    return summary(gaps)
+def bench_keepalive(core: harness.RosCore, workdir: str, seconds: float,
+                    hog: bool) -> Dict[str, object]:
+    """4: gaps between control frames with no command at all, timed by bench/meter.py in
+    a process of its own (so the benchmark's threads cannot inflate them)."""
+    name = "hog" if hog else "idle"
+    out = os.path.join(workdir, "meter-{}.json".format(name))
+    settle = 4.0
+    meter = subprocess.Popen([sys.executable, os.path.join(ROOT, "bench", "meter.py"),
+                              str(seconds + settle), out], stdout=subprocess.PIPE)
+    path = meter.stdout.readline().decode().strip()
+    node = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", path, "115200", "1", "1"],
+                         core.env(), os.path.join(workdir, "keepalive-{}.log".format(name)))
+    hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"])
+            for _ in range(2 if hog else 0)]
+    try:
+        meter.wait(seconds + settle + 30)
+    finally:
+        for h in hogs:
+            h.kill()
+            h.wait()
+        harness.stop_process(node, signal.SIGINT, timeout=15)
+    with open(out) as f:
+        data = json.load(f)
+    times = data["times"]
+    times = [t for t in times if t >= times[0] + settle] if times else []
+    res: Dict[str, object] = dict(summary([b - a for a, b in zip(times, times[1:])]))
+    res["meter_priority"] = data["priority"]
+    return res
 
 
 def bench_cpu(rig: Rig, rospy, pub, seconds: float, cmd_rate: float,
@@ -267,14 +277,13 @@ def run_rig(core, workdir, rospy, kind: str, commands: int, rate: float) -> Dict
                          and sub.get_num_connections() > 0, 30)):
             raise RuntimeError("{} did not come up; see {}".format(kind, workdir))
         time.sleep(1.0)
+        rss_start = rig.rss_kib()
         out = {"latency": bench_latency(rig, rospy, pub, commands, rate)}
-        if kind == "node":
-            out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(rig, rospy, pub, 30.0, 10.0, 50.0)
-            out["cpu_line_rate_fb"] = bench_cpu(rig, rospy, pub, 30.0, 0.0, LINE_FPS)
-            rig.emu.received.clear()
-            out["keepalive_idle"] = bench_keepalive(rig, 60.0, hog=False)
-            out["keepalive_cpu_hog"] = bench_keepalive(rig, 60.0, hog=True)
-            out["rss_after_kib"] = rig.rss_kib()
+        out["rss_start_kib"] = rss_start
+        # the floor's CPU too: what any rospy driver pays on this machine for the same load
+        out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(rig, rospy, pub, 30.0, 10.0, 50.0)
+        out["cpu_line_rate_fb"] = bench_cpu(rig, rospy, pub, 30.0, 0.0, LINE_FPS)
+        out["rss_after_kib"] = rig.rss_kib()
         return out
     finally:
         sub.unregister()
@@ -311,20 +320,25 @@ def table(r: Dict) -> List[str]:
          "p99 <= 1.2x floor ({:.2f}x)".format(cl["p99"] / cf["p99"]), cl["p99"] <= 1.2 * cf["p99"]),
         ("feedback latency, node", ms(fl), "floor " + ms(ff),
          "p99 <= 1.2x floor ({:.2f}x)".format(fl["p99"] / ff["p99"]), fl["p99"] <= 1.2 * ff["p99"]),
-        ("keepalive period, idle", ms(node["keepalive_idle"]), "watchdog 500 ms",
+        ("keepalive period, idle", ms(node["keepalive_idle"]),
+         "watchdog 500 ms; meter " + str(node["keepalive_idle"]["meter_priority"]),
          "max gap <= 120 ms", node["keepalive_idle"]["max"] <= 0.120),
-        ("keepalive period, CPU hog x2", ms(node["keepalive_cpu_hog"]), "watchdog 500 ms",
+        ("keepalive period, CPU hog x2", ms(node["keepalive_cpu_hog"]),
+         "watchdog 500 ms; meter " + str(node["keepalive_cpu_hog"]["meter_priority"]),
          "max gap <= 120 ms", node["keepalive_cpu_hog"]["max"] <= 0.120),
         ("CPU, 10 Hz cmd + 50 Hz feedback", "{:.1f} % of a core".format(
-            node["cpu_10hz_cmd_50hz_fb"]["cpu_percent"]), "", "<= 2 %",
+            node["cpu_10hz_cmd_50hz_fb"]["cpu_percent"]), "floor {:.1f} %".format(
+            floor["cpu_10hz_cmd_50hz_fb"]["cpu_percent"]), "<= 2 %",
          node["cpu_10hz_cmd_50hz_fb"]["cpu_percent"] <= 2.0),
         ("CPU, feedback at line rate", "{:.1f} % of a core".format(
-            node["cpu_line_rate_fb"]["cpu_percent"]), "221 frames/s", "<= 8 %",
+            node["cpu_line_rate_fb"]["cpu_percent"]), "floor {:.1f} % (221 frames/s)".format(
+            floor["cpu_line_rate_fb"]["cpu_percent"]), "<= 8 %",
          node["cpu_line_rate_fb"]["cpu_percent"] <= 8.0),
         ("RSS start -> after the run", "{:.1f} -> {:.1f} MiB".format(
-            node["cpu_10hz_cmd_50hz_fb"]["rss_start_kib"] / 1024.0,
-            node["rss_after_kib"] / 1024.0), "", "growth <= 1 MiB",
-         node["rss_after_kib"] - node["cpu_10hz_cmd_50hz_fb"]["rss_start_kib"] <= 1024),
+            node["rss_start_kib"] / 1024.0, node["rss_after_kib"] / 1024.0),
+         "floor {:.1f} -> {:.1f} MiB".format(floor["rss_start_kib"] / 1024.0,
+                                            floor["rss_after_kib"] / 1024.0),
+         "growth <= 1 MiB", node["rss_after_kib"] - node["rss_start_kib"] <= 1024),
         ("start-up, rosrun -> first frame", "p50 {:.2f} s / max {:.2f} s".format(
             r["startup"]["p50"], r["startup"]["max"]), "", "", None),
     ]
@@ -360,8 +374,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         for kind in KINDS:
             print("bench: {} ({} commands at {:g} Hz{}) ...".format(
                 kind, args.commands, args.rate,
-                ", then CPU and keepalive runs: ~3.5 min" if kind == "node" else ""), flush=True)
+                ", then CPU runs: ~2 min"), flush=True)
             results[kind] = run_rig(core, workdir, rospy, kind, args.commands, args.rate)
+        print("bench: keepalive, 60 s idle and 60 s beside two CPU hogs ...", flush=True)
+        results["node"]["keepalive_idle"] = bench_keepalive(core, workdir, 60.0, hog=False)
+        results["node"]["keepalive_cpu_hog"] = bench_keepalive(core, workdir, 60.0, hog=True)
         print("bench: start-up ...", flush=True)
         results["startup"] = bench_startup(core, workdir, 5)
     finally:

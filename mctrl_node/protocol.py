@@ -229,8 +229,12 @@ def decode_command(frame: bytes) -> Command:
     return _decode_cmd(frame, 0)
 
 
+_FB_FIELDS = struct.Struct(_FB_BODY.format[:1] + _FB_BODY.format[3:])  # without the header
+_make_feedback = Feedback._make
+
+
 def _decode_fb(buf: bytes, off: int) -> Feedback:
-    return Feedback._make(_FB_BODY.unpack_from(buf, off)[1:])
+    return _make_feedback(_FB_FIELDS.unpack_from(buf, off + 2))
 
 
 def _decode_cmd(buf: bytes, off: int) -> Command:
