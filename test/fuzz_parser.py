@@ -12,6 +12,7 @@ counters add up (bytes in = frames x 52 + skipped + buffered).
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import sys
 from typing import List
@@ -99,11 +100,7 @@ def main() -> int:
     args = ap.parse_args()
     engine = args.engine
     if engine == "auto":
-        try:
-            import atheris  # noqa: F401
-            engine = "atheris"
-        except ImportError:
-            engine = "hypothesis"
+        engine = "atheris" if importlib.util.find_spec("atheris") else "hypothesis"
     print("fuzz_parser: {} inputs with {}".format(args.runs, engine), flush=True)
     for s in seeds():
         check(s)

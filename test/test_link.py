@@ -3,8 +3,6 @@ from __future__ import annotations
 
 import errno
 import logging
-import os
-import threading
 import time
 from typing import List
 

@@ -263,7 +263,7 @@ def test_set_motors_enabled_and_idle_free(roscore, emu, start_node, cmd_vel) -> 
     assert set(sides_since(emu, t2)) == {(0, 0)}   # no stale command resumes
     cmd_vel.publish(twist(0.2, 0.0))
     assert emu.wait_for(lambda: emu.last_command().left_rpm > 0, 3.0)
-    assert t0 < t1 < t2
+    assert any(c.left_rpm > 0 for c in emu.commands_since(t0))
 
 
 def test_reset_odometry(roscore, emu, start_node, cmd_vel, rosclient) -> None:
