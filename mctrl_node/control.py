@@ -235,9 +235,7 @@ class Writer:
         self._wake = threading.Event()
         self._stopping = False
         self._thread: Optional[threading.Thread] = None
-        self.frames_sent = 0
         self.last_sent: Optional[float] = None
-        self.last_frame: Optional[bytes] = None
 
     def start(self) -> None:
         self._thread = threading.Thread(target=self._run, name="mctrl-writer", daemon=True)
@@ -256,10 +254,8 @@ class Writer:
     def step(self, now: float) -> bytes:
         """Compute and write the frame for ``now`` (one iteration, also for tests)."""
         frame = self.drive.frame(now, self._connected_since())
-        if self._write(frame):
-            self.frames_sent += 1
+        self._write(frame)
         self.last_sent = now
-        self.last_frame = frame
         return frame
 
     def _run(self) -> None:

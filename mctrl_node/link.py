@@ -79,14 +79,13 @@ class LinkStats:
     """Counters of the link; read them from any thread (plain ints)."""
 
     __slots__ = ("frames_written", "write_failures", "connects", "disconnects",
-                 "last_frame_time", "frames_read")
+                 "last_frame_time")
 
     def __init__(self) -> None:
         self.frames_written = 0
         self.write_failures = 0
         self.connects = 0
         self.disconnects = 0
-        self.frames_read = 0
         #: time.monotonic() of the last valid feedback frame, or None.
         self.last_frame_time: Optional[float] = None
 
@@ -306,7 +305,6 @@ class SerialLink:
         now = time.monotonic()
         frames = self.parser.feed(data)
         if frames:
-            self.stats.frames_read += len(frames)
             self.stats.last_frame_time = now
             for fb in frames:
                 self._on_frame(fb, now)

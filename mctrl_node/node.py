@@ -81,7 +81,7 @@ class MCtrlNode:
         self._shut = False
         self._pub = rospy.Publisher("DriverEncounterS", EncounterV, queue_size=50)
         self.state = StatePublisher(s, self.odometry)
-        self.diagnostics = Diagnostics(s, self.link, self.drive, self.writer, self.odometry,
+        self.diagnostics = Diagnostics(s, self.link, self.drive, self.odometry,
                                        lambda: self.feedback)
         self._subs: List[rospy.Subscriber] = []
         self._services: List[rospy.Service] = []

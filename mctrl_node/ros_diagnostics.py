@@ -56,19 +56,18 @@ class Diagnostics:
     """The node's diagnostic tasks; ``feedback()`` returns the latest frame or None."""
 
     def __init__(self, s: Settings, link: SerialLink, drive: control.Drive,
-                 writer: control.Writer, odometry: kinematics.Odometry,
+                 odometry: kinematics.Odometry,
                  feedback: Callable[[], Optional[protocol.Feedback]]) -> None:
         self.s = s
         self.link = link
         self.drive = drive
-        self.writer = writer
         self.odometry = odometry
         self.feedback = feedback
         self.updater = _Updater(float(rospy.get_param("~diagnostic_period", 1.0)))
         self.updater.setHardwareID("F407 motion controller on {}".format(s.port))
-        self._fb_rate = Rate(lambda: link.stats.frames_read)
+        self._fb_rate = Rate(lambda: link.parser.stats.frames)
         self._cmd_rate = Rate(lambda: drive.commands)
-        self._tx_rate = Rate(lambda: writer.frames_sent)
+        self._tx_rate = Rate(lambda: link.stats.frames_written)
         for name, fn in (("serial link", self.link_status), ("motor drivers", self.drivers),
                          ("BMS and sensors", self.comm), ("battery", self.battery),
                          ("RC override", self.rc), ("bumpers", self.bumpers),
@@ -124,7 +123,7 @@ class Diagnostics:
         stat.add("keepalive target (Hz)", "{:.1f}".format(self.s.rate))
         stat.add("time since last valid frame (s)",
                  "never" if last is None else "{:.2f}".format(time.monotonic() - last))
-        stat.add("feedback frames", str(ln.stats.frames_read))
+        stat.add("feedback frames", str(ps.frames))
         stat.add("checksum errors", str(ps.checksum_errors))
         stat.add("resyncs", str(ps.resyncs))
         stat.add("bytes skipped", str(ps.bytes_skipped))
