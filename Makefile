@@ -1,18 +1,18 @@
 # The two commands of the README, and their helpers. Each target does its own set-up.
 SHELL := /bin/bash
-RUN := scripts/rosenv
+RUN := dev/rosenv
 PYTEST := .venv/bin/python -m pytest
 
 .PHONY: setup demo sim test bench soak clean
 
 setup:
-	@bash scripts/setup.sh
+	@bash dev/setup.sh
 
 demo: setup
-	@$(RUN) python3 -m mctrl_node.ros_demo
+	@$(RUN) python3 -m mctrl_node.sim.demo
 
 sim: setup
-	@$(RUN) python3 -m mctrl_node.ros_demo --hold
+	@$(RUN) python3 -m mctrl_node.sim.demo --hold
 
 test: setup
 	@$(RUN) $(PYTEST) test
@@ -24,5 +24,5 @@ bench: setup
 	@$(RUN) .venv/bin/python bench/bench.py
 
 soak: setup
-	@MCTRL_SOAK=1 $(RUN) $(PYTEST) test/test_faults.py test/test_fuzz.py
-	@$(RUN) .venv/bin/python test/fuzz_parser.py --runs 1000000
+	@MCTRL_SOAK=1 $(RUN) $(PYTEST) test/ros/test_faults.py test/core/test_fuzz.py
+	@$(RUN) .venv/bin/python test/core/fuzz_parser.py --runs 1000000

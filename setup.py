@@ -2,4 +2,7 @@
 from catkin_pkg.python_setup import generate_distutils_setup
 from setuptools import setup
 
-setup(**generate_distutils_setup(packages=["mctrl_node"], package_dir={"": "."}))
+setup(**generate_distutils_setup(
+    packages=["mctrl_node", "mctrl_node.core", "mctrl_node.ros", "mctrl_node.sim",
+              "mctrl_node.tools"],
+    package_dir={"": "."}))

@@ -29,7 +29,7 @@ rear_bumper: true
 # a side at 0 RPM: brake (motor state Stop) or free (coast)
 idle_mode: brake
 
-# --- chassis geometry (PROTOCOL.md section 4)
+# --- chassis geometry (docs/protocol.md section 6)
 # wheel diameter [m]
 wheel_diameter: 0.26
 # gearbox ratio, motor turns per wheel turn

@@ -97,7 +97,7 @@ mkdir -p "$pkg"
 ln -sfn "$repo/dgvmsg" "$ws/src/dgvmsg"
 for entry in "$repo"/* "$repo"/.[!.]*; do
   name=$(basename "$entry")
-  case "$name" in build|dgvmsg|.git|.venv|.ci|.pytest_cache|.hypothesis|'.[!.]*') continue ;; esac
+  case "$name" in build|dgvmsg|dev|.git|.venv|.ci|.pytest_cache|.hypothesis|'.[!.]*') continue ;; esac
   [ -e "$entry" ] && ln -sfn "$entry" "$pkg/$name"
 done
 for link in "$pkg"/*; do   # drop links to entries that were removed

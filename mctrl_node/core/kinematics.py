@@ -1,23 +1,25 @@
-"""Skid-steer kinematics of the chassis: body velocity <-> motor RPM, limits, odometry.
+"""Skid-steer kinematics of the chassis: body velocity <-> motor RPM, and the limits.
 
-No ROS here. Geometry from PROTOCOL.md section 4: motor RPM -> gearbox -> wheel of
-``wheel_diameter``; the two sides ``wheel_separation * wheel_separation_multiplier``
-apart (the multiplier corrects for skid-steer slip in turns).
+No ROS here. Motor RPM -> gearbox -> wheel of ``wheel_diameter`` (docs/protocol.md
+section 6); the two sides ``wheel_separation * wheel_separation_multiplier`` apart (the
+multiplier corrects for skid-steer slip in turns).
 """
 from __future__ import annotations
 
 import math
-from typing import List, NamedTuple, Optional, Sequence, Tuple
+from typing import NamedTuple, Tuple
 
-from . import protocol
+from . import chassis
 
 
 class Geometry(NamedTuple):
-    wheel_diameter: float = 0.26          # m
-    gear_ratio: float = 16.0              # motor turns per wheel turn
-    wheel_separation: float = 0.5         # m, measure it on your robot
-    wheel_separation_multiplier: float = 1.0
-    mm_per_count: float = 1.0             # wheel travel per encoder count
+    """The chassis dimensions the conversions need (m, motor turns per wheel turn, mm)."""
+
+    wheel_diameter: float = chassis.WHEEL_DIAMETER
+    gear_ratio: float = chassis.GEAR_RATIO
+    wheel_separation: float = chassis.WHEEL_SEPARATION
+    wheel_separation_multiplier: float = chassis.WHEEL_SEPARATION_MULTIPLIER
+    mm_per_count: float = chassis.MM_PER_COUNT
 
     @property
     def track(self) -> float:
@@ -87,74 +89,3 @@ def saturate(left: float, right: float, max_rpm: float) -> Tuple[float, float]:
         return left, right
     s = max_rpm / peak
     return left * s, right * s
-
-
-class OdomState(NamedTuple):
-    x: float
-    y: float
-    theta: float
-    v: float            # m/s, base frame
-    w: float            # rad/s
-    wheel_pos: Tuple[float, float, float, float]   # rad, LF RF LB RB
-    wheel_vel: Tuple[float, float, float, float]   # rad/s
-
-
-class Odometry:
-    """Dead reckoning from the four encoder counts of each feedback frame.
-
-    A count's delta is the difference modulo 2^32 read as int32, so the wrap changes
-    nothing. Each side's travel is the mean of its front and back wheel; the direction
-    arguments are applied, so forward is forward. A delta implying more than twice the
-    possible wheel speed is dropped (and counted), not integrated.
-    """
-
-    def __init__(self, geometry: Geometry, *, left_dir: int = 1, right_dir: int = 1,
-                 max_rpm: float = protocol.RPM_MAX) -> None:
-        self.geo = geometry
-        self.dirs = (left_dir, right_dir, left_dir, right_dir)
-        self.max_wheel_speed = geometry.wheel_speed(max_rpm)
-        self.dropped = 0
-        self._last: Optional[Sequence[int]] = None
-        self._last_t = 0.0
-        self.reset()
-
-    def reset(self) -> None:
-        """Pose back to zero (wheel positions too); the next frame is the new origin."""
-        self.x = self.y = self.theta = 0.0
-        self.v = self.w = 0.0
-        self.wheel_pos: List[float] = [0.0, 0.0, 0.0, 0.0]
-        self.wheel_vel: List[float] = [0.0, 0.0, 0.0, 0.0]
-
-    def update(self, counts: Sequence[int], t: float) -> Optional[OdomState]:
-        """Integrate one frame's counts read at monotonic time ``t``; None for the first
-        frame or a dropped one."""
-        last, self._last = self._last, counts
-        last_t, self._last_t = self._last_t, t
-        if last is None:
-            return None
-        dt = t - last_t
-        m = self.geo.mm_per_count / 1000.0
-        d = [protocol.encoder_delta(c, p) * m * s for c, p, s in zip(counts, last, self.dirs)]
-        limit = 2.0 * self.max_wheel_speed * max(dt, 1e-3) + 2.0 * m
-        if any(abs(x) > limit for x in d):
-            self.dropped += 1
-            return None
-        dl = (d[0] + d[2]) / 2.0
-        dr = (d[1] + d[3]) / 2.0
-        ds = (dl + dr) / 2.0
-        dth = (dr - dl) / self.geo.track
-        mid = self.theta + dth / 2.0
-        self.x += ds * math.cos(mid)
-        self.y += ds * math.sin(mid)
-        self.theta = math.atan2(math.sin(self.theta + dth), math.cos(self.theta + dth))
-        radius = self.geo.wheel_diameter / 2.0
-        for i in range(4):
-            self.wheel_pos[i] += d[i] / radius
-            self.wheel_vel[i] = d[i] / radius / dt if dt > 0 else 0.0
-        if dt > 0:
-            self.v, self.w = ds / dt, dth / dt
-        return self.state()
-
-    def state(self) -> OdomState:
-        return OdomState(self.x, self.y, self.theta, self.v, self.w,
-                         tuple(self.wheel_pos), tuple(self.wheel_vel))  # type: ignore[arg-type]

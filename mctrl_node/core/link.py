@@ -75,6 +75,28 @@ def explain_open_error(port: str, err: Exception) -> str:
     return "cannot open serial port {}: {}".format(port, text)
 
 
+def read_burst(ser: serial.Serial, timeout: float) -> bytes:
+    """Whatever has arrived on ``ser``, waiting at most ``timeout``: one select and one
+    read per burst. pyserial's ``read(in_waiting or 1)`` takes two reads for every frame
+    (the first byte, then the rest) and most of the reader's CPU. b"" on a timeout or a
+    ``cancel_read()``."""
+    fd = getattr(ser, "fd", None)
+    abort = getattr(ser, "pipe_abort_read_r", None)
+    if fd is None or abort is None:        # not pyserial's POSIX port: the portable way
+        return ser.read(min(max(ser.in_waiting, 1), READ_CHUNK))
+    ready, _, _ = select.select([fd, abort], [], [], timeout)
+    if abort in ready:                     # cancel_read()
+        os.read(abort, 1000)
+        return b""
+    if not ready:
+        return b""
+    data = os.read(fd, READ_CHUNK)
+    if not data:   # readable but empty: the device is gone (USB unplugged)
+        raise serial.SerialException("device reports readiness to read but returned no "
+                                     "data (device disconnected?)")
+    return data
+
+
 class LinkStats:
     """Counters of the link; read them from any thread (plain ints)."""
 
@@ -259,31 +281,11 @@ class SerialLink:
         finally:
             self._close_port()
 
-    def _read_available(self, ser: serial.Serial) -> bytes:
-        """Whatever has arrived, waiting at most the read timeout: one select and one
-        read per burst. pyserial's ``read(in_waiting or 1)`` takes two reads for every
-        frame (the first byte, then the rest) and most of the reader's CPU."""
-        fd = getattr(ser, "fd", None)
-        abort = getattr(ser, "pipe_abort_read_r", None)
-        if fd is None or abort is None:        # not pyserial's POSIX port: the portable way
-            return ser.read(min(max(ser.in_waiting, 1), READ_CHUNK))
-        ready, _, _ = select.select([fd, abort], [], [], self._read_timeout)
-        if abort in ready:                     # cancel_read()
-            os.read(abort, 1000)
-            return b""
-        if not ready:
-            return b""
-        data = os.read(fd, READ_CHUNK)
-        if not data:   # readable but empty: the device is gone (USB unplugged)
-            raise serial.SerialException("device reports readiness to read but returned no "
-                                         "data (device disconnected?)")
-        return data
-
     def _read_some(self) -> None:
         ser = self._serial
         assert ser is not None
         try:
-            data = self._read_available(ser)
+            data = read_burst(ser, self._read_timeout)
         except (OSError, serial.SerialException, TypeError) as err:
             # TypeError: pyserial's read after a concurrent close; treat as a lost port.
             if self._stop.is_set():

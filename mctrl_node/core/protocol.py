@@ -1,9 +1,9 @@
 """The F407 motion controller's serial protocol: bytes <-> frames.
 
 Pure functions and a streaming parser; no I/O and no ROS, so the node, the link, the
-controller emulator, the CLI tool and the tests all share one definition of the wire.
-Byte layout and the decisions on the manual's ambiguities: ``shared/spec/PROTOCOL.md``.
-All multi-byte fields are big-endian.
+controller emulator, the field tools and the tests all share one definition of the wire.
+Byte layout, units and the decisions where the vendor's manual is silent:
+``docs/protocol.md``. All multi-byte fields are big-endian.
 """
 from __future__ import annotations
 
@@ -28,7 +28,8 @@ CTRL_REAR_BUMPER = 0x02
 MOTOR_STOP = 0b00
 MOTOR_RUN = 0b01
 MOTOR_FREE = 0b11
-#: ``0b10`` is undocumented and never sent.
+#: Not described by the manual: never sent, only named when seen.
+MOTOR_UNDOCUMENTED = 0b10
 MOTOR_STATES = frozenset({MOTOR_STOP, MOTOR_RUN, MOTOR_FREE})
 LEFT_STATE_SHIFT = 0
 RIGHT_STATE_SHIFT = 2
@@ -37,7 +38,7 @@ STATE_MASK = 0b11
 # --- feedback frame: controller -> host ------------------------------------------------
 HEAD_FB = b"\x88\xBB"
 FEEDBACK_LEN = 52
-#: The manual says 0x2D, its table implies 0x31; both are accepted (PROTOCOL.md section 5).
+#: The manual says 0x2D, its table implies 0x31; both are accepted (docs/protocol.md 5.1).
 FEEDBACK_LENGTH_BYTES = frozenset({0x2D, 0x31})
 FEEDBACK_LENGTH_DEFAULT = 0x2D
 
@@ -134,7 +135,7 @@ def stop_frame(front_bumper: bool = True, rear_bumper: bool = True) -> bytes:
 
 
 class Feedback(NamedTuple):
-    """A decoded feedback frame, raw fields in wire units (PROTOCOL.md section 2)."""
+    """A decoded feedback frame, raw fields in wire units (docs/protocol.md section 3)."""
 
     length_byte: int
     lf_encoder: int
@@ -217,7 +218,7 @@ def decode_feedback(frame: bytes) -> Feedback:
         raise ValueError("not a {}-byte feedback frame".format(FEEDBACK_LEN))
     if checksum(frame[:-1]) != frame[-1]:
         raise ValueError("feedback checksum mismatch")
-    return _decode_fb(frame, 0)
+    return unpack_feedback(frame)
 
 
 def decode_command(frame: bytes) -> Command:
@@ -226,19 +227,22 @@ def decode_command(frame: bytes) -> Command:
         raise ValueError("not a {}-byte control frame".format(CMD_LEN))
     if checksum(frame[:-1]) != frame[-1]:
         raise ValueError("control frame checksum mismatch")
-    return _decode_cmd(frame, 0)
+    return unpack_command(frame)
 
 
 _FB_FIELDS = struct.Struct(_FB_BODY.format[:1] + _FB_BODY.format[3:])  # without the header
 _make_feedback = Feedback._make
 
 
-def _decode_fb(buf: bytes, off: int) -> Feedback:
-    return _make_feedback(_FB_FIELDS.unpack_from(buf, off + 2))
+def unpack_feedback(buf: bytes, offset: int = 0) -> Feedback:
+    """The fields of the feedback frame at ``offset``, header and checksum unchecked
+    (for the parser, which checked them, and for tools that explain a broken frame)."""
+    return _make_feedback(_FB_FIELDS.unpack_from(buf, offset + 2))
 
 
-def _decode_cmd(buf: bytes, off: int) -> Command:
-    _, _, control, states, left, right = _CMD_BODY.unpack_from(buf, off)
+def unpack_command(buf: bytes, offset: int = 0) -> Command:
+    """The fields of the control frame at ``offset``, header and checksum unchecked."""
+    _, _, control, states, left, right = _CMD_BODY.unpack_from(buf, offset)
     return Command(control, (states >> LEFT_STATE_SHIFT) & STATE_MASK,
                    (states >> RIGHT_STATE_SHIFT) & STATE_MASK, left, right)
 
@@ -365,14 +369,14 @@ class FeedbackParser(_FrameParser[Feedback]):
     """Streaming parser of the controller's 52-byte feedback frames."""
 
     def __init__(self, length_bytes: Iterable[int] = FEEDBACK_LENGTH_BYTES) -> None:
-        super().__init__(HEAD_FB, FEEDBACK_LEN, length_bytes, _decode_fb)
+        super().__init__(HEAD_FB, FEEDBACK_LEN, length_bytes, unpack_feedback)
 
 
 class CommandParser(_FrameParser[Command]):
     """Streaming parser of the host's 14-byte control frames (the controller's side)."""
 
     def __init__(self) -> None:
-        super().__init__(HEAD_CMD, CMD_LEN, (CMD_LENGTH_BYTE,), _decode_cmd)
+        super().__init__(HEAD_CMD, CMD_LEN, (CMD_LENGTH_BYTE,), unpack_command)
 
 
 def frame_time(frame_len: int, baud: int) -> float:
@@ -381,5 +385,5 @@ def frame_time(frame_len: int, baud: int) -> float:
 
 
 def hexdump(data: bytes) -> str:
-    """``66 AA 0B ...``: the form the manual and PROTOCOL.md print frames in."""
+    """``66 AA 0B ...``: the form the manual and docs/protocol.md print frames in."""
     return " ".join("{:02X}".format(b) for b in data)

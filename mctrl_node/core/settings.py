@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Any, Callable, Dict, List, Sequence, Tuple
 
-from . import protocol
+from . import chassis, protocol
 
 USAGE = ("usage: rosrun MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]]"
          "  (defaults: /dev/ttyUSB0 115200 1 1; DIR: 1 = as commanded, -1 or 0 = inverted)")
@@ -142,7 +142,8 @@ def names(count: int) -> Check:
     return check
 
 
-def _p(default: Any, check: Check, unit: str, doc: str) -> Any:
+def param(default: Any, check: Check, unit: str, doc: str) -> Any:
+    """A Settings field: its default, its check, its unit and one line for the docs."""
     if isinstance(default, (list, tuple)):
         return field(default_factory=lambda: tuple(default),
                      metadata={"check": check, "unit": unit, "doc": doc})
@@ -154,59 +155,63 @@ class Settings:
     """Every parameter of the node, checked. Field order is the YAML's order."""
 
     # serial link and vendor arguments
-    port: str = _p("/dev/ttyUSB0", frame_name, "", "serial port of the controller")
-    baud: int = _p(protocol.BAUD_DEFAULT, baud, "baud", "baud rate, 8N1")
-    left_dir: int = _p(1, direction, "", "1 = left side as commanded, -1 (or 0) = inverted")
-    right_dir: int = _p(1, direction, "", "1 = right side as commanded, -1 (or 0) = inverted")
-    feedback_length_bytes: Tuple[int, ...] = _p(
+    port: str = param("/dev/ttyUSB0", frame_name, "", "serial port of the controller")
+    baud: int = param(protocol.BAUD_DEFAULT, baud, "baud", "baud rate, 8N1")
+    left_dir: int = param(1, direction, "", "1 = left side as commanded, -1 (or 0) = inverted")
+    right_dir: int = param(1, direction, "", "1 = right side as commanded, -1 (or 0) = inverted")
+    feedback_length_bytes: Tuple[int, ...] = param(
         sorted(protocol.FEEDBACK_LENGTH_BYTES), byte_list, "",
         "feedback length bytes accepted (the manual says 0x2D = 45, its table implies 49)")
     # commands
-    rate: float = _p(10.0, positive, "Hz", "keepalive: control frames per second, always")
-    cmd_timeout: float = _p(0.5, non_negative, "s",
-                            "no command for this long: both sides to 0 RPM; 0 = off")
-    max_rpm: int = _p(protocol.RPM_MAX, rpm_limit, "RPM",
-                      "motor RPM limit of both sources (protocol limit 3500)")
-    front_bumper: bool = _p(True, flag, "", "enable the controller's front bumper sensor")
-    rear_bumper: bool = _p(True, flag, "", "enable the controller's rear bumper sensor")
-    idle_mode: str = _p("brake", one_of("brake", "free"), "",
-                        "a side at 0 RPM: brake (motor state Stop) or free (coast)")
-    # chassis geometry (PROTOCOL.md section 4)
-    wheel_diameter: float = _p(0.26, positive, "m", "wheel diameter")
-    gear_ratio: float = _p(16.0, positive, "", "gearbox ratio, motor turns per wheel turn")
-    wheel_separation: float = _p(0.5, positive, "m",
-                                 "distance between left and right wheels: MEASURE IT")
-    wheel_separation_multiplier: float = _p(1.0, positive, "",
-                                            "skid-steer slip correction of the separation")
-    mm_per_count: float = _p(1.0, positive, "mm", "wheel travel per encoder count")
+    rate: float = param(chassis.KEEPALIVE_RATE, positive, "Hz",
+                        "keepalive: control frames per second, always")
+    cmd_timeout: float = param(0.5, non_negative, "s",
+                               "no command for this long: both sides to 0 RPM; 0 = off")
+    max_rpm: int = param(protocol.RPM_MAX, rpm_limit, "RPM",
+                         "motor RPM limit of both sources (protocol limit 3500)")
+    front_bumper: bool = param(True, flag, "", "enable the controller's front bumper sensor")
+    rear_bumper: bool = param(True, flag, "", "enable the controller's rear bumper sensor")
+    idle_mode: str = param("brake", one_of("brake", "free"), "",
+                           "a side at 0 RPM: brake (motor state Stop) or free (coast)")
+    # chassis geometry (docs/protocol.md section 6)
+    wheel_diameter: float = param(chassis.WHEEL_DIAMETER, positive, "m", "wheel diameter")
+    gear_ratio: float = param(chassis.GEAR_RATIO, positive, "",
+                              "gearbox ratio, motor turns per wheel turn")
+    wheel_separation: float = param(chassis.WHEEL_SEPARATION, positive, "m",
+                                    "distance between left and right wheels: MEASURE IT")
+    wheel_separation_multiplier: float = param(
+        chassis.WHEEL_SEPARATION_MULTIPLIER, positive, "",
+        "skid-steer slip correction of the separation")
+    mm_per_count: float = param(chassis.MM_PER_COUNT, positive, "mm",
+                                "wheel travel per encoder count")
     # cmd_vel limits (0 = no limit); they keep the commanded arc
-    max_linear_velocity: float = _p(1.2, non_negative, "m/s", "cmd_vel linear limit")
-    max_angular_velocity: float = _p(2.5, non_negative, "rad/s", "cmd_vel angular limit")
-    max_linear_acceleration: float = _p(1.0, non_negative, "m/s^2", "cmd_vel linear ramp")
-    max_angular_acceleration: float = _p(4.0, non_negative, "rad/s^2", "cmd_vel angular ramp")
+    max_linear_velocity: float = param(1.2, non_negative, "m/s", "cmd_vel linear limit")
+    max_angular_velocity: float = param(2.5, non_negative, "rad/s", "cmd_vel angular limit")
+    max_linear_acceleration: float = param(1.0, non_negative, "m/s^2", "cmd_vel linear ramp")
+    max_angular_acceleration: float = param(4.0, non_negative, "rad/s^2", "cmd_vel angular ramp")
     # state out
-    frame_id: str = _p("base_link", frame_name, "", "header.frame_id of DriverEncounterS")
-    odom_frame: str = _p("odom", frame_name, "", "frame of odom and parent of the TF")
-    base_frame: str = _p("base_link", frame_name, "", "child frame of odom and the TF")
-    publish_tf: bool = _p(True, flag, "", "broadcast odom -> base_link (false: an EKF owns TF)")
-    pose_covariance_diagonal: Tuple[float, ...] = _p(
+    frame_id: str = param("base_link", frame_name, "", "header.frame_id of DriverEncounterS")
+    odom_frame: str = param("odom", frame_name, "", "frame of odom and parent of the TF")
+    base_frame: str = param("base_link", frame_name, "", "child frame of odom and the TF")
+    publish_tf: bool = param(True, flag, "", "broadcast odom -> base_link (false: an EKF owns TF)")
+    pose_covariance_diagonal: Tuple[float, ...] = param(
         [0.001, 0.001, 1e6, 1e6, 1e6, 0.01], floats(6), "",
         "odom pose covariance diagonal: x y z roll pitch yaw")
-    twist_covariance_diagonal: Tuple[float, ...] = _p(
+    twist_covariance_diagonal: Tuple[float, ...] = param(
         [0.001, 0.001, 1e6, 1e6, 1e6, 0.01], floats(6), "",
         "odom twist covariance diagonal: x y z roll pitch yaw")
-    joint_names: Tuple[str, ...] = _p(
+    joint_names: Tuple[str, ...] = param(
         ["front_left_wheel_joint", "front_right_wheel_joint", "rear_left_wheel_joint",
          "rear_right_wheel_joint"], names(4), "", "joint_states names: LF RF LB RB")
-    status_period: float = _p(1.0, positive, "s",
-                              "period of battery, temperature and humidity messages")
-    battery_design_capacity: float = _p(20.0, positive, "Ah", "battery design capacity")
-    battery_chemistry: str = _p("Li-ion", one_of(*BATTERY_CHEMISTRIES), "",
-                                "battery technology for BatteryState")
-    battery_warn_percentage: float = _p(30.0, percentage, "%", "diagnostics WARN below this")
-    battery_error_percentage: float = _p(15.0, percentage, "%", "diagnostics ERROR below this")
-    feedback_timeout: float = _p(0.5, positive, "s",
-                                 "no valid feedback for this long with the port open: ERROR")
+    status_period: float = param(1.0, positive, "s",
+                                 "period of battery, temperature and humidity messages")
+    battery_design_capacity: float = param(20.0, positive, "Ah", "battery design capacity")
+    battery_chemistry: str = param("Li-ion", one_of(*BATTERY_CHEMISTRIES), "",
+                                   "battery technology for BatteryState")
+    battery_warn_percentage: float = param(30.0, percentage, "%", "diagnostics WARN below this")
+    battery_error_percentage: float = param(15.0, percentage, "%", "diagnostics ERROR below this")
+    feedback_timeout: float = param(0.5, positive, "s",
+                                    "no valid feedback for this long with the port open: ERROR")
 
 
 PARAM_NAMES: Tuple[str, ...] = tuple(f.name for f in fields(Settings))

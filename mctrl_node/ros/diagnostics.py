@@ -12,9 +12,11 @@ import diagnostic_updater
 import rospy
 from diagnostic_msgs.msg import DiagnosticStatus
 
-from . import control, kinematics, protocol
-from .link import SerialLink
-from .settings import Settings
+from ..core import chassis, protocol
+from ..core.command import SOURCE_NONE, Drive
+from ..core.link import SerialLink
+from ..core.odometry import Odometry
+from ..core.settings import Settings
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 #: How often the link level is checked for a forced update, s.
@@ -55,8 +57,8 @@ class Rate:
 class Diagnostics:
     """The node's diagnostic tasks; ``feedback()`` returns the latest frame or None."""
 
-    def __init__(self, s: Settings, link: SerialLink, drive: control.Drive,
-                 odometry: kinematics.Odometry,
+    def __init__(self, s: Settings, link: SerialLink, drive: Drive,
+                 odometry: Odometry,
                  feedback: Callable[[], Optional[protocol.Feedback]]) -> None:
         self.s = s
         self.link = link
@@ -145,12 +147,12 @@ class Diagnostics:
         fb = self._need_feedback(stat)
         if fb is None:
             return stat
-        lost = [n for n, down in zip(("LF", "RF", "LB", "RB"), fb.driver_lost) if down]
+        lost = [n for n, down in zip(chassis.WHEELS, fb.driver_lost) if down]
         if lost:
             stat.summary(ERROR, "communication lost: " + ", ".join(lost))
         else:
             stat.summary(OK, "all four drivers answer")
-        for n, down in zip(("LF", "RF", "LB", "RB"), fb.driver_lost):
+        for n, down in zip(chassis.WHEELS, fb.driver_lost):
             stat.add(n + " driver", "LOST" if down else "ok")
         return stat
 
@@ -222,7 +224,7 @@ class Diagnostics:
         elif holding:
             stat.summary(OK, "command timeout holds the robot at 0 (last source {})"
                          .format(d.source))
-        elif d.source == control.SOURCE_NONE:
+        elif d.source == SOURCE_NONE:
             stat.summary(OK, "no command yet")
         else:
             stat.summary(OK, "driven by " + d.source)

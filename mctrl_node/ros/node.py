@@ -1,11 +1,11 @@
 """The MCtrlNode ROS node: a drop-in replacement for the vendor's FourDriver driver.
 
 ``rosrun MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]]``. Subscribes
-``CtrlCmd`` (dgvmsg/DriverVelocity: add 100 = left side, 101 = right side, VRPM = motor
-RPM) and publishes ``DriverEncounterS`` (dgvmsg/EncounterV) for every feedback frame,
-as the vendor's node does; beyond it, ``cmd_vel``, odometry, battery, bumpers and
-diagnostics in standard messages. The serial work lives in ``link``, the timing in
-``control``, the parameters in ``settings``; this module binds them to ROS.
+``CtrlCmd`` (dgvmsg/DriverVelocity) and publishes ``DriverEncounterS``
+(dgvmsg/EncounterV) for every feedback frame, as the vendor's node does
+(docs/vendor-interface.md); beyond it, ``cmd_vel``, odometry, battery, bumpers and
+diagnostics in standard messages. The serial work lives in ``core.link``, the timing in
+``core.keepalive``, the parameters in ``core.settings``; this module binds them to ROS.
 """
 from __future__ import annotations
 
@@ -13,55 +13,50 @@ import logging
 import math
 import sys
 import time
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, List, Optional
 
-import rosgraph
 import rospy
 import serial
-import yaml
 from dgvmsg.msg import DriverVelocity, Encounter, EncounterV
 from geometry_msgs.msg import Twist
 from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse
 
-from . import control, kinematics, protocol, settings as sett
-from .link import LinkError, SerialLink, open_port
-from .ros_master import MasterWatch
-from .settings import USAGE, Settings, UsageError, make_settings, positional, unknown
+from ..core import chassis, ctrlcmd, kinematics, protocol
+from ..core.command import Drive
+from ..core.keepalive import KeepaliveWriter
+from ..core.link import LinkError, SerialLink
+from ..core.odometry import Odometry
+from ..core.settings import USAGE, Settings, UsageError, make_settings, positional, unknown
+from .diagnostics import Diagnostics
+from .master_watch import MasterWatch
+from .startup import NODE_NAME, claim_port, read_private_params, wait_for_master
+from .state import StatePublisher
 
-NODE_NAME = "MCtrlNode"
-ADDR_LEFT = 100
-ADDR_RIGHT = 101
-#: devadd of the four encoders in a feedback frame's order: LF, RF, LB, RB.
-ENCODER_ADDRS = (100, 101, 102, 103)
 WARN_PERIOD = 5.0
 
 
-def read_private_params() -> Dict[str, Any]:
-    """Every private parameter of this node, by its name below ``~``."""
-    ns = rospy.get_name() + "/"
-    out: Dict[str, Any] = {}
-    for full in rospy.get_param_names():
-        if full.startswith(ns):
-            out[full[len(ns):]] = rospy.get_param(full)
-    return out
+def make_drive(s: Settings) -> Drive:
+    """The command store for these settings."""
+    return Drive(left_dir=s.left_dir, right_dir=s.right_dir, max_rpm=s.max_rpm,
+                 cmd_timeout=s.cmd_timeout, front_bumper=s.front_bumper,
+                 rear_bumper=s.rear_bumper, geometry=geometry_of(s), idle_mode=s.idle_mode,
+                 limits=kinematics.Limits(s.max_linear_velocity, s.max_angular_velocity,
+                                          s.max_linear_acceleration,
+                                          s.max_angular_acceleration))
+
+
+def geometry_of(s: Settings) -> kinematics.Geometry:
+    return kinematics.Geometry(s.wheel_diameter, s.gear_ratio, s.wheel_separation,
+                               s.wheel_separation_multiplier, s.mm_per_count)
 
 
 class MCtrlNode:
-    """Binds the link, the writer and the state publishers to ROS."""
+    """Binds the link, the keepalive writer and the state publishers to ROS."""
 
     def __init__(self, settings: Settings, opened: Optional[serial.Serial] = None) -> None:
-        from .ros_diagnostics import Diagnostics
-        from .ros_state import StatePublisher
         self.settings = s = settings
         self.log = logging.getLogger("rosout.mctrl")
-        geometry = kinematics.Geometry(s.wheel_diameter, s.gear_ratio, s.wheel_separation,
-                                       s.wheel_separation_multiplier, s.mm_per_count)
-        self.drive = control.Drive(
-            left_dir=s.left_dir, right_dir=s.right_dir, max_rpm=s.max_rpm,
-            cmd_timeout=s.cmd_timeout, front_bumper=s.front_bumper, rear_bumper=s.rear_bumper,
-            geometry=geometry, idle_mode=s.idle_mode,
-            limits=kinematics.Limits(s.max_linear_velocity, s.max_angular_velocity,
-                                     s.max_linear_acceleration, s.max_angular_acceleration))
+        self.drive = make_drive(s)
         self.link = SerialLink(s.port, s.baud, on_frame=self._on_frame,
                                on_connection=self._on_connection,
                                parser=protocol.FeedbackParser(s.feedback_length_bytes),
@@ -71,11 +66,11 @@ class MCtrlNode:
                 self.link.adopt(opened)
             else:
                 opened.close()
-        self.writer = control.Writer(self.drive, self.link.write,
-                                     lambda: self.link.connected_since, rate=s.rate,
-                                     min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
-        self.odometry = kinematics.Odometry(geometry, left_dir=s.left_dir,
-                                            right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
+        self.writer = KeepaliveWriter(self.drive, self.link.write,
+                                      lambda: self.link.connected_since, rate=s.rate,
+                                      min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
+        self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
+                                 right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
         self.feedback: Optional[protocol.Feedback] = None
         self._seq = 0
         self._shut = False
@@ -88,17 +83,7 @@ class MCtrlNode:
         self.master_watch = MasterWatch()
 
     def start(self) -> None:
-        s = self.settings
-        if s.cmd_timeout <= 0:
-            rospy.logwarn("~cmd_timeout is 0: the command timeout is OFF; the robot keeps "
-                          "the last command until told otherwise (the controller's own "
-                          "500 ms watchdog still needs our keepalive to stay quiet)")
-        if s.rate < 2.0:
-            rospy.logwarn("~rate %.2f Hz is below 2 Hz: the controller stops the chassis "
-                          "after 500 ms without a frame", s.rate)
-        if s.max_rpm > protocol.RPM_MAX:
-            rospy.logwarn("~max_rpm %d is above the protocol limit; using %d",
-                          s.max_rpm, protocol.RPM_MAX)
+        warn_about_settings(self.settings)
         rospy.on_shutdown(self.shutdown)
         self.link.start()
         self.writer.start()
@@ -114,6 +99,7 @@ class MCtrlNode:
         ]
         self.diagnostics.start()
         self.master_watch.start()
+        s = self.settings
         rospy.loginfo("MCtrlNode: %s at %d baud, directions left %+d right %+d, "
                       "keepalive %.1f Hz, command timeout %.2f s", s.port, s.baud,
                       s.left_dir, s.right_dir, s.rate, s.cmd_timeout)
@@ -121,24 +107,21 @@ class MCtrlNode:
     # --- ROS -> wire -------------------------------------------------------------------
     def _on_cmd(self, msg: DriverVelocity) -> None:
         now = time.monotonic()
-        left = right = None
-        unknown_addrs = []
-        for d in msg.driver:
-            if d.add == ADDR_LEFT:
-                left = d.VRPM
-            elif d.add == ADDR_RIGHT:
-                right = d.VRPM
-            else:
-                unknown_addrs.append(d.add)
-        if unknown_addrs:
-            rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd: ignoring address(es) {} (only 100 = "
-                                   "left and 101 = right are used)".format(unknown_addrs[:5]))
-        if left is None and right is None:
+        req = ctrlcmd.read_entries((d.add, d.VRPM) for d in msg.driver)
+        if req.unknown:
+            rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd: ignoring address(es) {} (100/102 = "
+                                   "left side, 101/103 = right side)".format(
+                                       list(req.unknown[:5])))
+        if req.mismatched:
+            rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd: back wheel(s) {} differ from their "
+                                   "side's front (100/101): the controller drives whole "
+                                   "sides, the front value is used".format(list(req.mismatched)))
+        if not req.is_command:
             return
         limit = self.drive.max_rpm
-        if (left is not None and abs(left) > limit) or (right is not None and abs(right) > limit):
+        if any(rpm is not None and abs(rpm) > limit for rpm in (req.left, req.right)):
             rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd: VRPM beyond +-{} clamped".format(limit))
-        if self.drive.update(left, right, now):
+        if self.drive.set_wheel_rpm(req.left, req.right, now):
             self.writer.poke()
         else:
             rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd ignored: motors are disabled "
@@ -151,7 +134,7 @@ class MCtrlNode:
             rospy.logwarn_throttle(WARN_PERIOD, "cmd_vel: rejected a non-finite command "
                                    "(linear.x={}, angular.z={})".format(v, w))
             return
-        if self.drive.update_velocity(v, w, now):
+        if self.drive.set_body_velocity(v, w, now):
             self.writer.poke()
         else:
             rospy.logwarn_throttle(WARN_PERIOD, "cmd_vel ignored: motors are disabled "
@@ -185,12 +168,12 @@ class MCtrlNode:
             self.state.on_frame(fb, t, stamp)
         except rospy.ROSException:
             return  # shutting down
-        self._warn_on_change(prev, fb)
+        warn_on_change(prev, fb)
 
     def _encounters(self, fb: protocol.Feedback, stamp: rospy.Time) -> EncounterV:
         out = EncounterV()
         frame_id = self.settings.frame_id
-        for addr, count, down in zip(ENCODER_ADDRS, fb.encoders, fb.driver_lost):
+        for addr, count, down in zip(chassis.WHEEL_ADDRS, fb.encoders, fb.driver_lost):
             e = Encounter()
             e.header.seq = self._seq
             e.header.stamp = stamp
@@ -201,17 +184,6 @@ class MCtrlNode:
             e.DrivStatus = 1 if down else 0
             out.cnt.append(e)
         return out
-
-    def _warn_on_change(self, prev: Optional[protocol.Feedback], fb: protocol.Feedback) -> None:
-        if prev is not None and prev.comm1 == fb.comm1:
-            return
-        if fb.rc_active and (prev is None or not prev.rc_active):
-            rospy.logwarn_throttle(WARN_PERIOD, "the RC transmitter has taken control of the "
-                                   "chassis: ROS commands are overridden")
-        lost = [name for name, down in zip(("LF", "RF", "LB", "RB"), fb.driver_lost) if down]
-        if lost:
-            rospy.logwarn_throttle(WARN_PERIOD, "motor driver(s) {} lost communication"
-                                   .format(", ".join(lost)))
 
     # --- exit --------------------------------------------------------------------------
     def shutdown(self, reason: str = "") -> None:
@@ -229,62 +201,32 @@ class MCtrlNode:
             self.log.info("stop frame sent, serial port closed")
 
 
-def wait_for_master(poll: float = 1.0) -> None:
-    """Block until the ROS master answers, saying once what we wait for (as roscpp does)."""
-    uri = rosgraph.get_master_uri()
-    if rosgraph.is_master_online(uri):
+def warn_about_settings(s: Settings) -> None:
+    """Settings that are legal but rarely what a user wants."""
+    if s.cmd_timeout <= 0:
+        rospy.logwarn("~cmd_timeout is 0: the command timeout is OFF; the robot keeps "
+                      "the last command until told otherwise (the controller's own "
+                      "500 ms watchdog still needs our keepalive to stay quiet)")
+    if s.rate < 1.0 / chassis.CONTROLLER_WATCHDOG:
+        rospy.logwarn("~rate %.2f Hz is below %.0f Hz: the controller stops the chassis "
+                      "after %.0f ms without a frame", s.rate, 1.0 / chassis.CONTROLLER_WATCHDOG,
+                      chassis.CONTROLLER_WATCHDOG * 1000)
+    if s.max_rpm > protocol.RPM_MAX:
+        rospy.logwarn("~max_rpm %d is above the protocol limit; using %d",
+                      s.max_rpm, protocol.RPM_MAX)
+
+
+def warn_on_change(prev: Optional[protocol.Feedback], fb: protocol.Feedback) -> None:
+    """Warn (throttled) when the RC transmitter takes over or a motor driver is lost."""
+    if prev is not None and prev.comm1 == fb.comm1:
         return
-    print("MCtrlNode: waiting for the ROS master at {} (is roscore running? is "
-          "ROS_MASTER_URI right?)".format(uri), file=sys.stderr, flush=True)
-    while not rosgraph.is_master_online(uri):
-        time.sleep(poll)
-
-
-def early_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Tuple[str, int]:
-    """The port and baud this node will use, found before it registers with the master:
-    positional argument, then ``_port:=`` on the command line, then ~port on the
-    parameter server, then the default (the same order init_node and make_settings use)."""
-    private: Dict[str, Any] = {}
-    for a in full_argv[1:]:
-        if a.startswith("_") and not a.startswith("__") and ":=" in a:
-            key, value = a[1:].split(":=", 1)
-            try:
-                private[key] = yaml.safe_load(value)
-            except yaml.YAMLError:
-                private[key] = value
-    name = rosgraph.names.load_mappings(full_argv).get("__name", NODE_NAME)
-    full = rosgraph.names.ns_join(rosgraph.names.get_ros_namespace(argv=full_argv), name)
-    master = rosgraph.Master(full)
-    defaults = sett.defaults()
-
-    def get(key: str) -> Any:
-        if key in args:
-            return args[key]
-        if key in private:
-            return private[key]
-        try:
-            if master.hasParam(full + "/" + key):
-                return master.getParam(full + "/" + key)
-        except (rosgraph.MasterError, OSError):
-            pass
-        return defaults[key]
-
-    return sett.frame_name(get("port"), "port"), sett.baud(get("baud"), "baud")
-
-
-def claim_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Optional[serial.Serial]:
-    """Open the port before registering: when another driver holds it, fail now, so a
-    second node with the same name does not make the master shut the first one down."""
-    try:
-        port, baud = early_port(full_argv, args)
-    except UsageError:
-        return None   # reported with the other parameters after init_node
-    try:
-        return open_port(port, baud)
-    except LinkError as err:
-        if err.busy:
-            raise
-        return None   # missing or not permitted: the link says why and retries
+    if fb.rc_active and (prev is None or not prev.rc_active):
+        rospy.logwarn_throttle(WARN_PERIOD, "the RC transmitter has taken control of the "
+                               "chassis: ROS commands are overridden")
+    lost = [name for name, down in zip(chassis.WHEELS, fb.driver_lost) if down]
+    if lost:
+        rospy.logwarn_throttle(WARN_PERIOD, "motor driver(s) {} lost communication"
+                               .format(", ".join(lost)))
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -312,6 +254,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     except rospy.ROSInitException as err:
         print("MCtrlNode: cannot start the ROS node: {}".format(err), file=sys.stderr)
         return 1
+    return run(args, opened)
+
+
+def run(args: dict, opened: Optional[serial.Serial]) -> int:
+    """The registered node: check the parameters, then spin until shutdown."""
     params = read_private_params()
     try:
         settings = make_settings(params, args)

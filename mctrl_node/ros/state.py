@@ -15,8 +15,9 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import BatteryState, JointState, RelativeHumidity, Temperature
 from std_msgs.msg import Bool
 
-from . import kinematics, protocol
-from .settings import Settings
+from ..core import protocol
+from ..core.odometry import OdomState, Odometry as EncoderOdometry
+from ..core.settings import Settings
 
 _TECHNOLOGY = {
     "Li-ion": BatteryState.POWER_SUPPLY_TECHNOLOGY_LION,
@@ -68,7 +69,7 @@ def battery_message(fb: protocol.Feedback, s: Settings, stamp: rospy.Time) -> Ba
 class StatePublisher:
     """Publishes odom (+TF), joint_states, battery, bumpers, rc_override and climate."""
 
-    def __init__(self, s: Settings, odometry: kinematics.Odometry) -> None:
+    def __init__(self, s: Settings, odometry: EncoderOdometry) -> None:
         self.s = s
         self.odometry = odometry
         self._odom = rospy.Publisher("odom", Odometry, queue_size=50)
@@ -102,7 +103,7 @@ class StatePublisher:
             self._last_status = t
             self._publish_status(fb, stamp)
 
-    def _publish_odom(self, st: kinematics.OdomState, stamp: rospy.Time) -> None:
+    def _publish_odom(self, st: OdomState, stamp: rospy.Time) -> None:
         # Messages are built only for topics somebody listens to: at 20..221 frames/s
         # building them is most of the node's CPU.
         s = self.s
@@ -127,7 +128,7 @@ class StatePublisher:
             j.velocity = list(st.wheel_vel)
             self._joints.publish(j)
 
-    def _odometry(self, st: kinematics.OdomState, stamp: rospy.Time, qz: float,
+    def _odometry(self, st: OdomState, stamp: rospy.Time, qz: float,
                   qw: float) -> Odometry:
         s = self.s
         o = Odometry()

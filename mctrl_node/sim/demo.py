@@ -18,7 +18,8 @@ import threading
 import time
 from typing import List, Optional, TextIO, Tuple
 
-from . import emulator, harness, protocol
+from ..core import chassis, protocol
+from . import emulator, harness
 
 #: (seconds, left RPM, right RPM, what)
 SCRIPT: List[Tuple[float, int, int, str]] = [
@@ -97,20 +98,40 @@ class Monitor:
 
 def command(pub, left: int, right: int) -> None:
     from dgvmsg.msg import DriverNode, DriverVelocity
-    pub.publish(DriverVelocity(driver=[DriverNode(add=100, VRPM=left),
-                                       DriverNode(add=101, VRPM=right)]))
+    pub.publish(DriverVelocity(driver=[DriverNode(add=chassis.ADDR_LEFT, VRPM=left),
+                                       DriverNode(add=chassis.ADDR_RIGHT, VRPM=right)]))
 
 
-CONFIG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                      "config", "mctrl.yaml")
+#: The clone this module runs from, when it runs from one (not from an install space).
+SOURCE_TREE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+PACKAGE = "MCtrlNode"
+
+
+def config_path() -> str:
+    """config/mctrl.yaml of the MCtrlNode package that ROS finds (an install space too),
+    as ``$(find MCtrlNode)/config/mctrl.yaml`` in launch/mctrl.launch."""
+    import rospkg
+    try:
+        return os.path.join(rospkg.RosPack().get_path(PACKAGE), "config", "mctrl.yaml")
+    except rospkg.ResourceNotFound:
+        return os.path.join(SOURCE_TREE, "config", "mctrl.yaml")
 
 
 def load_config(core: harness.RosCore) -> None:
     """The node's parameters from config/mctrl.yaml, as launch/mctrl.launch loads them."""
-    out = subprocess.run(["rosparam", "load", CONFIG, "/MCtrlNode"], env=core.env(),
+    config = config_path()
+    out = subprocess.run(["rosparam", "load", config, "/" + PACKAGE], env=core.env(),
                          capture_output=True, text=True, timeout=30)
     if out.returncode != 0:
-        raise RuntimeError("rosparam load {} failed: {}".format(CONFIG, out.stderr.strip()))
+        raise RuntimeError("rosparam load {} failed: {}".format(config, out.stderr.strip()))
+
+
+def environment_hint() -> str:
+    """How to get this ROS environment in another shell."""
+    rosenv = os.path.join(SOURCE_TREE, "dev", "rosenv")
+    if os.path.exists(rosenv):
+        return "source " + rosenv
+    return "source the setup.bash of the workspace MCtrlNode is in"
 
 
 def _interrupt(signum: int, _frame: object) -> None:
@@ -184,13 +205,14 @@ def drive(emu: emulator.Emulator, node: "subprocess.Popen[bytes]", workdir: str,
             time.sleep(0.1)
     table.end()
     print("demo: wheels travelled LF {} RF {} LB {} RB {} mm; {} control frames received, "
-          "{} feedback frames sent".format(*(protocol.encoder_delta(e, 0) for e in emu.encoders),
+          "{} feedback frames sent".format(*(protocol.encoder_delta(e, 0) for e in emu.firmware.encoders),
                                            len(emu.received), emu.frames_sent))
     x, y, yaw = mon.pose
+    truth = emu.firmware.pose
     print("demo: odometry x {:.3f} m y {:.3f} m yaw {:.1f} deg; the emulator's true pose "
           "x {:.3f} m y {:.3f} m yaw {:.1f} deg".format(
-              x, y, math.degrees(yaw), emu.pose.x, emu.pose.y,
-              math.degrees(math.atan2(math.sin(emu.pose.theta), math.cos(emu.pose.theta)))))
+              x, y, math.degrees(yaw), truth.x, truth.y,
+              math.degrees(math.atan2(math.sin(truth.theta), math.cos(truth.theta)))))
     if hold:
         hold_until_interrupt(core, emu, table, mon)
 
@@ -199,14 +221,14 @@ def hold_until_interrupt(core: harness.RosCore, emu: emulator.Emulator, table: T
                          mon: Monitor) -> None:
     print("\nsim: running until Ctrl-C. In another shell:\n"
           "  export ROS_MASTER_URI={} ROS_IP=127.0.0.1\n"
-          "  source {}/scripts/rosenv\n"
+          "  {}\n"
           "  rostopic echo /DriverEncounterS\n"
           "  rostopic pub -r 10 /CtrlCmd dgvmsg/DriverVelocity \"driver:\n"
           "  - add: 100\n    VRPM: 100\n  - add: 101\n    VRPM: 100\n  \"\n".format(
-              core.uri, os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+              core.uri, environment_hint()),
           flush=True)
     while True:
-        cmd = emu.command
+        cmd = emu.firmware.command
         table.row("sim (Ctrl-C ends)", cmd.left_rpm if cmd else 0, cmd.right_rpm if cmd else 0,
                   mon)
         time.sleep(0.25)

@@ -8,7 +8,8 @@ import sys
 import threading
 from typing import List, Optional
 
-from . import emulator, protocol
+from ..core import chassis, protocol
+from . import emulator
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -20,11 +21,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also make PATH a symlink to the tty (stable across restarts)")
     p.add_argument("--rate", type=float, default=emulator.FEEDBACK_RATE,
                    help="feedback frames per second (default %(default)s)")
-    p.add_argument("--gear-ratio", type=float, default=emulator.GEAR_RATIO,
+    p.add_argument("--gear-ratio", type=float, default=chassis.GEAR_RATIO,
                    help="gearbox ratio (default %(default)s)")
-    p.add_argument("--wheel-diameter", type=float, default=emulator.WHEEL_DIAMETER,
+    p.add_argument("--wheel-diameter", type=float, default=chassis.WHEEL_DIAMETER,
                    help="wheel diameter in m (default %(default)s)")
-    p.add_argument("--wheel-separation", type=float, default=emulator.WHEEL_SEPARATION,
+    p.add_argument("--wheel-separation", type=float, default=chassis.WHEEL_SEPARATION,
                    help="track width in m, for the true pose (default %(default)s)")
     p.add_argument("--length-byte", type=lambda s: int(s, 0),
                    default=protocol.FEEDBACK_LENGTH_DEFAULT,
@@ -59,10 +60,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         while not done.wait(1.0):
             if args.status:
-                cmd = emu.command
+                fw = emu.firmware
+                cmd = fw.command
                 print("cmd L {:5d} R {:5d}  actual L {:7.1f} R {:7.1f}  enc {}".format(
                     cmd.left_rpm if cmd else 0, cmd.right_rpm if cmd else 0,
-                    emu.rpm[0], emu.rpm[1], " ".join(str(e) for e in emu.encoders)),
+                    fw.rpm[0], fw.rpm[1], " ".join(str(e) for e in fw.encoders)),
                     file=sys.stderr, flush=True)
     finally:
         emu.stop()

@@ -14,12 +14,12 @@ import threading
 import time
 from typing import List, Optional, TextIO
 
-from . import protocol as p
-from .link import LinkError, SerialLink
+from ..core import chassis, protocol as p
+from ..core.link import LinkError, SerialLink
+from .explain import FrameError, explain, is_bad, lost_drivers
 
-DRIVE_PERIOD = 0.1
-STATES = {p.MOTOR_STOP: "Stop (braked)", p.MOTOR_RUN: "run", p.MOTOR_FREE: "Free (coast)",
-          0b10: "undocumented (10)"}
+#: How often ``drive`` repeats its frame: the keepalive the manual recommends, s.
+DRIVE_PERIOD = 1.0 / chassis.KEEPALIVE_RATE
 
 
 class ToolError(Exception):
@@ -27,66 +27,6 @@ class ToolError(Exception):
 
 
 # --- decode / encode -----------------------------------------------------------------
-def explain(frame: bytes) -> List[str]:
-    """Field-by-field lines for one control or feedback frame."""
-    if frame[:2] == p.HEAD_CMD:
-        return _explain_command(frame)
-    if frame[:2] == p.HEAD_FB:
-        return _explain_feedback(frame)
-    raise ToolError("not a frame: it starts {} (control frames start 66 AA, feedback 88 BB)"
-                    .format(p.hexdump(frame[:2]) or "with nothing"))
-
-
-def _check_lines(frame: bytes, size: int) -> List[str]:
-    lines = []
-    if len(frame) != size:
-        raise ToolError("{} bytes: a {} frame has {}".format(
-            len(frame), "control" if size == p.CMD_LEN else "feedback", size))
-    want = p.checksum(frame[:-1])
-    ok = want == frame[-1]
-    lines.append("checksum   0x{:02X}  {}".format(
-        frame[-1], "ok" if ok else "WRONG: the sum of the bytes before it is 0x{:02X}".format(want)))
-    return lines
-
-
-def _explain_command(frame: bytes) -> List[str]:
-    tail = _check_lines(frame, p.CMD_LEN)
-    c = p._decode_cmd(frame, 0)
-    lines = ["control frame (host -> controller): " + p.hexdump(frame),
-             "length     0x{:02X}  {}".format(frame[2], "ok" if frame[2] == p.CMD_LENGTH_BYTE
-                                             else "expected 0x0B"),
-             "control    0x{:02X}  front bumper sensor {}, rear {}".format(
-                 c.control, "enabled" if c.front_bumper_enabled else "disabled",
-                 "enabled" if c.rear_bumper_enabled else "disabled"),
-             "motors     0x{:02X}  left {}, right {}".format(
-                 frame[4], STATES[c.left_state], STATES[c.right_state]),
-             "L_Speed    {:+d} RPM".format(c.left_rpm),
-             "R_Speed    {:+d} RPM".format(c.right_rpm)]
-    return lines + tail
-
-
-def _explain_feedback(frame: bytes) -> List[str]:
-    tail = _check_lines(frame, p.FEEDBACK_LEN)
-    fb = p._decode_fb(frame, 0)
-    lost = [n for n, d in zip(("LF", "RF", "LB", "RB"), fb.driver_lost) if d]
-    return ["feedback frame (controller -> host): " + p.hexdump(frame),
-            "length     0x{:02X}  {}".format(fb.length_byte, "ok" if fb.length_byte in
-                                             p.FEEDBACK_LENGTH_BYTES else "NOT ACCEPTED"),
-            "encoders   LF {} RF {} LB {} RB {} (mm of wheel travel, wrap at 2^32)".format(
-                *fb.encoders),
-            "battery    {} %  {:.1f} V  {:+.2f} A ({})  {} cycles".format(
-                fb.soc, fb.voltage, fb.current,
-                "charging" if fb.current_raw > 0 else "discharging" if fb.current_raw < 0
-                else "idle", fb.cycles),
-            "bumpers    front {} rear {}".format("TRIGGERED" if fb.front_bumper else "clear",
-                                                "TRIGGERED" if fb.rear_bumper else "clear"),
-            "drivers    {}".format("lost: " + ", ".join(lost) if lost else "all answer"),
-            "RC         {}".format("has control" if fb.rc_active else "idle"),
-            "BMS        {}  sensor 1 {}".format("LOST" if fb.bms_lost else "ok",
-                                              "LOST" if fb.sensor_lost else "ok"),
-            "climate    {} degC  {} % RH".format(fb.temperature, fb.humidity)] + tail
-
-
 def parse_hex(words: List[str]) -> bytes:
     text = "".join(words).replace(" ", "").replace(",", "").replace("0x", "")
     try:
@@ -97,8 +37,8 @@ def parse_hex(words: List[str]) -> bytes:
 
 
 # --- port commands -------------------------------------------------------------------
-class Feed:
-    """The latest feedback and the frame rate, filled by the link's reader thread."""
+class LatestFeedback:
+    """The latest feedback frame and the frame rate, filled by the link's reader thread."""
 
     def __init__(self) -> None:
         self.last: Optional[p.Feedback] = None
@@ -117,7 +57,7 @@ class Feed:
         return float(len([x for x in self._times if now - x <= 1.0]))
 
 
-def open_link(port: str, baud: int, feed: Feed) -> SerialLink:
+def open_link(port: str, baud: int, feed: LatestFeedback) -> SerialLink:
     link = SerialLink(port, baud, on_frame=feed)
     try:
         link.open_once()
@@ -126,17 +66,16 @@ def open_link(port: str, baud: int, feed: Feed) -> SerialLink:
     return link
 
 
-def _status_line(feed: Feed, link: SerialLink) -> str:
+def _status_line(feed: LatestFeedback, link: SerialLink) -> str:
     fb, st = feed.last, link.parser.stats
     if fb is None:
         head = "no feedback yet"
     else:
-        lost = "".join(n if d else "-" for n, d in zip(("LF ", "RF ", "LB ", "RB "),
-                                                        fb.driver_lost)).strip()
         head = ("enc {} {} {} {} | bat {}% {:.1f}V {:+.2f}A | bump {}{} | rc {} | lost {} | "
                 "{}C {}%").format(*fb.encoders, fb.soc, fb.voltage, fb.current,
                                   "F" if fb.front_bumper else "-", "R" if fb.rear_bumper else "-",
-                                  "ON" if fb.rc_active else "off", lost or "none",
+                                  "ON" if fb.rc_active else "off",
+                                  " ".join(lost_drivers(fb)) or "none",
                                   fb.temperature, fb.humidity)
     return "{} | {:.0f} fr/s | frames {} csum err {} len err {} skipped {}".format(
         head, feed.rate(), st.frames, st.checksum_errors, st.length_errors, st.bytes_skipped)
@@ -152,7 +91,7 @@ class Stopper:
 
 
 def cmd_monitor(args: argparse.Namespace, out: TextIO) -> int:
-    feed = Feed()
+    feed = LatestFeedback()
     link = open_link(args.port, args.baud, feed)
     stopper = Stopper()
     tty = out.isatty()
@@ -178,7 +117,7 @@ def cmd_monitor(args: argparse.Namespace, out: TextIO) -> int:
 def cmd_drive(args: argparse.Namespace, out: TextIO) -> int:
     left, right = args.rpm
     frame = p.encode_command(left, right)
-    feed = Feed()
+    feed = LatestFeedback()
     link = open_link(args.port, args.baud, feed)
     stopper = Stopper()
     link.start()
@@ -200,7 +139,7 @@ def cmd_drive(args: argparse.Namespace, out: TextIO) -> int:
 
 
 def cmd_stop(args: argparse.Namespace, out: TextIO) -> int:
-    link = open_link(args.port, args.baud, Feed())
+    link = open_link(args.port, args.baud, LatestFeedback())
     sent = link.close(final=p.stop_frame())
     print("stop frame {}: {}".format("sent" if sent else "NOT sent", p.hexdump(p.stop_frame())),
           file=out)
@@ -209,11 +148,13 @@ def cmd_stop(args: argparse.Namespace, out: TextIO) -> int:
 
 def cmd_decode(args: argparse.Namespace, out: TextIO) -> int:
     """Exit status 0 for a valid frame, 1 when its checksum or length byte is wrong."""
-    lines = explain(parse_hex(args.hex))
+    try:
+        lines = explain(parse_hex(args.hex))
+    except FrameError as err:
+        raise ToolError(str(err)) from None
     for line in lines:
         print(line, file=out)
-    return 1 if any("WRONG" in ln or "NOT ACCEPTED" in ln or "expected 0x0B" in ln
-                    for ln in lines) else 0
+    return 1 if is_bad(lines) else 0
 
 
 def cmd_encode(args: argparse.Namespace, out: TextIO) -> int:

@@ -1,0 +1,29 @@
+"""Facts of the FourDriver chassis and its controller, each stated once.
+
+No ROS here. Sources and reasoning: ``docs/protocol.md`` sections 4 and 6 and
+``docs/vendor-interface.md``. The node's parameters, the kinematics and the emulator all
+take their defaults from here.
+"""
+from __future__ import annotations
+
+from typing import Tuple
+
+#: The four wheels in the order of the feedback frame's encoders.
+WHEELS: Tuple[str, str, str, str] = ("LF", "RF", "LB", "RB")
+#: The vendor's device address of each wheel, in ``WHEELS`` order.
+WHEEL_ADDRS: Tuple[int, int, int, int] = (100, 101, 102, 103)
+ADDR_LF, ADDR_RF, ADDR_LB, ADDR_RB = WHEEL_ADDRS
+#: In a command, the front wheel's address stands for its whole side.
+ADDR_LEFT = ADDR_LF
+ADDR_RIGHT = ADDR_RF
+
+WHEEL_DIAMETER = 0.26         # m
+GEAR_RATIO = 16.0             # motor turns per wheel turn (16:1; 20:1 exists too)
+WHEEL_SEPARATION = 0.5        # m; not in the manual: a placeholder to measure
+WHEEL_SEPARATION_MULTIPLIER = 1.0
+MM_PER_COUNT = 1.0            # wheel travel per encoder count
+
+#: The controller stops the chassis after this long without a valid control frame, s.
+CONTROLLER_WATCHDOG = 0.5
+#: Keepalive the manual recommends (every 50..200 ms), frames per second.
+KEEPALIVE_RATE = 10.0

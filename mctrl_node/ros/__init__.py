@@ -1,0 +1,1 @@
+"""The MCtrlNode ROS node: binds the core to topics, services and diagnostics."""

@@ -1,0 +1,95 @@
+"""What the node does before and while it registers: wait for the master, claim the port.
+
+The vendor's command line run twice must not let the second node make the master shut
+the first one down, so the port is opened (exclusively) before ``rospy.init_node``.
+"""
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any, Dict, Optional, Sequence, Tuple
+
+import rosgraph
+import rospy
+import serial
+import yaml
+
+from ..core import settings
+from ..core.link import LinkError, open_port
+from ..core.settings import UsageError
+
+NODE_NAME = "MCtrlNode"
+
+
+def read_private_params() -> Dict[str, Any]:
+    """Every private parameter of this node, by its name below ``~``."""
+    ns = rospy.get_name() + "/"
+    out: Dict[str, Any] = {}
+    for full in rospy.get_param_names():
+        if full.startswith(ns):
+            out[full[len(ns):]] = rospy.get_param(full)
+    return out
+
+
+def wait_for_master(poll: float = 1.0) -> None:
+    """Block until the ROS master answers, saying once what we wait for (as roscpp does)."""
+    uri = rosgraph.get_master_uri()
+    if rosgraph.is_master_online(uri):
+        return
+    print("MCtrlNode: waiting for the ROS master at {} (is roscore running? is "
+          "ROS_MASTER_URI right?)".format(uri), file=sys.stderr, flush=True)
+    while not rosgraph.is_master_online(uri):
+        time.sleep(poll)
+
+
+def command_line_params(full_argv: Sequence[str]) -> Dict[str, Any]:
+    """The ``_name:=value`` private parameters of a command line, as rospy reads them."""
+    private: Dict[str, Any] = {}
+    for a in full_argv[1:]:
+        if a.startswith("_") and not a.startswith("__") and ":=" in a:
+            key, value = a[1:].split(":=", 1)
+            try:
+                private[key] = yaml.safe_load(value)
+            except yaml.YAMLError:
+                private[key] = value
+    return private
+
+
+def early_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Tuple[str, int]:
+    """The port and baud this node will use, found before it registers with the master:
+    positional argument, then ``_port:=`` on the command line, then ~port on the
+    parameter server, then the default (the same order init_node and make_settings use)."""
+    private = command_line_params(full_argv)
+    name = rosgraph.names.load_mappings(full_argv).get("__name", NODE_NAME)
+    full = rosgraph.names.ns_join(rosgraph.names.get_ros_namespace(argv=full_argv), name)
+    master = rosgraph.Master(full)
+    defaults = settings.defaults()
+
+    def get(key: str) -> Any:
+        if key in args:
+            return args[key]
+        if key in private:
+            return private[key]
+        try:
+            if master.hasParam(full + "/" + key):
+                return master.getParam(full + "/" + key)
+        except (rosgraph.MasterError, OSError):
+            pass
+        return defaults[key]
+
+    return settings.frame_name(get("port"), "port"), settings.baud(get("baud"), "baud")
+
+
+def claim_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Optional[serial.Serial]:
+    """Open the port before registering: when another driver holds it, fail now, so a
+    second node with the same name does not make the master shut the first one down."""
+    try:
+        port, baud = early_port(full_argv, args)
+    except UsageError:
+        return None   # reported with the other parameters after init_node
+    try:
+        return open_port(port, baud)
+    except LinkError as err:
+        if err.busy:
+            raise
+        return None   # missing or not permitted: the link says why and retries
