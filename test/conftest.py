@@ -1,30 +1,19 @@
-"""Shared fixtures: a private roscore, a rospy client, the emulator, the node under test."""
+"""Shared fixtures: a private roscore, a rospy client, the emulator, the node under test.
+
+Helper functions are in ``helpers.py``; no test module imports another.
+"""
 from __future__ import annotations
 
 import os
 import signal
 import subprocess
-import sys
-import time
 import xmlrpc.client
 from typing import Callable, Dict, Iterator, List, Optional
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, ROOT)
-
-from mctrl_node import emulator, harness  # noqa: E402
-
-
-def wait_until(predicate: Callable[[], bool], timeout: float = 5.0, step: float = 0.01) -> bool:
-    """Poll ``predicate`` until it holds or ``timeout`` passes."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        time.sleep(step)
-    return predicate()
+from helpers import ROOT  # noqa: F401  (puts the repository on sys.path)
+from mctrl_node.sim import emulator, harness
 
 
 @pytest.fixture(scope="session")
@@ -86,3 +75,10 @@ def start_node(roscore: harness.RosCore, tmp_path) -> Iterator[Callable[..., Nod
     yield start
     for node in started:
         node.stop()
+
+
+@pytest.fixture(scope="module")
+def ctrl(rosclient):
+    """A /CtrlCmd publisher of this test process."""
+    from dgvmsg.msg import DriverVelocity
+    return rosclient.Publisher("/CtrlCmd", DriverVelocity, queue_size=10, tcp_nodelay=True)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Fuzz the feedback parser: any bytes, any chunking.
 
-    test/fuzz_parser.py --runs 1000000       # atheris (coverage-guided) if installed,
+    test/core/fuzz_parser.py --runs 1000000      # atheris (coverage-guided) if installed,
                                              # else hypothesis with the same budget
 
 Checks for every input: ``feed`` raises nothing (no exception is documented), every
@@ -17,9 +17,9 @@ import os
 import sys
 from typing import List
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 
-from mctrl_node import protocol as p  # noqa: E402
+from mctrl_node.core import protocol as p  # noqa: E402
 
 RANGES = {
     "lf_encoder": (0, 2 ** 32 - 1), "rf_encoder": (0, 2 ** 32 - 1),

@@ -9,8 +9,9 @@ from typing import List
 import pytest
 import serial
 
-from conftest import wait_until
-from mctrl_node import emulator, link as lk, protocol as p
+from helpers import wait_until
+from mctrl_node.core import link as lk, protocol as p
+from mctrl_node.sim import emulator
 
 
 class Recorder:
@@ -60,7 +61,7 @@ def test_close_writes_the_final_frame_then_nothing(emu: emulator.Emulator, rec: 
 
 
 def test_close_is_prompt_while_the_reader_blocks(emu: emulator.Emulator, rec: Recorder) -> None:
-    emu.silent = True
+    emu.faults.silent = True
     ln = make(emu.path, rec, read_timeout=5.0)   # only cancel_read() can end this read
     ln.start()
     assert wait_until(lambda: ln.connected, 3.0)

@@ -7,7 +7,7 @@ from typing import List
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from mctrl_node import protocol as p
+from mctrl_node.core import protocol as p
 
 
 def h(text: str) -> bytes:
@@ -16,7 +16,7 @@ def h(text: str) -> bytes:
 
 # --- control frames: known values ------------------------------------------------------
 COMMAND_TABLE = [
-    # (left, right, kwargs, expected frame) -- the first two are PROTOCOL.md's worked examples
+    # (left, right, kwargs, expected frame) -- the first two are the worked examples of docs/protocol.md
     (100, 100, {}, "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"),
     (0, 0, {}, "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"),
     (-100, 100, {}, "66 AA 0B 03 05 FF 9C 00 64 00 00 00 00 22"),

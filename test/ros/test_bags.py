@@ -1,6 +1,6 @@
 """Bag regression: recorded /CtrlCmd inputs and feedback streams replayed through the node.
 
-The bags are written by test/bags/make_bags.py (rosbags, from the dgvmsg definitions);
+The bags are written by test/ros/bags/make_bags.py (rosbags, from the dgvmsg definitions);
 a failure prints a diff of what the node should have done against what it did.
 """
 from __future__ import annotations
@@ -16,9 +16,10 @@ import pytest
 pytest.importorskip("rosbags", reason="rosbags needs Python >= 3.10")
 from rosbags.rosbag1 import Reader  # noqa: E402
 
-from conftest import wait_until  # noqa: E402
-from mctrl_node import emulator, protocol as p  # noqa: E402
-from test_node import up  # noqa: E402
+from helpers import wait_until  # noqa: E402
+from mctrl_node.core import protocol as p
+from mctrl_node.sim import emulator  # noqa: E402
+from helpers import up  # noqa: E402
 
 BAGS = Path(__file__).resolve().parent / "bags"
 MD5 = {"/CtrlCmd": "97330beae4312907dc78de56d0603bd5",
@@ -45,7 +46,7 @@ def test_bags_match_their_generator(tmp_path) -> None:
     mod.write_all(tmp_path)
     for name in mod.BAGS:
         assert (tmp_path / name).read_bytes() == (BAGS / name).read_bytes(), \
-            "{} is stale: run test/bags/make_bags.py".format(name)
+            "{} is stale: run test/ros/bags/make_bags.py".format(name)
 
 
 @pytest.mark.parametrize("bag,dirs", [("ctrlcmd.bag", ("1", "1")),
@@ -109,7 +110,7 @@ def test_feedback_bag_produces_its_messages(rosclient, emu: emulator.Emulator,
         with lock:
             got.append(m)
 
-    emu.silent = True
+    emu.faults.silent = True
     sub = rosclient.Subscriber("/DriverEncounterS", EncounterV, on_msg, queue_size=100)
     try:
         node = start_node(emu.path, "115200", "1", "1")

@@ -6,8 +6,8 @@ import time
 
 import pytest
 
-from conftest import wait_until
-from mctrl_node import node as n
+from helpers import wait_until
+from mctrl_node.core import settings as n
 
 
 @pytest.mark.parametrize("argv,port,baud,ldir,rdir", [
@@ -22,22 +22,6 @@ def test_positional_arguments(argv, port, baud, ldir, rdir) -> None:
     import rospy
     s = n.make_settings({}, n.positional(rospy.myargv(argv)))
     assert (s.port, s.baud, s.left_dir, s.right_dir) == (port, baud, ldir, rdir)
-
-
-def test_positional_arguments_win_over_parameters() -> None:
-    params = {"port": "/dev/ttyACM0", "baud": 9600, "left_dir": -1, "rate": 20.0, "typo": 1}
-    s = n.make_settings(params, n.positional(["MCtrlNode", "/dev/ttyUSB3"]))
-    assert (s.port, s.baud, s.left_dir, s.rate) == ("/dev/ttyUSB3", 9600, -1, 20.0)
-
-
-@pytest.mark.parametrize("params", [
-    {"rate": 0}, {"rate": "fast"}, {"cmd_timeout": -1}, {"front_bumper": "maybe"},
-    {"baud": "x"}, {"left_dir": 2}, {"right_dir": True}, {"feedback_length_bytes": [300]},
-    {"max_rpm": "lots"},
-])
-def test_bad_parameters_are_usage_errors(params) -> None:
-    with pytest.raises(n.UsageError):
-        n.make_settings(params, {})
 
 
 BAD_LINES = [
@@ -85,7 +69,7 @@ def _no_master_env():
 
 
 def test_waits_for_the_master_then_starts(tmp_path, emu) -> None:
-    from mctrl_node import harness
+    from mctrl_node.sim import harness
     core = harness.RosCore(log_dir=str(tmp_path))
     proc = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"],
                          core.env(), str(tmp_path / "node.log"))

@@ -1,4 +1,4 @@
-"""Fault injection: each case asserts its criterion (issue "Measured", fault suite).
+"""Fault injection: each case asserts its criterion (the README's safety table).
 
 ``make test`` runs the fast sizes; ``make soak`` sets MCTRL_SOAK=1 for the long ones.
 Bounds are generous: a busy 2-core machine must not make them flake.
@@ -16,9 +16,10 @@ from typing import List, Tuple
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from conftest import wait_until
-from mctrl_node import emulator, harness, protocol as p
-from test_node import cmd, sides_since, up
+from helpers import wait_until
+from mctrl_node.core import protocol as p
+from mctrl_node.sim import emulator, harness
+from helpers import cmd, sides_since, up
 
 SOAK = os.environ.get("MCTRL_SOAK") == "1"
 RUNS = 100 if SOAK else 20
@@ -113,7 +114,7 @@ def test_the_node_publishes_exactly_the_embedded_frames(rosclient, emu, start_no
 
     ref = p.FeedbackParser()
     ref.feed(STREAM)
-    emu.silent = True
+    emu.faults.silent = True
     sub = rosclient.Subscriber("/DriverEncounterS", EncounterV, on_msg, queue_size=2000)
     dsub = rosclient.Subscriber("/diagnostics", DiagnosticArray, diag.append, queue_size=50)
     try:
@@ -153,7 +154,7 @@ def test_broken_frames_through_the_node(rosclient, emu, start_node) -> None:
     floods of 0x00, 0xFF, header bytes and 51/53-byte frames publish nothing."""
     from dgvmsg.msg import EncounterV
     got: List[int] = []
-    emu.silent = True
+    emu.faults.silent = True
     sub = rosclient.Subscriber("/DriverEncounterS", EncounterV,
                                lambda m: got.append(m.cnt[0].encounter), queue_size=100)
     try:
@@ -257,18 +258,18 @@ def test_kill_9_the_controller_watchdog_stops_then_a_restart_resumes(roscore, em
         node = start_node(emu.path, "115200", "1", "1", "_cmd_timeout:=0")
         up(node, emu, ctrl)
         cmd(ctrl, (100, 800), (101, 800))
-        assert emu.wait_for(lambda: emu.rpm[0] >= 800, 3.0)
+        assert emu.wait_for(lambda: emu.firmware.rpm[0] >= 800, 3.0)
         os.kill(node_pid(node), signal.SIGKILL)
         t_kill = time.monotonic()
-        assert wait_until(lambda: emu.watchdog_trips == 1, 2.0)
-        assert wait_until(lambda: emu.rpm == [0.0, 0.0], 2.0)
+        assert wait_until(lambda: emu.firmware.watchdog_trips == 1, 2.0)
+        assert wait_until(lambda: emu.firmware.rpm == [0.0, 0.0], 2.0)
         assert time.monotonic() - t_kill < 1.5
         node2 = start_node(emu.path, "115200", "1", "1", "_cmd_timeout:=0")
         t_new = time.monotonic()
         up(node2, emu, ctrl)
         assert set(sides_since(emu, t_new)) == {(0, 0)}      # a restart does not resume
         cmd(ctrl, (100, 200), (101, 200))
-        assert emu.wait_for(lambda: emu.rpm[0] >= 200, 3.0)
+        assert emu.wait_for(lambda: emu.firmware.rpm[0] >= 200, 3.0)
     finally:
         ctrl.unregister()
 
@@ -289,7 +290,7 @@ def test_unplug_during_motion(roscore, emu, start_node, rosclient) -> None:
         t = threading.Thread(target=keep_driving)
         t.start()
         try:
-            assert emu.wait_for(lambda: emu.rpm[0] >= 600, 3.0)
+            assert emu.wait_for(lambda: emu.firmware.rpm[0] >= 600, 3.0)
             emu.unplug()
             time.sleep(1.5)
             stop_pub.set()

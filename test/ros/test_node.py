@@ -10,13 +10,14 @@ from typing import List, Optional
 
 import pytest
 
-from conftest import ROOT, wait_until
-from mctrl_node import emulator, protocol as p
+from helpers import ROOT, cmd, frames_since, sides_since, up, wait_until
+from mctrl_node.core import protocol as p
+from mctrl_node.sim import emulator
 
 FORWARD_100 = "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"
 STOP = "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"
 
-# The manual's three forms (VENDOR_INTERFACE.md), verbatim.
+# The manual's three forms (docs/vendor-interface.md), verbatim.
 YAML_STOP = """driver:
 - add: 100
   VRPM: 0
@@ -39,35 +40,6 @@ YAML_FULL = """driver:
   VRPM: 0
   Vspeed: 0.0
 """
-
-
-@pytest.fixture(scope="module")
-def ctrl(rosclient):
-    from dgvmsg.msg import DriverVelocity
-    return rosclient.Publisher("/CtrlCmd", DriverVelocity, queue_size=10, tcp_nodelay=True)
-
-
-def cmd(pub, *pairs) -> None:
-    from dgvmsg.msg import DriverNode, DriverVelocity
-    pub.publish(DriverVelocity(driver=[DriverNode(add=a, VRPM=v) for a, v in pairs]))
-
-
-def frames_since(emu: emulator.Emulator, t: float) -> List[str]:
-    return [p.hexdump(c.encode()) for c in emu.commands_since(t)]
-
-
-def sides_since(emu: emulator.Emulator, t: float):
-    return [(c.left_rpm, c.right_rpm) for c in emu.commands_since(t)]
-
-
-def up(node, emu: emulator.Emulator, pub=None, timeout: float = 20.0) -> None:
-    """Wait until the node writes to the port and has subscribed (and, given a publisher,
-    until it is connected to the node)."""
-    assert emu.wait_for(lambda: len(emu.received) > 0, timeout), node.log()
-    assert wait_until(lambda: "keepalive" in node.log(), timeout), node.log()
-    if pub is not None:
-        assert wait_until(lambda: pub.get_num_connections() > 0, timeout), node.log()
-        time.sleep(0.2)  # the connection's header exchange finishes after the count rises
 
 
 def rostopic_pub(env, yaml: str, *extra: str) -> "subprocess.Popen[bytes]":
@@ -123,7 +95,7 @@ def test_pub_rate_10_drives_continuously(roscore, emu, start_node) -> None:
         t0 = time.monotonic()
         time.sleep(1.5)
         assert set(sides_since(emu, t0)) == {(100, 100)}   # never a stop in between
-        assert emu.watchdog_trips == 0
+        assert emu.firmware.watchdog_trips == 0
     finally:
         os.killpg(pub.pid, signal.SIGINT)
         pub.wait(10)
@@ -205,8 +177,8 @@ def test_feedback_is_published_one_message_per_frame(roscore, emu, start_node, r
 
     sub = rosclient.Subscriber("/DriverEncounterS", EncounterV, on_msg, queue_size=100)
     try:
-        emu.set(comm1=0b0110)
-        emu._mm = [123.0, 2 ** 32 - 1.0, 42.0, 7.0]
+        emu.firmware.set_reported(comm1=0b0110)
+        emu.firmware.travel_mm = [123.0, 2 ** 32 - 1.0, 42.0, 7.0]
         node = start_node(emu.path, "115200", "1", "1", "_frame_id:=chassis")
         up(node, emu)
         assert wait_until(lambda: len(got) > 5, 10.0)
@@ -226,7 +198,7 @@ def test_feedback_is_published_one_message_per_frame(roscore, emu, start_node, r
         # garbage and broken frames on the line publish nothing bogus
         with lock:
             got.clear()
-        emu.corrupt_next(5, "checksum")
+        emu.faults.corrupt_next(5, "checksum")
         emu.inject(b"\x88\xBB\x2D" + b"\x00" * 60)
         time.sleep(0.6)
         with lock:
@@ -238,9 +210,9 @@ def test_feedback_is_published_one_message_per_frame(roscore, emu, start_node, r
 def test_warns_when_rc_takes_over_or_a_driver_is_lost(roscore, emu, start_node) -> None:
     node = start_node(emu.path, "115200", "1", "1")
     up(node, emu)
-    emu.set_rc(True)
+    emu.firmware.set_rc(True)
     assert wait_until(lambda: "RC transmitter has taken control" in node.log(), 5.0)
-    emu.set(comm1=0b1000)
+    emu.firmware.set_reported(comm1=0b1000)
     assert wait_until(lambda: "RB lost communication" in node.log(), 5.0)
 
 

@@ -11,9 +11,10 @@ from typing import Dict, List, Optional
 
 import pytest
 
-from conftest import ROOT, wait_until
-from mctrl_node import emulator, kinematics, protocol as p
-from test_node import sides_since, up
+from helpers import ROOT, wait_until
+from mctrl_node.core import kinematics, protocol as p
+from mctrl_node.sim import emulator
+from helpers import sides_since, up
 
 GEO = kinematics.Geometry()
 
@@ -100,9 +101,9 @@ def square_run(rosclient, roscore, tmp_path_factory, cmd_vel):
             drive_for(cmd_vel, 0.0, 0.0, 0.6)
             drive_for(cmd_vel, 0.0, 1.0, math.pi / 2)
             drive_for(cmd_vel, 0.0, 0.0, 0.6)
-        assert wait_until(lambda: emu.rpm == [0.0, 0.0], 5.0)
+        assert wait_until(lambda: emu.firmware.rpm == [0.0, 0.0], 5.0)
         time.sleep(0.5)
-        return {"pose": emu.pose, "encoders": emu.encoders, "odom": odom.last, "bag": bag,
+        return {"pose": emu.firmware.pose, "encoders": emu.firmware.encoders, "odom": odom.last, "bag": bag,
                 "start": start, "tmp": tmp}
     finally:
         odom.close()
@@ -275,7 +276,7 @@ def test_reset_odometry(roscore, emu, start_node, cmd_vel, rosclient) -> None:
         drive_for(cmd_vel, 0.5, 0.0, 1.0)
         assert wait_until(lambda: odom.last is not None
                           and odom.last.pose.pose.position.x > 0.2, 3.0)
-        assert emu.wait_for(lambda: emu.rpm == [0.0, 0.0], 3.0)
+        assert emu.wait_for(lambda: emu.firmware.rpm == [0.0, 0.0], 3.0)
         call(roscore, "/MCtrlNode/reset_odometry")
         odom.clear()
         assert wait_until(lambda: odom.last is not None, 3.0)
@@ -326,8 +327,8 @@ def test_state_topics_and_diagnostic_levels(roscore, emu, start_node, rosclient)
         ("bumper/front", Bool), ("bumper/rear", Bool), ("rc_override", Bool))}
     diag = Diag(rosclient)
     try:
-        emu.set(soc=55, voltage_raw=377, current_raw=-230, cycles=42, temperature=-3,
-                humidity=64)
+        emu.firmware.set_reported(soc=55, voltage_raw=377, current_raw=-230, cycles=42,
+                                  temperature=-3, humidity=64)
         node = start_node(emu.path, "115200", "1", "1")
         up(node, emu)
         assert wait_until(lambda: subs["battery"].last is not None and
@@ -338,30 +339,34 @@ def test_state_topics_and_diagnostic_levels(roscore, emu, start_node, rosclient)
         assert b.power_supply_status == BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
         assert b.power_supply_technology == BatteryState.POWER_SUPPLY_TECHNOLOGY_LION
         assert b.design_capacity == pytest.approx(20.0)
-        assert wait_until(lambda: subs["temperature"].last is not None, 3.0)
+        flags = ("bumper/front", "bumper/rear", "rc_override")
+        assert wait_until(lambda: all(subs[n].last is not None for n in
+                                      ("temperature", "humidity") + flags), 3.0)
         assert subs["temperature"].last.temperature == -3.0
         assert subs["humidity"].last.relative_humidity == pytest.approx(0.64)
-        assert [subs[n].last.data for n in ("bumper/front", "bumper/rear", "rc_override")] \
-            == [False, False, False]
+        assert [subs[n].last.data for n in flags] == [False, False, False]
         assert diag.level("battery") == 0 and diag.value("battery", "cycle count") == "42"
 
-        emu.set(soc=25, obstacle=p.OBST_FRONT, comm1=p.COMM1_RC | 0b0100, current_raw=120)
+        emu.firmware.set_reported(soc=25, obstacle=p.OBST_FRONT, comm1=p.COMM1_RC | 0b0100,
+                                  current_raw=120)
         assert wait_until(lambda: diag.level("battery") == 1, 4.0)
         assert wait_until(lambda: subs["bumper/front"].last.data, 2.0)
-        assert subs["rc_override"].last.data and not subs["bumper/rear"].last.data
+        assert wait_until(lambda: subs["rc_override"].last.data, 2.0)
+        assert not subs["bumper/rear"].last.data
         assert wait_until(lambda: diag.level("motor drivers") == 2, 3.0)
         assert "LB" in diag.status("motor drivers").message
         assert diag.level("RC override") == 1 and diag.level("bumpers") == 1
         assert wait_until(lambda: subs["battery"].last.power_supply_status ==
                           BatteryState.POWER_SUPPLY_STATUS_CHARGING, 3.0)
-        emu.set(soc=10)
+        emu.firmware.set_reported(soc=10)
         assert wait_until(lambda: diag.level("battery") == 2, 4.0)
         # latched flags: a late subscriber gets the current state at once
         late = rosclient.wait_for_message("/bumper/front", Bool, 5.0)
         assert late.data
 
-        emu.set(comm2=p.COMM2_SENSOR1 | p.COMM2_BMS)
+        emu.firmware.set_reported(comm2=p.COMM2_SENSOR1 | p.COMM2_BMS)
         assert wait_until(lambda: diag.level("BMS and sensors") == 1, 4.0)
+        assert wait_until(lambda: not subs["battery"].last.present, 3.0)
         subs["temperature"].clear()
         time.sleep(1.5)
         assert subs["temperature"].last is None               # sensor lost: not published
@@ -379,16 +384,16 @@ def test_silent_controller_turns_the_link_error_within_1_s(roscore, emu, start_n
         node = start_node(emu.path, "115200", "1", "1")
         up(node, emu)
         assert wait_until(lambda: diag.level("serial link") == 0, 5.0)
-        emu.silent = True
+        emu.faults.silent = True
         t0 = time.monotonic()
         assert wait_until(lambda: diag.level("serial link") == 2, 3.0)
         assert time.monotonic() - t0 < 1.0
         assert "silent" in diag.status("serial link").message
         n = len(emu.received)
         assert emu.wait_for(lambda: len(emu.received) > n + 3, 2.0)   # commands still sent
-        emu.silent = False
+        emu.faults.silent = False
         assert wait_until(lambda: diag.level("serial link") == 0, 3.0)
-        emu.corrupt_next(3, "length")
+        emu.faults.corrupt_next(3, "length")
         assert wait_until(lambda: diag.value("serial link", "rejected length values")
                           == "0x30 x3", 4.0)
     finally:

@@ -8,8 +8,8 @@ import socket
 import subprocess
 import sys
 
-from conftest import ROOT, wait_until
-from mctrl_node import harness
+from helpers import ROOT, wait_until
+from mctrl_node.sim import harness
 
 
 def master_port_closed(uri: str) -> bool:
@@ -19,7 +19,7 @@ def master_port_closed(uri: str) -> bool:
 
 
 def test_demo_drives_and_ends_with_a_stop(tmp_path) -> None:
-    out = subprocess.run([sys.executable, "-m", "mctrl_node.ros_demo"], cwd=ROOT,
+    out = subprocess.run([sys.executable, "-m", "mctrl_node.sim.demo"], cwd=ROOT,
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stdout + out.stderr
     text = out.stdout
@@ -34,7 +34,7 @@ def test_demo_drives_and_ends_with_a_stop(tmp_path) -> None:
 
 def test_sim_holds_until_interrupted_and_cleans_up(tmp_path) -> None:
     log = str(tmp_path / "sim.log")
-    proc = harness.spawn([sys.executable, "-m", "mctrl_node.ros_demo", "--hold"],
+    proc = harness.spawn([sys.executable, "-m", "mctrl_node.sim.demo", "--hold"],
                          dict(os.environ), log)
     read = lambda: open(log).read()  # noqa: E731
     try:

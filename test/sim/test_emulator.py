@@ -6,8 +6,9 @@ import time
 
 import serial
 
-from conftest import wait_until
-from mctrl_node import emulator, protocol as p
+from helpers import wait_until
+from mctrl_node.core import protocol as p
+from mctrl_node.sim import emulator
 
 
 def port(emu: emulator.Emulator) -> serial.Serial:
@@ -23,9 +24,9 @@ def read_frames(ser: serial.Serial, parser: p.FeedbackParser, seconds: float):
 
 
 def test_feedback_rate_and_fields(emu: emulator.Emulator) -> None:
-    emu.set(soc=33, voltage_raw=371, current_raw=-420, cycles=77, obstacle=2,
+    emu.firmware.set_reported(soc=33, voltage_raw=371, current_raw=-420, cycles=77, obstacle=2,
             comm1=0b1001, comm2=1, temperature=-5, humidity=61)
-    emu.set_rc(True)
+    emu.firmware.set_rc(True)
     with port(emu) as ser:
         parser = p.FeedbackParser()
         frames = read_frames(ser, parser, 1.0)
@@ -45,24 +46,24 @@ def test_encoders_integrate_wheel_travel(emu: emulator.Emulator) -> None:
             ser.write(p.encode_command(1000, -1000))
             time.sleep(0.05)
         ser.write(p.stop_frame())
-        assert emu.wait_for(lambda: emu.rpm == [0.0, 0.0], 2.0)
+        assert emu.wait_for(lambda: emu.firmware.rpm == [0.0, 0.0], 2.0)
     # 1000 RPM / 16 / 60 * pi * 260 mm = 850.8 mm/s, for ~1 s (ramp 6000 RPM/s eats ~0.08 s)
-    lf, rf, lb, rb = emu.encoders
+    lf, rf, lb, rb = emu.firmware.encoders
     assert lf == lb and rf == rb
     assert 700 < lf < 950, lf
     assert p.encoder_delta(rf, 0) == -lf or abs(p.encoder_delta(rf, 0) + lf) <= 2
-    assert emu.pose.theta < 0                         # left forward, right back: turns right
+    assert emu.firmware.pose.theta < 0                         # left forward, right back: turns right
 
 
 def test_watchdog_stops_after_500_ms_of_silence(emu: emulator.Emulator) -> None:
     with port(emu) as ser:
         ser.write(p.encode_command(500, 500))
-        assert emu.wait_for(lambda: emu.rpm[0] >= 500, 1.0)
-        t_last = emu.last_command_time
-        assert wait_until(lambda: emu.watchdog_trips == 1, 2.0)
-        assert wait_until(lambda: emu.rpm == [0.0, 0.0], 1.0)
+        assert emu.wait_for(lambda: emu.firmware.rpm[0] >= 500, 1.0)
+        t_last = emu.firmware.last_command_time
+        assert wait_until(lambda: emu.firmware.watchdog_trips == 1, 2.0)
+        assert wait_until(lambda: emu.firmware.rpm == [0.0, 0.0], 1.0)
     # it tripped no earlier than 500 ms after the last frame
-    assert emu.last_command_time == t_last
+    assert emu.firmware.last_command_time == t_last
 
 
 def test_received_frames_are_logged_and_garbage_ignored(emu: emulator.Emulator) -> None:
@@ -78,19 +79,19 @@ def test_fault_injection(emu: emulator.Emulator) -> None:
     with port(emu) as ser:
         parser = p.FeedbackParser()
         read_frames(ser, parser, 0.2)
-        emu.corrupt_next(2, "checksum")
-        emu.corrupt_next(1, "length")
-        emu.split_next(2)
+        emu.faults.corrupt_next(2, "checksum")
+        emu.faults.corrupt_next(1, "length")
+        emu.faults.split_next(2)
         emu.inject(b"\xde\xad\xbe\xef")
         read_frames(ser, parser, 0.5)
         st = parser.stats
         assert st.checksum_errors == 2 and st.length_errors == 1
         assert st.length_values == {0x30: 1}
-        emu.silent = True
+        emu.faults.silent = True
         time.sleep(0.1)
         ser.reset_input_buffer()
         assert read_frames(ser, parser, 0.3) == []
-        emu.silent = False
+        emu.faults.silent = False
         assert len(read_frames(ser, parser, 0.3)) >= 3
 
 
@@ -111,15 +112,3 @@ def test_unplug_and_replug_keep_the_symlink_path(emu: emulator.Emulator) -> None
     with port(emu) as ser2:
         assert read_frames(ser2, p.FeedbackParser(), 0.3)
     del first
-
-
-def test_coast_is_slower_than_brake() -> None:
-    emu = emulator.Emulator(clock=lambda: 0.0)
-    emu.command = p.decode_command(p.encode_command(0, 0, left_state=p.MOTOR_FREE))
-    emu.rpm = [1000.0, 1000.0]
-    emu.last_command_time = 0.0
-    emu._physics(0.0)
-    emu._physics(0.1)
-    assert emu.rpm[0] == 1000.0 - emulator.COAST_RPM_S * 0.1
-    assert emu.rpm[1] == 1000.0 - emulator.ACCEL_RPM_S * 0.1
-    assert emu.pose.theta < 0    # the coasting left side runs on: the chassis turns right

@@ -9,8 +9,9 @@ import time
 
 import pytest
 
-from conftest import ROOT, wait_until
-from mctrl_node import emulator, harness, protocol as p
+from helpers import ROOT, wait_until
+from mctrl_node.core import protocol as p
+from mctrl_node.sim import emulator, harness
 
 TOOL = [sys.executable, os.path.join(ROOT, "scripts", "mctrl-tool")]
 
@@ -64,13 +65,13 @@ def test_usage_errors_exit_2() -> None:
 
 
 def test_monitor_shows_decoded_feedback(emu: emulator.Emulator, tmp_path) -> None:
-    emu.set(soc=64, obstacle=p.OBST_FRONT)
+    emu.firmware.set_reported(soc=64, obstacle=p.OBST_FRONT)
     log = str(tmp_path / "monitor.log")
     proc = harness.spawn(TOOL + ["monitor", emu.path, "--for", "8"], dict(os.environ), log)
     lines = lambda: open(log).read().strip().splitlines()  # noqa: E731
     try:
         assert wait_until(lambda: any("bat 64%" in ln for ln in lines()), 5.0)
-        emu.corrupt_next(2, "checksum")      # the port is open: both reach the tool
+        emu.faults.corrupt_next(2, "checksum")      # the port is open: both reach the tool
         assert wait_until(lambda: "csum err 2" in lines()[-1], 5.0), lines()
         last = lines()[-1]
         assert "bump F-" in last and "fr/s" in last and "len err 0" in last
@@ -113,6 +114,6 @@ def test_a_busy_port_is_refused(emu: emulator.Emulator) -> None:
 
 
 def test_plot_without_the_topics_says_so(tmp_path) -> None:
-    bag = os.path.join(ROOT, "test", "bags", "ctrlcmd.bag")
+    bag = os.path.join(ROOT, "test", "ros", "bags", "ctrlcmd.bag")
     out = run("plot", bag, "-o", str(tmp_path / "x.png"))
     assert out.returncode == 1 and "has none of /odom" in out.stderr

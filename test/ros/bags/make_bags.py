@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Regenerate the regression bags of test/bags/ with rosbags, from the dgvmsg definitions.
+"""Regenerate the regression bags of test/ros/bags/ with rosbags, from the dgvmsg definitions.
 
-    scripts/rosenv .venv/bin/python test/bags/make_bags.py
+    dev/rosenv .venv/bin/python test/ros/bags/make_bags.py
 
 - ``ctrlcmd.bag``: ``/CtrlCmd`` (dgvmsg/DriverVelocity) inputs, each followed on
   ``/expected/wire`` (std_msgs/String, hex) by the control frame the node must send for it
@@ -22,14 +22,14 @@ from pathlib import Path
 from typing import List, Optional, Tuple
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent.parent))
+sys.path.insert(0, str(HERE.parents[2]))
 
 from rosbags.rosbag1 import Writer  # noqa: E402
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg  # noqa: E402
 
-from mctrl_node import protocol  # noqa: E402
+from mctrl_node.core import protocol  # noqa: E402
 
-MSG_DIR = HERE.parent.parent / "dgvmsg" / "msg"
+MSG_DIR = HERE.parents[2] / "dgvmsg" / "msg"
 MESSAGES = ("DriverNode", "DriverVelocity", "Encounter", "EncounterV")
 
 #: (description, [(add, VRPM)], expected (left, right) on the wire for dirs 1 1, or None

@@ -1,0 +1,100 @@
+"""The keepalive writer: frames at a steady rate, at once on a command, at the timeout."""
+from __future__ import annotations
+
+import threading
+import time
+from typing import List, Tuple
+from unittest import mock
+
+from helpers import wait_until
+from mctrl_node.core import protocol as p
+from mctrl_node.core.command import Drive
+from mctrl_node.core.keepalive import KeepaliveWriter
+
+
+def sides(frame: bytes) -> Tuple[int, int]:
+    c = p.decode_command(frame)
+    return c.left_rpm, c.right_rpm
+
+
+class Wire:
+    """A fake port: records (monotonic time, frame)."""
+
+    def __init__(self) -> None:
+        self.frames: List[Tuple[float, bytes]] = []
+        self.lock = threading.Lock()
+
+    def write(self, frame: bytes) -> bool:
+        with self.lock:
+            self.frames.append((time.monotonic(), frame))
+        return True
+
+    def since(self, t: float) -> List[Tuple[float, bytes]]:
+        with self.lock:
+            return [f for f in self.frames if f[0] >= t]
+
+
+def test_writer_keepalive_poke_and_timeout_edge() -> None:
+    wire = Wire()
+    d = Drive(cmd_timeout=0.3)
+    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=20.0)
+    w.start()
+    try:
+        assert wait_until(lambda: len(wire.frames) >= 3, 2.0)
+        t0 = time.monotonic()
+        d.set_wheel_rpm(250, 250, stamp=t0)
+        w.poke()
+        assert wait_until(lambda: any(sides(f) == (250, 250) for _, f in wire.since(t0)), 1.0)
+        assert wait_until(lambda: any(f == p.stop_frame() for _, f in wire.since(t0 + 0.3)), 1.0)
+        first_stop = next(t for t, f in wire.since(t0) if f == p.stop_frame())
+        # the stop goes out at the timeout, not at the next keepalive tick
+        assert first_stop - t0 < 0.3 + 0.04
+    finally:
+        w.stop()
+    assert not w._thread.is_alive()
+
+
+def test_writer_coalesces_a_flood() -> None:
+    wire = Wire()
+    d = Drive(cmd_timeout=0.0)
+    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=10.0, min_gap=0.01)
+    w.start()
+    try:
+        t0 = time.monotonic()
+        for i in range(2000):
+            d.set_wheel_rpm(i % 3000, i % 3000, stamp=time.monotonic())
+            w.poke()
+        assert wait_until(lambda: any(sides(f) == (1999, 1999) for _, f in wire.since(t0)), 2.0)
+        elapsed = time.monotonic() - t0
+        # never faster than min_gap: at most one frame per 10 ms, plus the first
+        assert len(wire.since(t0)) <= elapsed / 0.01 + 2
+    finally:
+        w.stop()
+
+
+def test_wall_clock_jump_changes_nothing() -> None:
+    """Keepalive and timeout run on time.monotonic(): a jumping time.time() is ignored."""
+    wire = Wire()
+    d = Drive(cmd_timeout=0.4)
+    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=20.0)
+    real_time = time.time
+    start = time.monotonic()
+
+    def jumping_wall_clock() -> float:
+        # one hour back 0.1 s into the run, as an NTP step or a bad RTC would do
+        return real_time() - (3600.0 if time.monotonic() - start > 0.1 else 0.0)
+
+    with mock.patch("time.time", side_effect=jumping_wall_clock):
+        w.start()
+        try:
+            t0 = time.monotonic()
+            d.set_wheel_rpm(100, 100, stamp=t0)
+            w.poke()
+            assert wait_until(lambda: any(sides(f) == (100, 100) for _, f in wire.since(t0)), 1.0)
+            assert wait_until(lambda: real_time() - time.time() > 3000, 1.0)  # jumped
+            assert wait_until(lambda: any(f == p.stop_frame() for _, f in wire.since(t0 + 0.4)), 1.5)
+            frames = wire.since(t0 + 0.05)
+            running = [t for t, f in frames if sides(f) == (100, 100)]
+            assert running and max(running) < t0 + 0.4
+        finally:
+            w.stop()

@@ -1,0 +1,131 @@
+"""The house rules, checked: roles by subpackage, no ROS below the node, nothing that
+points outside the repository, thin executables, small classes."""
+from __future__ import annotations
+
+import ast
+import os
+import re
+import subprocess
+import sys
+from typing import Iterator, List, Tuple
+
+import pytest
+
+from helpers import ROOT
+
+#: Subpackages that must import and work without any ROS package.
+ROS_FREE = ("mctrl_node.core", "mctrl_node.sim", "mctrl_node.tools")
+EXECUTABLES = ["MCtrlNode", "mctrl-sim", "mctrl-tool"]
+MAX_CLASS_LINES = 200
+
+BLOCK_ROS = r'''
+import importlib.abc, pkgutil, sys
+ROS = ("rospy", "rosgraph", "roslib", "genpy", "tf2_ros", "diagnostic_updater", "dgvmsg",
+       "rospkg", "rosbag")
+class Block(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in ROS or name.split(".")[0].endswith("_msgs"):
+            raise ImportError("ROS module " + name + " imported")
+sys.meta_path.insert(0, Block())
+sys.path.insert(0, sys.argv[1])
+import importlib
+count = 0
+for pkg_name in sys.argv[2:]:
+    pkg = importlib.import_module(pkg_name)
+    for info in pkgutil.walk_packages(pkg.__path__, pkg_name + "."):
+        importlib.import_module(info.name)
+        count += 1
+print(count)
+'''
+
+
+def tracked_files() -> List[str]:
+    out = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, check=True)
+    return [f for f in out.stdout.decode().split("\0") if f]
+
+
+def test_core_sim_and_tools_import_without_ros() -> None:
+    """Every module below these packages, found by walking them: no hand-made list."""
+    out = subprocess.run([sys.executable, "-c", BLOCK_ROS, ROOT] + list(ROS_FREE),
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert int(out.stdout) >= 20   # the walk found the modules (it cannot pass on nothing)
+
+
+def test_sim_and_tools_use_only_public_names_of_the_core() -> None:
+    private = re.compile(r"\b(protocol|link|command|keepalive|kinematics|odometry|settings|"
+                         r"chassis|ctrlcmd|ramp)\._[a-z]|from \.\.core[\w.]* import .*\b_[a-z]")
+    for sub in ("sim", "tools", "ros"):
+        folder = os.path.join(ROOT, "mctrl_node", sub)
+        for name in sorted(os.listdir(folder)):
+            if name.endswith(".py"):
+                text = open(os.path.join(folder, name), encoding="utf-8").read()
+                assert not private.search(text), "{}/{}: {}".format(
+                    sub, name, private.search(text).group(0))
+
+
+#: What a clone must never point at: files outside it and the channel we work through.
+OUTSIDE = re.compile(r"shared/(spec|seed|hooks)|\.\./shared|VENDOR_INTERFACE|PROTOCOL\.md|"
+                     r"\bissue \"|\(issue \d|issue #\d|/work/")
+
+
+def test_no_tracked_file_refers_outside_the_repository() -> None:
+    hits = []
+    for path in tracked_files():
+        full = os.path.join(ROOT, path)
+        if path.endswith(".bag") or not os.path.isfile(full):
+            continue
+        with open(full, encoding="utf-8", errors="replace") as f:
+            for number, line in enumerate(f, 1):
+                if OUTSIDE.search(line) and path != "test/test_layout.py":
+                    hits.append("{}:{}: {}".format(path, number, line.strip()[:100]))
+    assert not hits, "\n".join(hits)
+
+
+def test_the_outside_pattern_catches_what_it_must() -> None:
+    for text in ("see shared/spec/PROTOCOL.md", "VENDOR_INTERFACE.md", "(issue 4)",
+                 'per issue "Measured"', "../shared/seed/x.txt"):
+        assert OUTSIDE.search(text), text
+    assert not OUTSIDE.search("see docs/protocol.md, section 5.1")
+
+
+def test_docs_referred_to_exist() -> None:
+    for path in tracked_files():
+        if path.endswith(".bag"):
+            continue
+        text = open(os.path.join(ROOT, path), encoding="utf-8", errors="replace").read()
+        for ref in set(re.findall(r"docs/[\w-]+\.md", text)):
+            assert os.path.isfile(os.path.join(ROOT, ref)), "{} names {}".format(path, ref)
+
+
+def test_scripts_holds_only_the_installed_executables() -> None:
+    assert sorted(os.listdir(os.path.join(ROOT, "scripts"))) == sorted(EXECUTABLES)
+    for name in EXECUTABLES:
+        text = open(os.path.join(ROOT, "scripts", name), encoding="utf-8").read()
+        assert len(text.splitlines()) <= 10, name   # a shim; the code is in mctrl_node
+
+
+@pytest.mark.parametrize("name,module", [("mctrl-sim", "--help"), ("mctrl-tool", "--help")])
+def test_executables_run_from_a_clone_with_the_system_python(name: str, module: str) -> None:
+    out = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", name), module],
+                         capture_output=True, text=True, timeout=60, cwd="/")
+    assert out.returncode == 0, out.stderr
+    assert "usage: " + name in out.stdout
+
+
+def classes(tree: ast.AST) -> Iterator[Tuple[str, int]]:
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ClassDef):
+            yield node.name, node.end_lineno - node.lineno + 1
+
+
+def test_no_class_of_the_runtime_code_is_over_200_lines() -> None:
+    big = []
+    for folder, _, names in os.walk(os.path.join(ROOT, "mctrl_node")):
+        for name in names:
+            if name.endswith(".py"):
+                path = os.path.join(folder, name)
+                tree = ast.parse(open(path, encoding="utf-8").read())
+                big += ["{}: {} ({} lines)".format(os.path.relpath(path, ROOT), cls, n)
+                        for cls, n in classes(tree) if n > MAX_CLASS_LINES]
+    assert not big, big
