@@ -23,7 +23,8 @@ from typing import Dict, List, Optional
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-from mctrl_node import emulator, harness, protocol as p  # noqa: E402
+from mctrl_node.core import protocol as p
+from mctrl_node.sim import emulator, harness  # noqa: E402
 
 KINDS = ("node", "relay")
 LINE_FPS = 115200 / (p.FEEDBACK_LEN * p.BITS_PER_BYTE)        # 221.5 feedback frames/s
@@ -81,7 +82,7 @@ class Rig:
 
     def start(self, kind: str, feedback_rate: float = 20.0) -> None:
         self.emu = emulator.Emulator(history=400000).start()
-        self.emu.silent = True
+        self.emu.faults.silent = True
         if kind == "node":
             cmd = ["rosrun", "MCtrlNode", "MCtrlNode", self.emu.path, "115200", "1", "1"]
         else:
@@ -247,7 +248,7 @@ def bench_startup(core: harness.RosCore, workdir: str, runs: int) -> Dict[str, f
     times = []
     for i in range(runs):
         emu = emulator.Emulator().start()
-        emu.silent = True
+        emu.faults.silent = True
         t0 = time.monotonic()
         proc = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"],
                              core.env(), os.path.join(workdir, "startup{}.log".format(i)))

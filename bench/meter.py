@@ -17,7 +17,7 @@ import tty
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from mctrl_node import protocol as p  # noqa: E402
+from mctrl_node.core import protocol as p  # noqa: E402
 
 
 def main() -> int:

@@ -17,7 +17,7 @@ import rospy  # noqa: E402
 import serial  # noqa: E402
 from dgvmsg.msg import DriverVelocity, Encounter, EncounterV  # noqa: E402
 
-from mctrl_node import protocol  # noqa: E402
+from mctrl_node.core import protocol  # noqa: E402
 
 
 def main() -> int:
