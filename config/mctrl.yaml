@@ -78,5 +78,11 @@ battery_warn_percentage: 30.0
 battery_error_percentage: 15.0
 # no valid feedback for this long with the port open: ERROR [s]
 feedback_timeout: 0.5
+
+# --- field records
+# record every byte both ways to this file (docs/capture.md); empty = off
+capture: ""
+# size cap of the capture file [MiB]
+capture_max_mb: 64.0
 # diagnostics publishing period (read by diagnostic_updater) [s]
 diagnostic_period: 1.0

@@ -20,6 +20,7 @@ from typing import Callable, Optional
 import serial
 
 from . import protocol
+from .capture import FROM_CONTROLLER, TO_CONTROLLER
 
 LOG = logging.getLogger(__name__)
 
@@ -31,6 +32,8 @@ READ_CHUNK = 4096
 
 FrameCallback = Callable[[protocol.Feedback, float], None]
 StateCallback = Callable[[bool], None]
+#: Sees every chunk read (``<``) and every frame written (``>``): a capture.
+Tap = Callable[[str, bytes], None]
 
 
 class LinkError(Exception):
@@ -119,7 +122,7 @@ class SerialLink:
                  on_frame: FrameCallback, on_connection: Optional[StateCallback] = None,
                  parser: Optional[protocol.FeedbackParser] = None,
                  retry_interval: float = RETRY_INTERVAL, read_timeout: float = READ_TIMEOUT,
-                 write_timeout: float = WRITE_TIMEOUT,
+                 write_timeout: float = WRITE_TIMEOUT, tap: Optional[Tap] = None,
                  logger: logging.Logger = LOG) -> None:
         self.port = port
         self.baud = baud
@@ -127,6 +130,7 @@ class SerialLink:
         self.stats = LinkStats()
         self._on_frame = on_frame
         self._on_connection = on_connection
+        self._tap = tap
         self._retry = retry_interval
         self._read_timeout = read_timeout
         self._write_timeout = write_timeout
@@ -219,6 +223,8 @@ class SerialLink:
             self._broken()
             return False
         self.stats.frames_written += 1
+        if self._tap is not None:
+            self._tap(TO_CONTROLLER, frame)
         return True
 
     def _broken(self) -> None:
@@ -305,6 +311,8 @@ class SerialLink:
         if not data:
             return
         now = time.monotonic()
+        if self._tap is not None:
+            self._tap(FROM_CONTROLLER, data)
         frames = self.parser.feed(data)
         if frames:
             self.stats.last_frame_time = now

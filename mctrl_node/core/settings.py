@@ -212,6 +212,10 @@ class Settings:
     battery_error_percentage: float = param(15.0, percentage, "%", "diagnostics ERROR below this")
     feedback_timeout: float = param(0.5, positive, "s",
                                     "no valid feedback for this long with the port open: ERROR")
+    # field records
+    capture: str = param("", text, "", "record every byte both ways to this file "
+                         "(docs/capture.md); empty = off")
+    capture_max_mb: float = param(64.0, positive, "MiB", "size cap of the capture file")
 
 
 PARAM_NAMES: Tuple[str, ...] = tuple(f.name for f in fields(Settings))

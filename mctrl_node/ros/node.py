@@ -22,6 +22,7 @@ from geometry_msgs.msg import Twist
 from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse
 
 from ..core import chassis, ctrlcmd, kinematics, protocol
+from ..core.capture import CaptureWriter
 from ..core.command import Drive
 from ..core.keepalive import KeepaliveWriter
 from ..core.link import LinkError, SerialLink
@@ -53,13 +54,16 @@ def geometry_of(s: Settings) -> kinematics.Geometry:
 class MCtrlNode:
     """Binds the link, the keepalive writer and the state publishers to ROS."""
 
-    def __init__(self, settings: Settings, opened: Optional[serial.Serial] = None) -> None:
+    def __init__(self, settings: Settings, opened: Optional[serial.Serial] = None,
+                 capture: Optional[CaptureWriter] = None) -> None:
         self.settings = s = settings
         self.log = logging.getLogger("rosout.mctrl")
         self.drive = make_drive(s)
+        self.capture = capture
         self.link = SerialLink(s.port, s.baud, on_frame=self._on_frame,
                                on_connection=self._on_connection,
                                parser=protocol.FeedbackParser(s.feedback_length_bytes),
+                               tap=self._record if capture is not None else None,
                                logger=logging.getLogger("rosout.mctrl_link"))
         if opened is not None:
             if opened.port == s.port and opened.baudrate == s.baud:
@@ -156,6 +160,15 @@ class MCtrlNode:
         if up:
             self.writer.poke()   # first frame at once: a stop, until a fresh command
 
+    def _record(self, direction: str, data: bytes) -> None:
+        cap = self.capture
+        assert cap is not None
+        was_capped = cap.capped
+        cap.record(direction, data)
+        if cap.capped and not was_capped:
+            rospy.logwarn("capture %s reached its size cap (~capture_max_mb %.0f MiB): "
+                          "recording stopped", cap.path, self.settings.capture_max_mb)
+
     # --- wire -> ROS -------------------------------------------------------------------
     def _on_frame(self, fb: protocol.Feedback, t: float) -> None:
         stamp = rospy.Time.now()
@@ -197,8 +210,21 @@ class MCtrlNode:
         self.master_watch.stop()
         for sub in self._subs:
             sub.unregister()
+        if self.capture is not None:
+            self.capture.close()
         if sent:
             self.log.info("stop frame sent, serial port closed")
+
+
+def open_capture(s: Settings) -> Optional[CaptureWriter]:
+    """The capture file ``~capture`` names, or None when it is off."""
+    if not s.capture:
+        return None
+    cap = CaptureWriter(s.capture, port=s.port, baud=s.baud,
+                        max_bytes=int(s.capture_max_mb * 1024 * 1024))
+    rospy.loginfo("capturing the serial traffic to %s (cap %.0f MiB)", s.capture,
+                  s.capture_max_mb)
+    return cap
 
 
 def warn_about_settings(s: Settings) -> None:
@@ -273,7 +299,14 @@ def run(args: dict, opened: Optional[serial.Serial]) -> int:
     # The GIL is handed between threads every 5 ms by default; a command waiting for the
     # writer thread should not wait that long behind the reader.
     sys.setswitchinterval(0.001)
-    node = MCtrlNode(settings, opened)
+    try:
+        capture = open_capture(settings)
+    except OSError as err:
+        rospy.logfatal("cannot write the capture file %s: %s", settings.capture, err)
+        print("MCtrlNode: cannot write the capture file {}: {} (check ~capture)".format(
+            settings.capture, err.strerror or err), file=sys.stderr)
+        return 1
+    node = MCtrlNode(settings, opened, capture)
     node.start()
     try:
         rospy.spin()

@@ -17,6 +17,7 @@ from ..core import protocol
 from .faults import SPLIT_PAUSE, Faults
 from .firmware import Firmware
 from .pty_port import PtyPort
+from .replay import Replay
 
 FEEDBACK_RATE = 20.0
 #: Physics step while waiting for bytes, s.
@@ -34,13 +35,16 @@ class Emulator:
     """The controller side of the serial protocol, on a pty.
 
     ``firmware`` holds the chassis state (set what it reports with
-    ``firmware.set_reported``), ``faults`` the fault switches, ``port`` the pty.
+    ``firmware.set_reported``), ``faults`` the fault switches, ``port`` the pty. With
+    ``replay`` the feedback comes from a capture instead of the firmware model.
     """
 
     def __init__(self, *, feedback_rate: float = FEEDBACK_RATE,
                  link_path: Optional[str] = None, history: int = 100000,
-                 clock: Callable[[], float] = time.monotonic, **firmware: Any) -> None:
+                 clock: Callable[[], float] = time.monotonic,
+                 replay: Optional[Replay] = None, **firmware: Any) -> None:
         self.feedback_rate = feedback_rate
+        self.replay = replay
         self.firmware = Firmware(**firmware)
         self.faults = Faults()
         self.port = PtyPort(link_path)
@@ -130,7 +134,6 @@ class Emulator:
 
     # --- the loop ----------------------------------------------------------------------
     def _run(self) -> None:
-        period = 1.0 / self.feedback_rate
         next_fb = self._clock()
         while not self._stop.is_set():
             fd = self.port.fd
@@ -152,11 +155,19 @@ class Emulator:
             now = self._clock()
             self.firmware.advance(now)
             if now >= next_fb:
-                next_fb += period
-                if next_fb <= now:
-                    next_fb = now + period
-                if not self.faults.silent:
-                    self._send_feedback()
+                next_fb = self._emit(now, next_fb)
+
+    def _emit(self, now: float, due: float) -> float:
+        """Send what is due at ``now``; return when the next feedback is due."""
+        if self.replay is not None:
+            for chunk in self.replay.take(now):
+                self.bytes_dropped += self.port.write(chunk)
+            upcoming = self.replay.next_due()
+            return now + TICK if upcoming is None else upcoming
+        if not self.faults.silent:
+            self._send_feedback()
+        period = 1.0 / self.feedback_rate
+        return due + period if due + period > now else now + period
 
     def _receive(self, data: bytes) -> None:
         now = self._clock()

@@ -1,4 +1,9 @@
-"""``mctrl-sim``: run the emulated controller until Ctrl-C (no ROS needed)."""
+"""``mctrl-sim``: run the emulated controller until Ctrl-C (no ROS needed).
+
+With ``--replay FILE`` it plays the controller side of a capture instead of its physics
+model, from the host's first control frame on, and at the end sets the capture's host
+side beside what the host sent this time.
+"""
 from __future__ import annotations
 
 import argparse
@@ -8,8 +13,12 @@ import sys
 import threading
 from typing import List, Optional
 
+import time
+
 from ..core import chassis, protocol
+from ..core.capture import CaptureError, load_capture
 from . import emulator
+from .replay import Replay, compare
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -32,6 +41,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="length byte of feedback frames (default 0x%(default)02X)")
     p.add_argument("--status", action="store_true",
                    help="print the commanded and actual RPM once a second")
+    p.add_argument("--replay", metavar="FILE",
+                   help="play the controller side of a capture (mctrl-tool capture, or the "
+                        "node's ~capture) with its timing, from the host's first frame on")
+    p.add_argument("--speed", type=float, default=1.0,
+                   help="replay speed factor (default %(default)s)")
+    p.add_argument("--loop", action="store_true", help="replay again and again until Ctrl-C")
     return p
 
 
@@ -46,10 +61,17 @@ def main(argv: Optional[List[str]] = None) -> int:
         print("mctrl-sim: --link {} exists and is not a symlink; choose another path"
               .format(args.link), file=sys.stderr)
         return 2
+    replay = None
+    if args.replay:
+        try:
+            replay = Replay(load_capture(args.replay), speed=args.speed, loop=args.loop)
+        except (CaptureError, ValueError) as err:
+            print("mctrl-sim: {}".format(err), file=sys.stderr)
+            return 2
     emu = emulator.Emulator(feedback_rate=args.rate, gear_ratio=args.gear_ratio,
                             wheel_diameter=args.wheel_diameter,
                             wheel_separation=args.wheel_separation,
-                            length_byte=args.length_byte, link_path=args.link)
+                            length_byte=args.length_byte, link_path=args.link, replay=replay)
     done = threading.Event()
     signal.signal(signal.SIGINT, lambda *_: done.set())
     signal.signal(signal.SIGTERM, lambda *_: done.set())
@@ -58,6 +80,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     print("mctrl-sim: controller emulated on {} (tty {}); Ctrl-C to stop".format(
         path, emu.slave_name), file=sys.stderr, flush=True)
     try:
+        if replay is not None:
+            play(emu, replay, done)
+            return 0
         while not done.wait(1.0):
             if args.status:
                 fw = emu.firmware
@@ -69,3 +94,20 @@ def main(argv: Optional[List[str]] = None) -> int:
     finally:
         emu.stop()
     return 0
+
+
+def play(emu: emulator.Emulator, replay: Replay, done: threading.Event) -> None:
+    """Start the replay at the host's first control frame; report when it ends."""
+    print("mctrl-sim: replaying {} chunks at {:g}x{}; waiting for the host's first frame"
+          .format(len(replay.chunks), replay.speed, ", looping" if replay.loop else ""),
+          file=sys.stderr, flush=True)
+    while not done.is_set() and not emu.received:
+        done.wait(0.02)
+    replay.start(time.monotonic())
+    while not done.is_set() and not replay.done.wait(0.1):
+        pass
+    print("mctrl-sim: replay {} ({} chunks sent, {} round(s))".format(
+        "finished" if replay.done.is_set() else "stopped", replay.sent, replay.rounds),
+        file=sys.stderr)
+    now = [r.command for r in list(emu.received)]
+    print("mctrl-sim: " + compare(replay.host_commands, now), file=sys.stderr, flush=True)

@@ -148,6 +148,10 @@ def cmd_stop(args: argparse.Namespace, out: TextIO) -> int:
 
 def cmd_decode(args: argparse.Namespace, out: TextIO) -> int:
     """Exit status 0 for a valid frame, 1 when its checksum or length byte is wrong."""
+    if args.capture:
+        return decode_capture_file(args.capture, out)
+    if not args.hex:
+        raise ToolError("decode needs a frame's bytes (decode 66 AA 0B ...) or --capture FILE")
     try:
         lines = explain(parse_hex(args.hex))
     except FrameError as err:
@@ -155,6 +159,48 @@ def cmd_decode(args: argparse.Namespace, out: TextIO) -> int:
     for line in lines:
         print(line, file=out)
     return 1 if is_bad(lines) else 0
+
+
+def decode_capture_file(path: str, out: TextIO) -> int:
+    """A capture frame by frame; exit status 1 when it holds bad checksums or lengths."""
+    from .capture import CaptureError, decode_capture
+    try:
+        _, bad = decode_capture(path, out)
+    except CaptureError as err:
+        raise ToolError(str(err)) from None
+    return 1 if bad else 0
+
+
+def cmd_capture(args: argparse.Namespace, out: TextIO) -> int:
+    """Record what the controller sends until Ctrl-C or --for."""
+    from ..core.capture import CaptureWriter
+    try:
+        writer = CaptureWriter(args.file, port=args.port, baud=args.baud,
+                               max_bytes=int(args.max_mb * 1024 * 1024))
+    except OSError as err:
+        raise ToolError("cannot write {}: {}".format(args.file, err.strerror or err)) from None
+    feed = LatestFeedback()
+    link = SerialLink(args.port, args.baud, on_frame=feed, tap=writer.record)
+    try:
+        link.open_once()
+    except LinkError as err:
+        writer.close()
+        raise ToolError(str(err)) from None
+    stopper = Stopper()
+    link.start()
+    print("capturing {} to {} (the tool sends nothing); Ctrl-C stops".format(
+        args.port, args.file), file=out, flush=True)
+    end = None if args.seconds is None else time.monotonic() + args.seconds
+    try:
+        while not stopper.event.wait(0.1):
+            if (end is not None and time.monotonic() >= end) or writer.capped:
+                break
+    finally:
+        link.close()
+        writer.close()
+    print("captured {} feedback frames, {} bytes written{}".format(
+        feed.count, writer.written, " (SIZE CAP REACHED)" if writer.capped else ""), file=out)
+    return 0
 
 
 def cmd_encode(args: argparse.Namespace, out: TextIO) -> int:
@@ -208,9 +254,17 @@ def build_parser() -> argparse.ArgumentParser:
     d.set_defaults(fn=cmd_drive)
     s = with_port("stop", "send one stop frame (both sides braked)")
     s.set_defaults(fn=cmd_stop)
-    de = sub.add_parser("decode", help="explain a frame field by field")
-    de.add_argument("hex", nargs="+", help="the frame's bytes in hex, e.g. 66 AA 0B ...")
+    de = sub.add_parser("decode", help="explain a frame field by field, or a capture")
+    de.add_argument("hex", nargs="*", help="the frame's bytes in hex, e.g. 66 AA 0B ...")
+    de.add_argument("--capture", metavar="FILE",
+                    help="print a capture frame by frame, flagging gaps, resyncs, bad checksums")
     de.set_defaults(fn=cmd_decode)
+    ca = with_port("capture", "record the controller's traffic to a file (docs/capture.md)")
+    ca.add_argument("file", help="the capture file to write")
+    ca.add_argument("--for", dest="seconds", type=float, help="stop after SECONDS")
+    ca.add_argument("--max-mb", type=float, default=64.0,
+                    help="size cap in MiB: recording stops there (default %(default)s)")
+    ca.set_defaults(fn=cmd_capture)
     en = sub.add_parser("encode", help="print the control frame for a speed")
     en.add_argument("--rpm", nargs=2, type=_rpm, required=True, metavar=("L", "R"))
     en.add_argument("--free", action="store_true", help="a side at 0 coasts instead of braking")

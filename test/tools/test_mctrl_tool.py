@@ -117,3 +117,51 @@ def test_plot_without_the_topics_says_so(tmp_path) -> None:
     bag = os.path.join(ROOT, "test", "ros", "bags", "ctrlcmd.bag")
     out = run("plot", bag, "-o", str(tmp_path / "x.png"))
     assert out.returncode == 1 and "has none of /odom" in out.stderr
+
+
+CAPTURE = os.path.join(ROOT, "test", "ros", "captures", "drive.cap")
+
+
+def test_decode_capture_flags_what_a_technician_looks_for() -> None:
+    out = run("decode", "--capture", CAPTURE)
+    assert out.returncode == 1                       # it holds a bad checksum
+    lines = out.stdout.splitlines()
+    assert "< 119 frames; 0 gaps, 2 resyncs, 1 bad checksums, 0 bad length bytes" in lines
+    assert "> 60 frames; 0 gaps, 0 resyncs, 0 bad checksums, 0 bad length bytes" in lines
+    assert any("RESYNC: 7 byte(s) skipped" in ln for ln in lines)
+    assert any("BAD CHECKSUM" in ln for ln in lines)
+    assert any(ln.split()[1:5] == [">", "control", "L", "+600"] for ln in lines)
+
+
+def test_decode_capture_flags_a_gap_in_the_keepalive(tmp_path) -> None:
+    from mctrl_node.core.capture import MAGIC, format_chunk
+    path = tmp_path / "gap.cap"
+    stop = p.stop_frame()
+    path.write_text(MAGIC + "\n" + format_chunk(0.0, ">", stop) + format_chunk(0.1, ">", stop)
+                    + format_chunk(0.75, ">", stop))
+    out = run("decode", "--capture", str(path))
+    assert out.returncode == 0
+    assert "GAP: 650 ms without a frame in this direction (over the controller's 500 ms" \
+        in out.stdout
+
+
+def test_capture_records_the_controller_and_decode_reads_it(emu: emulator.Emulator,
+                                                           tmp_path) -> None:
+    path = str(tmp_path / "field.cap")
+    emu.firmware.set_reported(soc=66)
+    out = run("capture", emu.path, path, "--for", "1.0")
+    assert out.returncode == 0, out.stderr
+    assert "capturing {} to {}".format(emu.path, path) in out.stdout
+    assert not emu.received                          # the tool sent nothing
+    dec = run("decode", "--capture", path)
+    assert dec.returncode == 0 and "bat 66%" in dec.stdout
+    assert int(dec.stdout.split("< ")[-1].split()[0]) >= 10
+
+
+def test_capture_errors_are_one_line(tmp_path) -> None:
+    out = run("capture", "/dev/ttyMCTRL-none", str(tmp_path / "x.cap"))
+    assert out.returncode == 1 and "does not exist" in out.stderr
+    out = run("decode", "--capture", str(tmp_path / "none.cap"))
+    assert out.returncode == 1 and "cannot read" in out.stderr and "Traceback" not in out.stderr
+    out = run("decode")
+    assert out.returncode == 1 and "--capture FILE" in out.stderr
