@@ -30,7 +30,7 @@ DEBIAN_PKGS="python3-rospy python3-rostopic python3-roslaunch python3-rosbag pyt
   ros-message-generation ros-message-runtime python3-std-msgs ros-std-msgs libstd-msgs-dev
   python3-serial python3-venv python3-pip python3-geometry-msgs python3-nav-msgs
   python3-sensor-msgs python3-diagnostic-msgs python3-diagnostic-updater python3-tf2-ros
-  python3-std-srvs"
+  python3-std-srvs tmux"
 NOETIC_PKGS="ros-noetic-rospy ros-noetic-rostopic ros-noetic-roslaunch ros-noetic-rosbag
   ros-noetic-rosmsg ros-noetic-rosnode ros-noetic-rosbash ros-noetic-catkin
   ros-noetic-message-generation ros-noetic-message-runtime ros-noetic-std-msgs

@@ -100,6 +100,15 @@ def read_burst(ser: serial.Serial, timeout: float) -> bytes:
     return data
 
 
+def try_open(link: "SerialLink") -> Optional[str]:
+    """Open the link's port; None on success, else the one-line reason."""
+    try:
+        link.open_once()
+    except LinkError as err:
+        return str(err)
+    return None
+
+
 class LinkStats:
     """Counters of the link; read them from any thread (plain ints)."""
 
@@ -242,14 +251,6 @@ class SerialLink:
                 pass
 
     # --- reading -------------------------------------------------------------------------
-    def _try_open(self) -> Optional[str]:
-        """Open the port; None on success, else the one-line reason."""
-        try:
-            self.open_once()
-        except LinkError as err:
-            return str(err)
-        return None
-
     def _close_port(self) -> None:
         with self._lock:
             ser, self._serial = self._serial, None
@@ -267,7 +268,7 @@ class SerialLink:
         try:
             while not self._stop.is_set():
                 if self._serial is None:
-                    err = self._try_open()
+                    err = try_open(self)
                     if err is not None:
                         if err != self._last_error:
                             self._log.error("%s; retrying every %.0f s", err, self._retry)

@@ -203,6 +203,14 @@ def cmd_capture(args: argparse.Namespace, out: TextIO) -> int:
     return 0
 
 
+def cmd_panel(args: argparse.Namespace, out: TextIO) -> int:
+    """The full-screen panel; needs a terminal."""
+    if not (sys.stdin.isatty() and out.isatty()):
+        raise ToolError("panel needs a terminal (run it in a shell, not through a pipe)")
+    from .panel import run_panel
+    return run_panel(args.port, args.baud)
+
+
 def cmd_encode(args: argparse.Namespace, out: TextIO) -> int:
     left, right = args.rpm
     idle = p.MOTOR_FREE if args.free else p.MOTOR_STOP
@@ -259,6 +267,8 @@ def build_parser() -> argparse.ArgumentParser:
     de.add_argument("--capture", metavar="FILE",
                     help="print a capture frame by frame, flagging gaps, resyncs, bad checksums")
     de.set_defaults(fn=cmd_decode)
+    pa = with_port("panel", "full-screen panel: drive with keys, watch every field")
+    pa.set_defaults(fn=cmd_panel)
     ca = with_port("capture", "record the controller's traffic to a file (docs/capture.md)")
     ca.add_argument("file", help="the capture file to write")
     ca.add_argument("--for", dest="seconds", type=float, help="stop after SECONDS")
