@@ -3,7 +3,7 @@ SHELL := /bin/bash
 RUN := dev/rosenv
 PYTEST := .venv/bin/python -m pytest
 
-.PHONY: setup demo sim test bench soak clean
+.PHONY: setup demo sim test test-debian13 test-py38 bench soak clean
 
 setup:
 	@bash dev/setup.sh
@@ -16,6 +16,13 @@ sim: setup
 
 test: setup
 	@$(RUN) $(PYTEST) test
+
+# The CI legs: a fresh Debian 13 root, and the suite on Noetic's Python 3.8.
+test-debian13:
+	@bash dev/legs/debian13.sh
+
+test-py38:
+	@bash dev/legs/py38.sh
 
 clean:
 	rm -rf build .venv .pytest_cache .hypothesis

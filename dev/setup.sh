@@ -1,15 +1,24 @@
 #!/usr/bin/env bash
 # Idempotent set-up for `make demo` / `make test`:
-#   1. ROS 1: /opt/ros/noetic on Ubuntu 20.04, or Debian 12's own packages (installed here);
+#   1. ROS 1: an existing /opt/ros/noetic (Ubuntu 20.04) or /opt/ros/one (ROS-O), with the
+#      few packages we need installed if missing; otherwise Debian's own ROS 1 packages
+#      where apt can install them (Debian 12, Debian 13, Ubuntu 22.04/24.04);
 #   2. the test venv (.venv, sees the system's rospy);
 #   3. a private catkin workspace (build/ws, git-ignored) with MCtrlNode and dgvmsg.
 # Quiet when there is nothing to do; every step's log is kept under build/.
+# The Python 3.8 leg (dev/legs/py38.sh) sets these; nobody else needs to:
+#   MCTRL_PYTHON  interpreter of the workspace and the node   (default /usr/bin/python3)
+#   MCTRL_VENV    the test venv                               (default .venv)
+#   MCTRL_WS      the private workspace                        (default build/ws)
+#   MCTRL_REQUIREMENTS  pip requirements of the venv          (default test/requirements.txt)
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build="$repo/build"
-ws="$build/ws"
-venv="$repo/.venv"
+ws="${MCTRL_WS:-$build/ws}"
+venv="${MCTRL_VENV:-$repo/.venv}"
+python="${MCTRL_PYTHON:-/usr/bin/python3}"
+req="${MCTRL_REQUIREMENTS:-$repo/test/requirements.txt}"
 # ROS tools must run on the system Python (a pyenv/conda python3 cannot see rospy).
 export PATH="/usr/bin:/bin:$PATH"
 mkdir -p "$build"
@@ -24,59 +33,69 @@ as_root() {
 }
 
 # --- 1. ROS ------------------------------------------------------------------------------
-NOETIC=/opt/ros/noetic/setup.bash
+ROS_SETUPS="/opt/ros/noetic/setup.bash /opt/ros/one/setup.bash"
+# What we use, by Debian's names; /opt/ros distributions name them ros-DISTRO-*.
 DEBIAN_PKGS="python3-rospy python3-rostopic python3-roslaunch python3-rosbag python3-rosmsg
   python3-rosnode python3-rosmaster python3-rosparam python3-rosservice rosbash catkin
   ros-message-generation ros-message-runtime python3-std-msgs ros-std-msgs libstd-msgs-dev
   python3-serial python3-venv python3-pip python3-geometry-msgs python3-nav-msgs
   python3-sensor-msgs python3-diagnostic-msgs python3-diagnostic-updater python3-tf2-ros
   python3-std-srvs tmux"
-NOETIC_PKGS="ros-noetic-rospy ros-noetic-rostopic ros-noetic-roslaunch ros-noetic-rosbag
-  ros-noetic-rosmsg ros-noetic-rosnode ros-noetic-rosbash ros-noetic-catkin
-  ros-noetic-message-generation ros-noetic-message-runtime ros-noetic-std-msgs
-  ros-noetic-geometry-msgs ros-noetic-nav-msgs ros-noetic-sensor-msgs ros-noetic-std-srvs
-  ros-noetic-diagnostic-msgs ros-noetic-diagnostic-updater ros-noetic-tf2-ros
-  python3-serial python3-venv python3-pip"
+OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosbash catkin message-generation
+  message-runtime std-msgs geometry-msgs nav-msgs sensor-msgs std-srvs diagnostic-msgs
+  diagnostic-updater tf2-ros"
+OPT_SYSTEM_PKGS="python3-serial python3-venv python3-pip tmux"
 
-missing_pkgs() {
-  local p
-  for p in "$@"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
-  done
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
+missing_pkgs() { local p; for p in "$@"; do installed "$p" || echo "$p"; done; }
+installable() { apt-cache policy "$1" 2>/dev/null | grep -q "Candidate: [^(]"; }
+
+apt_install() {
+  say "installing $*"
+  export DEBIAN_FRONTEND=noninteractive
+  { as_root apt-get update -qq && as_root apt-get install -y -qq "$@"; } >"$build/apt.log" 2>&1 \
+    || { tail -20 "$build/apt.log" >&2; die "apt-get failed (log: build/apt.log)"; }
 }
 
-if [ -f "$NOETIC" ]; then
-  pkgs=$NOETIC_PKGS
-elif [ -f /etc/debian_version ] && grep -qE '^VERSION_ID="?12' /etc/os-release 2>/dev/null; then
-  pkgs=$DEBIAN_PKGS
-else
-  pkgs=""
-  command -v roscore >/dev/null || die "no ROS 1 found: install ROS Noetic (Ubuntu 20.04) or use Debian 12, see README.md"
-fi
-if [ -n "$pkgs" ]; then
-  # shellcheck disable=SC2086
-  need=$(missing_pkgs $pkgs | tr '\n' ' ')
-  if [ -n "${need// /}" ]; then
-    say "installing $need"
-    export DEBIAN_FRONTEND=noninteractive
-    # shellcheck disable=SC2086
-    { as_root apt-get update -qq && as_root apt-get install -y -qq $need; } >"$build/apt.log" 2>&1 \
-      || { tail -20 "$build/apt.log" >&2; die "apt-get failed (log: build/apt.log)"; }
+ros_setup=""
+for f in $ROS_SETUPS; do [ -f "$f" ] && { ros_setup=$f; break; }; done
+if [ -n "$ros_setup" ]; then
+  distro=$(basename "$(dirname "$ros_setup")")
+  pkgs="$OPT_SYSTEM_PKGS"
+  for p in $OPT_ROS_PKGS; do pkgs="$pkgs ros-$distro-$p"; done
+elif command -v apt-get >/dev/null; then
+  pkgs="$DEBIAN_PKGS"
+  if ! installed python3-rospy && ! installable python3-rospy; then
+    # a fresh system may have no package lists yet: read them once before deciding
+    as_root apt-get update -qq >"$build/apt.log" 2>&1 || true
   fi
+  installed python3-rospy || installable python3-rospy || die "no ROS 1 found: looked for" \
+    "$ROS_SETUPS and for Debian's ROS 1 packages (python3-rospy, catkin) in apt; install ROS" \
+    "Noetic (Ubuntu 20.04) or ROS-O, or use Debian 12/13 or Ubuntu 22.04/24.04"
+else
+  die "no ROS 1 found: looked for $ROS_SETUPS and for apt (Debian's ROS 1 packages);" \
+    "install ROS Noetic or ROS-O, or use a Debian/Ubuntu system"
 fi
-# shellcheck disable=SC1090
-[ -f "$NOETIC" ] && source "$NOETIC"
+# shellcheck disable=SC2086
+need=$(missing_pkgs $pkgs | tr '\n' ' ')
+# shellcheck disable=SC2086
+[ -n "${need// /}" ] && apt_install $need
+if [ -n "$ros_setup" ]; then
+  set +u   # ROS's setup scripts read unset variables
+  # shellcheck disable=SC1090
+  source "$ros_setup"
+  set -u
+fi
 
 # --- 2. test venv ------------------------------------------------------------------------
-req="$repo/test/requirements.txt"
 stamp="$venv/.requirements.stamp"
 if [ ! -x "$venv/bin/python" ]; then
-  say "creating the test venv in .venv"
-  /usr/bin/python3 -m venv --system-site-packages "$venv" >"$build/venv.log" 2>&1 \
-    || { cat "$build/venv.log" >&2; die "cannot create the venv"; }
+  say "creating the test venv in ${venv#"$repo"/}"
+  "$python" -m venv --system-site-packages "$venv" >"$build/venv.log" 2>&1 \
+    || { cat "$build/venv.log" >&2; die "cannot create the venv with $python"; }
 fi
 if [ ! -f "$stamp" ] || [ "$req" -nt "$stamp" ]; then
-  say "installing test packages ($(tr '\n' ' ' <"$req"))"
+  say "installing test packages ($(grep -v '^#' "$req" | tr '\n' ' '))"
   "$venv/bin/python" -m pip install -q --disable-pip-version-check -r "$req" >"$build/pip.log" 2>&1 \
     || { tail -20 "$build/pip.log" >&2; die "pip install failed (log: build/pip.log)"; }
   touch "$stamp"
@@ -89,9 +108,9 @@ if [ ! -f "$venv/.atheris.stamp" ]; then
 fi
 
 # --- 3. private catkin workspace -----------------------------------------------------------
-# build/ws/src/MCtrlNode is a real folder of links to the repository's entries (not a
-# link to the repository itself, which holds build/): rosrun searches the package folder
-# and would otherwise find the workspace again inside it, as a loop and a second copy.
+# $ws/src/MCtrlNode is a real folder of links to the repository's entries (not a link to
+# the repository itself, which holds build/): rosrun searches the package folder and
+# would otherwise find the workspace again inside it, as a loop and a second copy.
 pkg="$ws/src/MCtrlNode"
 mkdir -p "$pkg"
 ln -sfn "$repo/dgvmsg" "$ws/src/dgvmsg"
@@ -103,7 +122,7 @@ done
 for link in "$pkg"/*; do   # drop links to entries that were removed
   [ -L "$link" ] && [ ! -e "$link" ] && rm -f "$link"
 done
-if ! (cd "$ws" && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release) \
+if ! (cd "$ws" && catkin_make -DPYTHON_EXECUTABLE="$python" -DCMAKE_BUILD_TYPE=Release) \
     >"$build/catkin.log" 2>&1; then
   tail -30 "$build/catkin.log" >&2
   die "catkin_make failed (log: build/catkin.log)"

@@ -1,7 +1,8 @@
 """``mctrl-tool plot``: one PNG of a recorded run: the odom path, wheel speeds, battery.
 
-Reads the bag with rosbags (pip install rosbags, Python >= 3.10) and draws with
-matplotlib; both are imported only here, so the node never needs them.
+Reads the bag with rosbags (pip install rosbags, Python >= 3.10) or, where that is not
+importable (Noetic's Python 3.8), with ROS's own rosbag module; draws with matplotlib.
+All are imported only here, so the node never needs them.
 """
 from __future__ import annotations
 
@@ -13,15 +14,16 @@ class PlotError(Exception):
     """The bag cannot be plotted; the message says why."""
 
 
-def _load(path: str, topics: Tuple[str, str, str]) -> Dict[str, List[Tuple[float, object]]]:
-    try:
-        from rosbags.highlevel import AnyReader, AnyReaderError
-        from rosbags.rosbag1 import ReaderError
-        from rosbags.typesys import Stores, get_typestore
-    except ImportError:
-        raise PlotError("plot needs rosbags: pip install rosbags (Python >= 3.10)") from None
+Messages = Dict[str, List[Tuple[float, object]]]
+
+
+def load_with_rosbags(path: str, topics: Tuple[str, ...]) -> Messages:
+    """The bag's messages on ``topics`` through rosbags (pip, Python >= 3.10)."""
     from pathlib import Path
-    out: Dict[str, List[Tuple[float, object]]] = {t: [] for t in topics}
+    from rosbags.highlevel import AnyReader, AnyReaderError
+    from rosbags.rosbag1 import ReaderError
+    from rosbags.typesys import Stores, get_typestore
+    out: Messages = {t: [] for t in topics}
     try:
         with AnyReader([Path(path)], default_typestore=get_typestore(Stores.ROS1_NOETIC)) as r:
             conns = [c for c in r.connections if c.topic in out]
@@ -31,6 +33,34 @@ def _load(path: str, topics: Tuple[str, str, str]) -> Dict[str, List[Tuple[float
     except (OSError, ValueError, AnyReaderError, ReaderError) as err:
         raise PlotError("cannot read {}: {}".format(path, err)) from err
     return out
+
+
+def load_with_rosbag(path: str, topics: Tuple[str, ...]) -> Messages:
+    """The same through ROS's own rosbag module (python3-rosbag; Noetic's Python 3.8)."""
+    import rosbag
+    out: Messages = {t: [] for t in topics}
+    try:
+        with rosbag.Bag(path) as bag:
+            for topic, msg, t in bag.read_messages(topics=list(topics)):
+                out[topic].append((t.to_sec(), msg))
+    except (OSError, ValueError, rosbag.ROSBagException) as err:
+        raise PlotError("cannot read {}: {}".format(path, err)) from err
+    return out
+
+
+def _load(path: str, topics: Tuple[str, ...]) -> Messages:
+    """rosbags where it imports, else ROS's rosbag."""
+    try:
+        import rosbags.highlevel  # noqa: F401
+    except ImportError:
+        try:
+            import rosbag  # noqa: F401
+        except ImportError:
+            raise PlotError("plot reads bags with rosbags (pip install rosbags, Python >= "
+                            "3.10) or ROS's rosbag module (apt install python3-rosbag)") \
+                from None
+        return load_with_rosbag(path, topics)
+    return load_with_rosbags(path, topics)
 
 
 def plot_bag(path: str, output: str, *, odom: str = "/odom", joints: str = "/joint_states",

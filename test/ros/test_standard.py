@@ -5,6 +5,7 @@ import math
 import os
 import signal
 import subprocess
+import sys
 import threading
 import time
 from typing import Dict, List, Optional
@@ -136,7 +137,7 @@ def test_square_odometry_matches_the_emulators_truth(square_run) -> None:
 
 def test_plot_of_the_recorded_bag(square_run) -> None:
     out = str(square_run["tmp"] / "run.png")
-    res = subprocess.run([os.path.join(ROOT, ".venv", "bin", "python"),
+    res = subprocess.run([sys.executable,
                           os.path.join(ROOT, "scripts", "mctrl-tool"), "plot",
                           square_run["bag"], "-o", out], capture_output=True, text=True,
                          timeout=120)
@@ -147,6 +148,27 @@ def test_plot_of_the_recorded_bag(square_run) -> None:
     assert "path" in res.stdout and "odom" in res.stdout
     length = float(res.stdout.split("path ")[1].split(" m")[0])
     assert 7.0 < length < 9.0
+
+
+def test_both_bag_readers_read_the_same(square_run) -> None:
+    """rosbags (Python >= 3.10) and ROS's rosbag (Noetic's 3.8) give plot the same data."""
+    from mctrl_node.tools import plot
+    topics = ("/odom", "/joint_states", "/battery")
+    readers = []
+    for name in ("load_with_rosbags", "load_with_rosbag"):
+        try:
+            readers.append(getattr(plot, name)(square_run["bag"], topics))
+        except ImportError:
+            continue           # rosbags is not there on Python 3.8: rosbag alone
+    assert readers
+    for data in readers:
+        assert len(data["/odom"]) > 100 and data["/battery"]
+    for d in readers:
+        assert [m.pose.pose.position.x for _, m in d["/odom"]] == \
+            [m.pose.pose.position.x for _, m in readers[0]["/odom"]]
+        assert [t for t, _ in d["/odom"]] == pytest.approx([t for t, _ in readers[0]["/odom"]],
+                                                           abs=1e-6)
+    assert len(readers) == (2 if sys.version_info >= (3, 10) else 1)
 
 
 # --- limits --------------------------------------------------------------------------------
