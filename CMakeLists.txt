@@ -9,9 +9,9 @@ find_package(catkin REQUIRED)
 find_package(dgvmsg QUIET)
 if(NOT dgvmsg_FOUND)
   message(FATAL_ERROR
-    "\nMCtrlNode: the message package 'dgvmsg' was not found.\n"
+    "\n${PROJECT_NAME}: the message package 'dgvmsg' was not found.\n"
     "It lives inside this repository and catkin does not look inside a package, so link\n"
-    "it into the workspace beside MCtrlNode, then build again:\n"
+    "it into the workspace beside ${PROJECT_NAME}, then build again:\n"
     "    ln -s ${CMAKE_CURRENT_SOURCE_DIR}/dgvmsg ${CMAKE_SOURCE_DIR}/dgvmsg\n"
     "    catkin_make\n")
 endif()
@@ -21,7 +21,18 @@ catkin_python_setup()
 catkin_package(CATKIN_DEPENDS dgvmsg rospy std_msgs)
 
 catkin_install_python(
-  PROGRAMS scripts/MCtrlNode scripts/mctrl-sim scripts/mctrl-tool
+  PROGRAMS scripts/${PROJECT_NAME} scripts/mctrl-sim scripts/mctrl-tool
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config docs launch udev DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
+  # The pytest suite (test/), as `catkin_make run_tests` and `catkin test` run it, with
+  # JUnit XML in the test results folder. It needs the workspace's devel space sourced.
+  set(pytest_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-mctrl.xml")
+  catkin_run_tests_target("pytest" "mctrl" "pytest-mctrl.xml"
+    COMMAND "${PYTHON_EXECUTABLE} -m pytest ${PROJECT_SOURCE_DIR}/test -p no:cacheprovider --junitxml=${pytest_xml}"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

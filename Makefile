@@ -1,9 +1,9 @@
 # The two commands of the README, and their helpers. Each target does its own set-up.
 SHELL := /bin/bash
-RUN := dev/rosenv
+RUN := bash dev/rosenv
 PYTEST := .venv/bin/python -m pytest
 
-.PHONY: setup demo sim test test-debian13 test-py38 bench soak clean
+.PHONY: setup demo sim test test-debian13 test-py38 test-build-tools bench soak clean
 
 setup:
 	@bash dev/setup.sh
@@ -17,12 +17,15 @@ sim: setup
 test: setup
 	@$(RUN) $(PYTEST) test
 
-# The CI legs: a fresh Debian 13 root, and the suite on Noetic's Python 3.8.
+# The CI legs: a fresh Debian 13 root, the suite on Noetic's Python 3.8, every build tool.
 test-debian13:
 	@bash dev/legs/debian13.sh
 
 test-py38:
 	@bash dev/legs/py38.sh
+
+test-build-tools: setup
+	@bash dev/legs/build_tools.sh
 
 clean:
 	rm -rf build .venv .pytest_cache .hypothesis

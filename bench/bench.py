@@ -3,7 +3,7 @@
 
 Prints a table and writes the same as JSON to bench-results/ (git-ignored). The
 emulator stands in for the controller (silent: the benchmark writes the feedback
-itself), a private roscore on loopback for the master, and bench/relay.py for the
+itself), a private roscore on loopback for the master, and bench/floor.py for the
 floor: the least any rospy driver must do on the same path.
 """
 from __future__ import annotations
@@ -26,7 +26,7 @@ sys.path.insert(0, ROOT)
 from mctrl_node.core import protocol as p
 from mctrl_node.sim import emulator, harness  # noqa: E402
 
-KINDS = ("node", "relay")
+KINDS = ("node", "floor")
 LINE_FPS = 115200 / (p.FEEDBACK_LEN * p.BITS_PER_BYTE)        # 221.5 feedback frames/s
 CLK_TCK = os.sysconf("SC_CLK_TCK")
 
@@ -70,7 +70,7 @@ def bench_parser(seconds: float = 2.0) -> Dict[str, float]:
 
 # --- the processes ----------------------------------------------------------------------
 class Rig:
-    """roscore + silent emulator + (node or relay) + this process as a rospy client."""
+    """roscore + silent emulator + (node or floor) + this process as a rospy client."""
 
     def __init__(self, core: harness.RosCore, workdir: str) -> None:
         self.core = core
@@ -86,7 +86,7 @@ class Rig:
         if kind == "node":
             cmd = ["rosrun", "MCtrlNode", "MCtrlNode", self.emu.path, "115200", "1", "1"]
         else:
-            cmd = [sys.executable, os.path.join(ROOT, "bench", "relay.py"), self.emu.path]
+            cmd = [sys.executable, os.path.join(ROOT, "bench", "floor.py"), self.emu.path]
         self.proc = harness.spawn(cmd, self.core.env(), os.path.join(self.workdir, kind + ".log"))
         self.feedback_rate = feedback_rate
 
@@ -273,7 +273,7 @@ def run_rig(core, workdir, rospy, kind: str, commands: int, rate: float) -> Dict
     sub = rospy.Subscriber("/DriverEncounterS", EncounterV, on_fb, queue_size=100,
                            tcp_nodelay=True)
     try:
-        if not (rig.emu.wait_for(lambda: kind == "relay" or len(rig.emu.received) > 0, 30)
+        if not (rig.emu.wait_for(lambda: kind == "floor" or len(rig.emu.received) > 0, 30)
                 and wait(lambda: pub.get_num_connections() > 0
                          and sub.get_num_connections() > 0, 30)):
             raise RuntimeError("{} did not come up; see {}".format(kind, workdir))
@@ -309,7 +309,7 @@ def machine() -> str:
 def table(r: Dict) -> List[str]:
     ms = lambda s: "p50 {:.2f} / p99 {:.2f} / max {:.2f} ms".format(  # noqa: E731
         s["p50"] * 1e3, s["p99"] * 1e3, s["max"] * 1e3)
-    node, floor = r["node"], r["relay"]
+    node, floor = r["node"], r["floor"]
     cl, cf = node["latency"]["command"], floor["latency"]["command"]
     fl, ff = node["latency"]["feedback"], floor["latency"]["feedback"]
     rows = [

@@ -108,20 +108,9 @@ if [ ! -f "$venv/.atheris.stamp" ]; then
 fi
 
 # --- 3. private catkin workspace -----------------------------------------------------------
-# $ws/src/MCtrlNode is a real folder of links to the repository's entries (not a link to
-# the repository itself, which holds build/): rosrun searches the package folder and
-# would otherwise find the workspace again inside it, as a loop and a second copy.
-pkg="$ws/src/MCtrlNode"
-mkdir -p "$pkg"
-ln -sfn "$repo/dgvmsg" "$ws/src/dgvmsg"
-for entry in "$repo"/* "$repo"/.[!.]*; do
-  name=$(basename "$entry")
-  case "$name" in build|dgvmsg|dev|.git|.venv|.ci|.pytest_cache|.hypothesis|'.[!.]*') continue ;; esac
-  [ -e "$entry" ] && ln -sfn "$entry" "$pkg/$name"
-done
-for link in "$pkg"/*; do   # drop links to entries that were removed
-  [ -L "$link" ] && [ ! -e "$link" ] && rm -f "$link"
-done
+# shellcheck source=dev/lib.sh
+. "$repo/dev/lib.sh"
+link_package "$repo" "$ws"
 if ! (cd "$ws" && catkin_make -DPYTHON_EXECUTABLE="$python" -DCMAKE_BUILD_TYPE=Release) \
     >"$build/catkin.log" 2>&1; then
   tail -30 "$build/catkin.log" >&2

@@ -7,7 +7,8 @@
     DriverNode, DriverVelocity (/CtrlCmd) and Encounter, EncounterV (/DriverEncounterS).
   </description>
   <maintainer email="mctrlnode@example.com">MCtrlNode maintainers</maintainer>
-  <license>BSD-3-Clause</license>
+  <license file="LICENSE">BSD-3-Clause</license>
+  <url type="website">https://example.com/mctrlnode</url>
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>

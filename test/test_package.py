@@ -73,7 +73,8 @@ def test_missing_dgvmsg_link_gives_a_clear_cmake_error(tmp_path) -> None:
     # only the system's ROS: not the project's own workspace, where dgvmsg is built
     for var in ("CMAKE_PREFIX_PATH", "ROS_PACKAGE_PATH", "PYTHONPATH", "LD_LIBRARY_PATH",
                 "PKG_CONFIG_PATH"):
-        parts = [p for p in env.get(var, "").split(":") if p and "build/ws" not in p]
+        parts = [p for p in env.get(var, "").split(":")     # no workspace of this clone's
+                 if p and not os.path.realpath(p).startswith(os.path.join(ROOT, "build"))]
         env[var] = ":".join(parts)
     out = subprocess.run(["catkin_make", "-C", str(tmp_path / "ws"), "-DPYTHON_EXECUTABLE=/usr/bin/python3"],
                          cwd=str(tmp_path / "ws"), env=env, capture_output=True, text=True,

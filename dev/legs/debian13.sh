@@ -48,6 +48,6 @@ mount --bind "$repo" "$root/repo" && mount -o remount,bind,ro "$root/repo"
 echo "test-debian13: in the $SUITE root: git clone, make demo, make test"
 chroot "$root" /usr/bin/env -i HOME=/root TERM=dumb LANG=C.UTF-8 \
   PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-  bash -c 'set -e; . /etc/os-release; echo "test-debian13: $PRETTY_NAME, $(python3 --version)"
+  bash -c 'set -e; . /etc/os-release; echo "test-debian13: $PRETTY_NAME"
            git clone -q /repo /root/MCtrlNode && cd /root/MCtrlNode
-           make demo && make test'
+           make demo && echo "test-debian13: $(python3 --version)" && make test'

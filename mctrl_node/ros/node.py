@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import math
+import platform
 import sys
 import time
 from typing import Any, List, Optional
@@ -105,8 +106,8 @@ class MCtrlNode:
         self.master_watch.start()
         s = self.settings
         rospy.loginfo("MCtrlNode: %s at %d baud, directions left %+d right %+d, "
-                      "keepalive %.1f Hz, command timeout %.2f s", s.port, s.baud,
-                      s.left_dir, s.right_dir, s.rate, s.cmd_timeout)
+                      "keepalive %.1f Hz, command timeout %.2f s; Python %s", s.port, s.baud,
+                      s.left_dir, s.right_dir, s.rate, s.cmd_timeout, platform.python_version())
 
     # --- ROS -> wire -------------------------------------------------------------------
     def _on_cmd(self, msg: DriverVelocity) -> None:
@@ -256,6 +257,10 @@ def warn_on_change(prev: Optional[protocol.Feedback], fb: protocol.Feedback) -> 
 
 
 def main(argv: Optional[List[str]] = None) -> int:
+    # Log lines reach a pipe or a file (roslaunch, systemd, a test) as they are written.
+    for stream in (sys.stdout, sys.stderr):
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(line_buffering=True)
     full_argv = list(sys.argv if argv is None else argv)
     argv = rospy.myargv(full_argv)
     if len(argv) > 1 and argv[1] in ("-h", "--help"):

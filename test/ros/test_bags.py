@@ -16,10 +16,9 @@ import pytest
 pytest.importorskip("rosbags", reason="rosbags needs Python >= 3.10")
 from rosbags.rosbag1 import Reader  # noqa: E402
 
-from helpers import wait_until  # noqa: E402
-from mctrl_node.core import protocol as p
+from helpers import up, wait_until  # noqa: E402
+from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.sim import emulator  # noqa: E402
-from helpers import up  # noqa: E402
 
 BAGS = Path(__file__).resolve().parent / "bags"
 MD5 = {"/CtrlCmd": "97330beae4312907dc78de56d0603bd5",

@@ -119,6 +119,22 @@ def test_new_command_goes_to_the_wire_at_once(roscore, emu, start_node, ctrl) ->
     assert lat[len(lat) // 2] < 0.3, lat
 
 
+def expected_python() -> str:
+    """The Python the node must run on: MCTRL_EXPECT_PYTHON (the 3.8 leg sets it), else
+    the system's /usr/bin/python3 that the default workspace is built with."""
+    if os.environ.get("MCTRL_EXPECT_PYTHON"):
+        return os.environ["MCTRL_EXPECT_PYTHON"]
+    out = subprocess.run(["/usr/bin/python3", "-c", "import platform; "
+                          "print(platform.python_version())"], capture_output=True, text=True)
+    return out.stdout.strip()
+
+
+def test_the_node_runs_on_the_expected_python(roscore, emu, start_node) -> None:
+    node = start_node(emu.path, "115200", "1", "1")
+    up(node, emu)
+    assert "; Python " + expected_python() in node.log(), node.log()
+
+
 def test_keepalive_without_any_command(roscore, emu, start_node) -> None:
     node = start_node(emu.path, "115200", "1", "1")
     up(node, emu)

@@ -60,9 +60,11 @@ class Tmux:
 @pytest.fixture
 def panel(emu: emulator.Emulator, tmp_path) -> Iterator[Tmux]:
     t = Tmux(tmp_path, emu.path)
-    assert t.shows("link: connected"), t.screen()
-    yield t
-    t.close()
+    try:
+        assert t.shows("link: connected"), t.screen()
+        yield t
+    finally:
+        t.close()
 
 
 def runs(cmds: List[p.Command]) -> List[p.Command]:

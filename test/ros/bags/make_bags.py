@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Regenerate the regression bags of test/ros/bags/ with rosbags, from the dgvmsg definitions.
 
-    dev/rosenv .venv/bin/python test/ros/bags/make_bags.py
+    bash dev/rosenv .venv/bin/python test/ros/bags/make_bags.py
 
 - ``ctrlcmd.bag``: ``/CtrlCmd`` (dgvmsg/DriverVelocity) inputs, each followed on
   ``/expected/wire`` (std_msgs/String, hex) by the control frame the node must send for it

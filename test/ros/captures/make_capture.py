@@ -2,7 +2,7 @@
 """Regenerate test/ros/captures/: a capture made from the emulator's firmware model, and
 the /DriverEncounterS sequence a node must publish when it is replayed.
 
-    dev/rosenv .venv/bin/python test/ros/captures/make_capture.py
+    bash dev/rosenv .venv/bin/python test/ros/captures/make_capture.py
 
 Deterministic (no clock, no pty): feedback at 20 Hz and a host commanding at 10 Hz for
 6 s, with the faults a field capture holds: a frame with a bad checksum, garbage before
