@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""``make bench``: the node's figures beside their references, measured in one run.
+"""``make bench``: the node beside the lean rospy floor and the C++ twin, in one run.
 
-Prints a table and writes the same as JSON to bench-results/ (git-ignored). The
-emulator stands in for the controller (silent: the benchmark writes the feedback
-itself), a private roscore on loopback for the master, and bench/floor.py for the
-floor: the least any rospy driver must do on the same path.
+The three drivers (bench/drivers.py) run at once on one private roscore, each on its
+own silent emulator (the benchmark writes the feedback itself). Every command is one
+publish on /CtrlCmd that all three receive in the same instant, and every feedback
+frame is written to the three ports in the same instant, so latencies are compared on
+paired samples. Prints a table and writes the same as JSON to bench-results/.
 """
 from __future__ import annotations
 
@@ -13,22 +14,26 @@ import json
 import os
 import platform
 import random
+import re
+import shutil
 import signal
 import subprocess
 import sys
 import threading
 import time
-from typing import Dict, List, Optional
+from typing import Callable, Dict, List, Optional
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.join(ROOT, "bench"))
 
-from mctrl_node.core import protocol as p
+from drivers import Driver, build_twin, thread_shares  # noqa: E402
+from mctrl_node.core import chassis, protocol as p  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
+from report import table  # noqa: E402
 
-KINDS = ("node", "floor")
-LINE_FPS = 115200 / (p.FEEDBACK_LEN * p.BITS_PER_BYTE)        # 221.5 feedback frames/s
-CLK_TCK = os.sysconf("SC_CLK_TCK")
+LINE_FPS = p.BAUD_DEFAULT / (p.FEEDBACK_LEN * p.BITS_PER_BYTE)     # 221.5 frames/s
+CPU_SECONDS = 30.0
 
 
 def pct(values: List[float], q: float) -> float:
@@ -41,7 +46,16 @@ def summary(values: List[float]) -> Dict[str, float]:
             "max": max(values) if values else float("nan")}
 
 
-# --- 1: the parser and the encoder ------------------------------------------------------
+def wait(pred: Callable[[], bool], timeout: float) -> bool:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if pred():
+            return True
+        time.sleep(0.01)
+    return False
+
+
+# --- the parser and the encoder ---------------------------------------------------------
 def bench_parser(seconds: float = 2.0) -> Dict[str, float]:
     rng = random.Random(7)
     parts = []
@@ -68,67 +82,59 @@ def bench_parser(seconds: float = 2.0) -> Dict[str, float]:
             "encode_per_s": n / (time.perf_counter() - t0)}
 
 
-# --- the processes ----------------------------------------------------------------------
-class Rig:
-    """roscore + silent emulator + (node or floor) + this process as a rospy client."""
+# --- the three drivers, side by side ---------------------------------------------------
+class Side:
+    """The drivers, this process's /CtrlCmd publisher and its feedback subscribers."""
 
-    def __init__(self, core: harness.RosCore, workdir: str) -> None:
-        self.core = core
-        self.workdir = workdir
-        self.emu: Optional[emulator.Emulator] = None
-        self.proc: Optional["subprocess.Popen[bytes]"] = None
-        self.recv: Dict[int, float] = {}
+    def __init__(self, rospy, drivers: List[Driver]) -> None:
+        from dgvmsg.msg import DriverVelocity, EncounterV
+        from nav_msgs.msg import Odometry
+        self.rospy = rospy
+        self.drivers = drivers
+        self.pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
+        self.recv: Dict[str, Dict[int, float]] = {d.name: {} for d in drivers}
         self._lock = threading.Lock()
+        self.subs = [rospy.Subscriber("/{}/DriverEncounterS".format(d.name), EncounterV,
+                                      self._on_fb, callback_args=d.name, queue_size=500,
+                                      tcp_nodelay=True) for d in drivers]
+        # every feature on: one subscriber on the node's odometry
+        self.subs.append(rospy.Subscriber("/node/odom", Odometry, lambda _m: None,
+                                          queue_size=10))
 
-    def start(self, kind: str, feedback_rate: float = 20.0) -> None:
-        self.emu = emulator.Emulator(history=400000).start()
-        self.emu.faults.silent = True
-        if kind == "node":
-            cmd = ["rosrun", "MCtrlNode", "MCtrlNode", self.emu.path, "115200", "1", "1"]
-        else:
-            cmd = [sys.executable, os.path.join(ROOT, "bench", "floor.py"), self.emu.path]
-        self.proc = harness.spawn(cmd, self.core.env(), os.path.join(self.workdir, kind + ".log"))
-        self.feedback_rate = feedback_rate
+    def _on_fb(self, msg, name: str) -> None:
+        t = time.monotonic()
+        with self._lock:
+            self.recv[name][msg.cnt[0].encounter] = t
 
-    def stop(self) -> None:
-        if self.proc is not None:
-            harness.stop_process(self.proc, signal.SIGINT, timeout=15)
-        if self.emu is not None:
-            self.emu.stop()
+    def up(self, timeout: float = 40.0) -> bool:
+        return wait(lambda: all(d.emu.received for d in self.drivers) and
+                    self.pub.get_num_connections() >= len(self.drivers) and
+                    all(s.get_num_connections() > 0 for s in self.subs), timeout)
 
-    def cpu_seconds(self) -> float:
-        with open("/proc/{}/stat".format(self.proc.pid)) as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        return (int(fields[11]) + int(fields[12])) / CLK_TCK
+    def command(self, rpm: int) -> float:
+        from dgvmsg.msg import DriverNode, DriverVelocity
+        msg = DriverVelocity(driver=[DriverNode(add=chassis.ADDR_LEFT, VRPM=rpm),
+                                     DriverNode(add=chassis.ADDR_RIGHT, VRPM=rpm)])
+        t = time.monotonic()
+        self.pub.publish(msg)
+        return t
 
-    def rss_kib(self) -> int:
-        with open("/proc/{}/status".format(self.proc.pid)) as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1])
-        return -1
-
-
-def wait(pred, timeout: float) -> bool:
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return True
-        time.sleep(0.01)
-    return False
+    def close(self) -> None:
+        for s in self.subs:
+            s.unregister()
+        self.pub.unregister()
 
 
-def feedback_pacer(emu: emulator.Emulator, rate: float, stop: threading.Event,
-                   sent: Dict[int, float], start_id: int = 1) -> threading.Thread:
-    """Write feedback frames at ``rate`` with a unique LF count each; record write times."""
+def feedback_pacer(side: Side, rate: float, stop: threading.Event, sent: Dict[int, float],
+                   start_id: int) -> threading.Thread:
+    """The same feedback frame (a unique LF count) to every port in the same instant."""
     def run() -> None:
-        k = start_id
-        period = 1.0 / rate
-        nxt = time.monotonic()
+        k, period, nxt = start_id, 1.0 / rate, time.monotonic()
         while not stop.is_set():
             frame = p.encode_feedback(p.make_feedback((k, 0, 0, 0)))
             sent[k] = time.monotonic()
-            emu.inject(frame)
+            for d in side.drivers:
+                d.emu.inject(frame)
             k += 1
             nxt += period
             delay = nxt - time.monotonic()
@@ -141,57 +147,116 @@ def feedback_pacer(emu: emulator.Emulator, rate: float, stop: threading.Event,
     return t
 
 
-def bench_latency(rig: Rig, rospy, pub, commands: int, rate: float) -> Dict[str, Dict]:
-    """2 and 3: /CtrlCmd -> pty, and pty -> /DriverEncounterS, at ``rate`` Hz each."""
-    from dgvmsg.msg import DriverNode, DriverVelocity
-    emu = rig.emu
-    sent_cmd: Dict[int, float] = {}
+def first_frames(emu: emulator.Emulator, sent: Dict[int, float]) -> Dict[int, float]:
+    """Per RPM value sent: latency of its first frame on this port after the publish."""
+    out: Dict[int, float] = {}
+    for r in list(emu.received):
+        v = r.command.left_rpm
+        if v in sent and v not in out and r.time >= sent[v]:
+            out[v] = r.time - sent[v]
+    return out
+
+
+def bench_latency(side: Side, commands: int, rate: float) -> Dict[str, Dict]:
+    """Paired /CtrlCmd -> pty and pty -> DriverEncounterS latencies, per driver."""
+    names = [d.name for d in side.drivers]
+    cmd: Dict[str, List[float]] = {n: [] for n in names}
     sent_fb: Dict[int, float] = {}
-    cmd: List[float] = []
     stop = threading.Event()
-    pacer = feedback_pacer(emu, rate, stop, sent_fb)
-    period = 1.0 / rate
+    pacer = feedback_pacer(side, rate, stop, sent_fb, start_id=1)
+    sent: Dict[int, float] = {}
     nxt = time.monotonic()
     for i in range(commands):
         rpm = 1 + (i % 3000)
-        if rpm == 1 and i:
-            emu.received.clear()          # values repeat after 3000: keep matches unique
-        msg = DriverVelocity(driver=[DriverNode(add=100, VRPM=rpm), DriverNode(add=101, VRPM=rpm)])
-        sent_cmd[rpm] = time.monotonic()
-        pub.publish(msg)
-        nxt += period
-        delay = nxt - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
+        sent[rpm] = side.command(rpm)
+        nxt += 1.0 / rate
+        time.sleep(max(0.0, nxt - time.monotonic()))
         if i % 3000 == 2999 or i == commands - 1:
-            time.sleep(0.2)
-            cmd += _match_commands(emu, sent_cmd)
-            sent_cmd.clear()
+            time.sleep(0.3)
+            for d in side.drivers:
+                cmd[d.name] += first_frames(d.emu, sent).values()
+                d.emu.received.clear()        # values repeat after 3000: keep them unique
+            sent.clear()
     stop.set()
     pacer.join()
-    time.sleep(0.3)
-    with rig._lock:
-        fb = [rig.recv[k] - t for k, t in sent_fb.items() if k in rig.recv]
-    return {"command": summary(cmd), "feedback": summary(fb),
-            "lost_commands": commands - len(cmd), "lost_feedback": len(sent_fb) - len(fb)}
+    time.sleep(0.5)
+    out: Dict[str, Dict] = {}
+    with side._lock:
+        for n in names:
+            fb = [side.recv[n][k] - t for k, t in sent_fb.items() if k in side.recv[n]]
+            out[n] = {"command": summary(cmd[n]), "feedback": summary(fb),
+                      "lost_commands": commands - len(cmd[n]),
+                      "lost_feedback": len(sent_fb) - len(fb)}
+    return out
 
 
-def _match_commands(emu: emulator.Emulator, sent: Dict[int, float]) -> List[float]:
-    """Latency of each sent RPM value: its first frame on the wire after it was published."""
-    lat = []
-    seen = set()
-    for r in list(emu.received):
-        v = r.command.left_rpm
-        if v in sent and v not in seen and r.time >= sent[v]:
-            seen.add(v)
-            lat.append(r.time - sent[v])
-    return lat
+def bench_cpu(side: Side, cmd_rate: float, fb_rate: float) -> Dict[str, Dict]:
+    """CPU of each driver over the same window and load; wakeups; the node's threads."""
+    before = {d.name: (d.cpu_seconds(), d.wakeups(), d.threads()) for d in side.drivers}
+    t0 = time.monotonic()
+    stop = threading.Event()
+    pacer = feedback_pacer(side, fb_rate, stop, {}, start_id=2 * 10 ** 8)
+    i = 0
+    while time.monotonic() - t0 < CPU_SECONDS:
+        if cmd_rate > 0:
+            side.command(100 + i % 100)
+            i += 1
+            time.sleep(1.0 / cmd_rate)
+        else:
+            time.sleep(0.1)
+    seconds = time.monotonic() - t0
+    out: Dict[str, Dict] = {}
+    for d in side.drivers:
+        cpu0, wake0, threads0 = before[d.name]
+        out[d.name] = {"cpu_percent": 100.0 * (d.cpu_seconds() - cpu0) / seconds,
+                       "wakeups_per_s": (d.wakeups() - wake0) / seconds,
+                       "threads": thread_shares(threads0, d.threads(), seconds),
+                       "rss_kib": d.rss_kib()}
+    stop.set()
+    pacer.join()
+    return out
 
 
+def thread_names(pid: int) -> Dict[str, str]:
+    """Native thread id -> Python thread name, from py-spy where it is installed."""
+    spy = shutil.which("py-spy") or os.path.join(os.path.dirname(sys.executable), "py-spy")
+    if not os.path.exists(spy):
+        return {}
+    res = subprocess.run([spy, "dump", "--pid", str(pid)], capture_output=True, text=True,
+                         timeout=30)
+    out: Dict[str, str] = {}
+    for m in re.finditer(r'Thread (0x[0-9A-Fa-f]+|\d+) \([^)]*\): "([^"]+)"', res.stdout):
+        key = m.group(1)
+        out[str(int(key, 16)) if key.startswith("0x") else key] = m.group(2)
+    return out
+
+
+def run_side(core: harness.RosCore, workdir: str, rospy, commands: int, rate: float,
+             twin: Optional[str]) -> Dict:
+    names = ["node", "floor"] + (["twin"] if twin else [])
+    drivers = [Driver(n, core, workdir, twin) for n in names]
+    side = Side(rospy, drivers)
+    try:
+        if not side.up():
+            raise RuntimeError("the drivers did not come up; see " + workdir)
+        time.sleep(1.0)
+        out: Dict = {"rss_start_kib": {d.name: d.rss_kib() for d in drivers}}
+        out["latency"] = bench_latency(side, commands, rate)
+        out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(side, 10.0, 50.0)
+        out["cpu_line_rate_fb"] = bench_cpu(side, 0.0, LINE_FPS)
+        out["node_thread_names"] = thread_names(drivers[0].pid)
+        return out
+    finally:
+        side.close()
+        for d in drivers:
+            d.stop()
+
+
+# --- the node alone: keepalive under load, start-up --------------------------------------
 def bench_keepalive(core: harness.RosCore, workdir: str, seconds: float,
                     hog: bool) -> Dict[str, object]:
-    """4: gaps between control frames with no command at all, timed by bench/meter.py in
-    a process of its own (so the benchmark's threads cannot inflate them)."""
+    """Gaps between control frames with no command at all, timed by bench/meter.py in a
+    process of its own (so the benchmark's threads cannot inflate them)."""
     name = "hog" if hog else "idle"
     out = os.path.join(workdir, "meter-{}.json".format(name))
     settle = 4.0
@@ -218,34 +283,10 @@ def bench_keepalive(core: harness.RosCore, workdir: str, seconds: float,
     return res
 
 
-def bench_cpu(rig: Rig, rospy, pub, seconds: float, cmd_rate: float,
-              fb_rate: float) -> Dict[str, float]:
-    """5: CPU share of one core and RSS of the process under a given load."""
-    from dgvmsg.msg import DriverNode, DriverVelocity
-    stop = threading.Event()
-    rss0 = rig.rss_kib()
-    cpu0, t0 = rig.cpu_seconds(), time.monotonic()
-    pacer = feedback_pacer(rig.emu, fb_rate, stop, {}, start_id=2 * 10 ** 8)
-    i = 0
-    while time.monotonic() - t0 < seconds:
-        if cmd_rate > 0:
-            rpm = 100 + i % 100
-            pub.publish(DriverVelocity(driver=[DriverNode(add=100, VRPM=rpm),
-                                               DriverNode(add=101, VRPM=rpm)]))
-            i += 1
-            time.sleep(1.0 / cmd_rate)
-        else:
-            time.sleep(0.1)
-    cpu1, t1 = rig.cpu_seconds(), time.monotonic()
-    stop.set()
-    pacer.join()
-    return {"cpu_percent": 100.0 * (cpu1 - cpu0) / (t1 - t0), "rss_start_kib": rss0,
-            "rss_end_kib": rig.rss_kib()}
-
-
-def bench_startup(core: harness.RosCore, workdir: str, runs: int) -> Dict[str, float]:
-    """6: from `rosrun` to the first control frame on the wire."""
-    times = []
+def bench_startup(core: harness.RosCore, workdir: str, runs: int) -> Dict[str, Dict]:
+    """rosrun -> first control frame; beside it the floor of any rospy driver: rosrun of
+    a trivial Python tool, and importing rospy with the message modules."""
+    node = []
     for i in range(runs):
         emu = emulator.Emulator().start()
         emu.faults.silent = True
@@ -253,105 +294,35 @@ def bench_startup(core: harness.RosCore, workdir: str, runs: int) -> Dict[str, f
         proc = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"],
                              core.env(), os.path.join(workdir, "startup{}.log".format(i)))
         if emu.wait_for(lambda: len(emu.received) > 0, 30.0):
-            times.append(emu.received[0].time - t0)
+            node.append(emu.received[0].time - t0)
         harness.stop_process(proc, signal.SIGINT, timeout=15)
         emu.stop()
-    return summary(times)
+    imports = "import rospy, dgvmsg.msg, geometry_msgs.msg, std_srvs.srv, nav_msgs.msg"
+    return {"node": summary(node),
+            "rosrun_trivial": summary(_timed(["rosrun", "MCtrlNode", "mctrl-tool", "encode",
+                                               "--rpm", "0", "0"], core, runs)),
+            "import_rospy": summary(_timed(["/usr/bin/python3", "-c", imports], core, runs))}
 
 
-def run_rig(core, workdir, rospy, kind: str, commands: int, rate: float) -> Dict:
-    from dgvmsg.msg import DriverVelocity, EncounterV
-    rig = Rig(core, workdir)
-    rig.start(kind)
-    pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
-
-    def on_fb(m) -> None:
-        t = time.monotonic()
-        with rig._lock:
-            rig.recv[m.cnt[0].encounter] = t
-
-    sub = rospy.Subscriber("/DriverEncounterS", EncounterV, on_fb, queue_size=100,
-                           tcp_nodelay=True)
-    try:
-        if not (rig.emu.wait_for(lambda: kind == "floor" or len(rig.emu.received) > 0, 30)
-                and wait(lambda: pub.get_num_connections() > 0
-                         and sub.get_num_connections() > 0, 30)):
-            raise RuntimeError("{} did not come up; see {}".format(kind, workdir))
-        time.sleep(1.0)
-        rss_start = rig.rss_kib()
-        out = {"latency": bench_latency(rig, rospy, pub, commands, rate)}
-        out["rss_start_kib"] = rss_start
-        # the floor's CPU too: what any rospy driver pays on this machine for the same load
-        out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(rig, rospy, pub, 30.0, 10.0, 50.0)
-        out["cpu_line_rate_fb"] = bench_cpu(rig, rospy, pub, 30.0, 0.0, LINE_FPS)
-        out["rss_after_kib"] = rig.rss_kib()
-        return out
-    finally:
-        sub.unregister()
-        pub.unregister()
-        rig.stop()
+def _timed(cmd: List[str], core: harness.RosCore, runs: int) -> List[float]:
+    out = []
+    for _ in range(runs):
+        t0 = time.monotonic()
+        subprocess.run(cmd, env=core.env(), capture_output=True, timeout=60)
+        out.append(time.monotonic() - t0)
+    return out
 
 
 def machine() -> str:
     model = "unknown CPU"
     try:
         with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
+            model = next(line.split(":", 1)[1].strip() for line in f
+                         if line.startswith("model name"))
+    except (OSError, StopIteration):
         pass
     return "{}, {} cores, {} {}, Python {}".format(model, os.cpu_count(), platform.system(),
                                                    platform.release(), platform.python_version())
-
-
-def table(r: Dict) -> List[str]:
-    ms = lambda s: "p50 {:.2f} / p99 {:.2f} / max {:.2f} ms".format(  # noqa: E731
-        s["p50"] * 1e3, s["p99"] * 1e3, s["max"] * 1e3)
-    node, floor = r["node"], r["floor"]
-    cl, cf = node["latency"]["command"], floor["latency"]["command"]
-    fl, ff = node["latency"]["feedback"], floor["latency"]["feedback"]
-    rows = [
-        ("parse rate (1 core)", "{:,.0f} frames/s = {:,.0f}x line rate".format(
-            r["parser"]["parse_fps"], r["parser"]["parse_vs_line"]),
-         "line 221.5 frames/s", ">= 1000x", r["parser"]["parse_vs_line"] >= 1000),
-        ("command encoder", "{:,.0f} frames/s".format(r["parser"]["encode_per_s"]), "", "", None),
-        ("command latency, node", ms(cl), "floor " + ms(cf),
-         "p99 <= 1.2x floor ({:.2f}x)".format(cl["p99"] / cf["p99"]), cl["p99"] <= 1.2 * cf["p99"]),
-        ("feedback latency, node", ms(fl), "floor " + ms(ff),
-         "p99 <= 1.2x floor ({:.2f}x)".format(fl["p99"] / ff["p99"]), fl["p99"] <= 1.2 * ff["p99"]),
-        ("keepalive period, idle", ms(node["keepalive_idle"]),
-         "watchdog 500 ms; meter " + str(node["keepalive_idle"]["meter_priority"]),
-         "max gap <= 120 ms", node["keepalive_idle"]["max"] <= 0.120),
-        ("keepalive period, CPU hog x2", ms(node["keepalive_cpu_hog"]),
-         "watchdog 500 ms; meter " + str(node["keepalive_cpu_hog"]["meter_priority"]),
-         "max gap <= 120 ms", node["keepalive_cpu_hog"]["max"] <= 0.120),
-        ("CPU, 10 Hz cmd + 50 Hz feedback", "{:.1f} % of a core".format(
-            node["cpu_10hz_cmd_50hz_fb"]["cpu_percent"]), "floor {:.1f} %".format(
-            floor["cpu_10hz_cmd_50hz_fb"]["cpu_percent"]), "<= 2 %",
-         node["cpu_10hz_cmd_50hz_fb"]["cpu_percent"] <= 2.0),
-        ("CPU, feedback at line rate", "{:.1f} % of a core".format(
-            node["cpu_line_rate_fb"]["cpu_percent"]), "floor {:.1f} % (221 frames/s)".format(
-            floor["cpu_line_rate_fb"]["cpu_percent"]), "<= 8 %",
-         node["cpu_line_rate_fb"]["cpu_percent"] <= 8.0),
-        ("RSS start -> after the run", "{:.1f} -> {:.1f} MiB".format(
-            node["rss_start_kib"] / 1024.0, node["rss_after_kib"] / 1024.0),
-         "floor {:.1f} -> {:.1f} MiB".format(floor["rss_start_kib"] / 1024.0,
-                                            floor["rss_after_kib"] / 1024.0),
-         "growth <= 1 MiB", node["rss_after_kib"] - node["rss_start_kib"] <= 1024),
-        ("start-up, rosrun -> first frame", "p50 {:.2f} s / max {:.2f} s".format(
-            r["startup"]["p50"], r["startup"]["max"]), "", "", None),
-    ]
-    out = ["{:<34} {:<46} {:<40} {:<28} {}".format("figure", "measured", "reference", "target",
-                                                   "")]
-    for name, meas, ref, target, ok in rows:
-        verdict = "" if ok is None else ("meets" if ok else "MISSES")
-        out.append("{:<34} {:<46} {:<40} {:<28} {}".format(name, meas, ref, target, verdict))
-    out.append("lost: node {} commands / {} feedback; floor {} / {}".format(
-        node["latency"]["lost_commands"], node["latency"]["lost_feedback"],
-        floor["latency"]["lost_commands"], floor["latency"]["lost_feedback"]))
-    return out
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -360,7 +331,6 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--rate", type=float, default=50.0, help="command/feedback rate (50 Hz)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench-results"))
     args = ap.parse_args(argv)
-    os.makedirs(args.out, exist_ok=True)
     workdir = os.path.join(args.out, "logs")
     os.makedirs(workdir, exist_ok=True)
     t_start = time.monotonic()
@@ -370,24 +340,26 @@ def main(argv: Optional[List[str]] = None) -> int:
     core = harness.RosCore(log_dir=workdir).start()
     try:
         os.environ.update(core.env())
+        twin, why = build_twin(workdir)
+        results["twin"] = "built" if twin else why
+        if not twin:
+            print("bench: no C++ twin: {}; going on without it".format(why), flush=True)
         import rospy
         rospy.init_node("mctrl_bench", anonymous=True, disable_signals=True)
-        for kind in KINDS:
-            print("bench: {} ({} commands at {:g} Hz{}) ...".format(
-                kind, args.commands, args.rate,
-                ", then CPU runs: ~2 min"), flush=True)
-            results[kind] = run_rig(core, workdir, rospy, kind, args.commands, args.rate)
+        print("bench: node, floor{} side by side ({} paired commands at {:g} Hz, then two "
+              "30 s CPU runs) ...".format(", twin" if twin else "", args.commands, args.rate),
+              flush=True)
+        results["side"] = run_side(core, workdir, rospy, args.commands, args.rate, twin)
         print("bench: keepalive, 60 s idle and 60 s beside two CPU hogs ...", flush=True)
-        results["node"]["keepalive_idle"] = bench_keepalive(core, workdir, 60.0, hog=False)
-        results["node"]["keepalive_cpu_hog"] = bench_keepalive(core, workdir, 60.0, hog=True)
+        results["keepalive_idle"] = bench_keepalive(core, workdir, 60.0, hog=False)
+        results["keepalive_cpu_hog"] = bench_keepalive(core, workdir, 60.0, hog=True)
         print("bench: start-up ...", flush=True)
         results["startup"] = bench_startup(core, workdir, 5)
     finally:
         core.stop()
     results["seconds"] = time.monotonic() - t_start
-    lines = table(results)
     print("\nMCtrlNode benchmark on {} ({:.0f} s)".format(results["machine"], results["seconds"]))
-    print("\n".join(lines))
+    print("\n".join(table(results)))
     stamp = time.strftime("%Y%m%d-%H%M%S")
     for name in ("bench-{}.json".format(stamp), "latest.json"):
         with open(os.path.join(args.out, name), "w") as f:

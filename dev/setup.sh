@@ -46,9 +46,14 @@ OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosbash catkin mess
   diagnostic-updater tf2-ros"
 OPT_SYSTEM_PKGS="python3-serial python3-venv python3-pip tmux"
 
-installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
+# (no `cmd | grep -q` here: with pipefail, grep leaving early fails the pipeline)
+installed() { [ "$(dpkg-query -W -f='${Status}' "$1" 2>/dev/null)" = "install ok installed" ]; }
 missing_pkgs() { local p; for p in "$@"; do installed "$p" || echo "$p"; done; }
-installable() { apt-cache policy "$1" 2>/dev/null | grep -q "Candidate: [^(]"; }
+installable() {
+  local policy
+  policy=$(apt-cache policy "$1" 2>/dev/null)
+  [[ $policy == *"Candidate: "* && $policy != *"Candidate: (none)"* ]]
+}
 
 apt_install() {
   say "installing $*"

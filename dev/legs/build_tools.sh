@@ -44,11 +44,12 @@ check_space() {
              launch/Controller-test.launch docs/protocol.md; do
       [ -f "$share/$f" ] || fail "$share/$f is not installed"
     done
-    rosrun MCtrlNode MCtrlNode --help | grep -q "usage: rosrun MCtrlNode MCtrlNode" \
+    # (output captured first: with pipefail, `cmd | grep -q` fails when grep leaves early)
+    [[ $(rosrun MCtrlNode MCtrlNode --help) == *"usage: rosrun MCtrlNode MCtrlNode"* ]] \
       || fail "rosrun MCtrlNode MCtrlNode --help"
     [ "$(rosrun MCtrlNode mctrl-tool encode --rpm 100 100)" = \
       "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB" ] || fail "rosrun MCtrlNode mctrl-tool"
-    rosrun MCtrlNode mctrl-sim --help | grep -q "usage: mctrl-sim" || fail "mctrl-sim --help"
+    [[ $(rosrun MCtrlNode mctrl-sim --help) == *"usage: mctrl-sim"* ]] || fail "mctrl-sim --help"
     port=$(free_port)
     log=$(mktemp)
     ROS_MASTER_URI="http://127.0.0.1:$port/" ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1 \
@@ -103,7 +104,7 @@ build "$leg/catkin_build_install.log" bash -c "cd '$ws_install' && '$tools/bin/c
 check_space "$ws_install/install/setup.bash"
 (cd "$ws" && PYTEST_ADDOPTS="-k test_layout" "$tools/bin/catkin" test --no-status MCtrlNode \
   >"$leg/catkin_test.log" 2>&1) || { tail -20 "$leg/catkin_test.log" >&2; fail "catkin test"; }
-find "$ws" -name "pytest-mctrl.xml" | grep -q . || fail "catkin test left no JUnit XML"
+[ -n "$(find "$ws" -name pytest-mctrl.xml)" ] || fail "catkin test left no JUnit XML"
 
 say "catkin_make_isolated --install"
 ws=$(fresh_ws isolated)

@@ -1,0 +1,124 @@
+"""The three drivers the benchmark runs side by side, and what it reads off their processes.
+
+``node`` is MCtrlNode with every feature on; ``floor`` is bench/floor.py, the lean rospy
+driver; ``twin`` is bench/twin.cpp, the same in roscpp. Each has its own emulated port
+and namespace; all three subscribe to the one global /CtrlCmd, so a single publish
+reaches every driver in the same instant (paired samples).
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from typing import Dict, List, Optional, Tuple
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+from mctrl_node.sim import emulator, harness  # noqa: E402
+
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+TWIN_SOURCE = os.path.join(ROOT, "bench", "twin.cpp")
+
+
+def build_twin(out_dir: str) -> Tuple[Optional[str], str]:
+    """Compile the C++ twin; (path, "") or (None, the one-line reason it cannot be)."""
+    gxx = shutil.which("g++")
+    if gxx is None:
+        return None, "no C++ compiler (apt-get install g++)"
+    flags = subprocess.run(["pkg-config", "--cflags", "--libs", "roscpp"], capture_output=True,
+                           text=True)
+    if flags.returncode != 0 or not os.path.exists("/usr/include/ros/ros.h") and \
+            not any(os.path.exists(os.path.join(p, "include", "ros", "ros.h"))
+                    for p in os.environ.get("CMAKE_PREFIX_PATH", "").split(":") if p):
+        return None, "no roscpp headers (Debian: apt-get install libroscpp-dev)"
+    include = [os.path.join(p, "include") for p in os.environ.get("CMAKE_PREFIX_PATH", "")
+               .split(":") if p and os.path.isdir(os.path.join(p, "include", "dgvmsg"))]
+    if not include:
+        return None, "no generated dgvmsg headers (build the workspace: make setup)"
+    binary = os.path.join(out_dir, "twin")
+    cmd = [gxx, "-O2", "-std=c++14", TWIN_SOURCE, "-o", binary, "-lpthread"] + \
+        ["-I" + i for i in include] + flags.stdout.split()
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        return None, "the twin does not compile: " + res.stderr.strip().splitlines()[-1]
+    return binary, ""
+
+
+class Driver:
+    """One driver process on its own emulated port, in namespace ``/<name>``."""
+
+    def __init__(self, name: str, core: harness.RosCore, workdir: str,
+                 twin: Optional[str] = None) -> None:
+        self.name = name
+        self.emu = emulator.Emulator(history=400000).start()
+        self.emu.faults.silent = True           # the benchmark writes the feedback itself
+        remap = ["__ns:=/" + name, "CtrlCmd:=/CtrlCmd"]
+        if name == "node":
+            cmd = ["rosrun", "MCtrlNode", "MCtrlNode", self.emu.path, "115200", "1", "1"]
+        elif name == "floor":
+            cmd = [sys.executable, os.path.join(ROOT, "bench", "floor.py"), self.emu.path]
+        else:
+            assert twin is not None
+            cmd = [twin, self.emu.path]
+        self.proc = harness.spawn(cmd + remap, core.env(),
+                                  os.path.join(workdir, name + ".log"))
+
+    @property
+    def pid(self) -> int:
+        return self.proc.pid
+
+    def stop(self) -> None:
+        harness.stop_process(self.proc, timeout=15)
+        self.emu.stop()
+
+    def cpu_seconds(self) -> float:
+        return sum(cpu for _, cpu in self.threads().values())
+
+    def threads(self) -> Dict[int, Tuple[str, float]]:
+        """Per thread: (name, CPU seconds so far), from /proc/<pid>/task."""
+        out: Dict[int, Tuple[str, float]] = {}
+        base = "/proc/{}/task".format(self.pid)
+        for tid in os.listdir(base):
+            try:
+                with open(os.path.join(base, tid, "stat")) as f:
+                    text = f.read()
+            except OSError:
+                continue
+            name = text[text.index("(") + 1:text.rindex(")")]
+            fields = text.rsplit(")", 1)[1].split()
+            out[int(tid)] = (name, (int(fields[11]) + int(fields[12])) / CLK_TCK)
+        return out
+
+    def wakeups(self) -> int:
+        """Context switches of all threads so far: every wakeup is one."""
+        total = 0
+        base = "/proc/{}/task".format(self.pid)
+        for tid in os.listdir(base):
+            try:
+                with open(os.path.join(base, tid, "status")) as f:
+                    for line in f:
+                        if line.startswith(("voluntary_ctxt_switches",
+                                            "nonvoluntary_ctxt_switches")):
+                            total += int(line.split()[1])
+            except OSError:
+                continue
+        return total
+
+    def rss_kib(self) -> int:
+        with open("/proc/{}/status".format(self.pid)) as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+        return -1
+
+
+def thread_shares(before: Dict[int, Tuple[str, float]], after: Dict[int, Tuple[str, float]],
+                  seconds: float) -> List[Tuple[str, float]]:
+    """CPU % of a core per thread name over a window, largest first."""
+    by_name: Dict[str, float] = {}
+    for tid, (name, cpu) in after.items():
+        used = cpu - before.get(tid, (name, 0.0))[1]
+        by_name[name] = by_name.get(name, 0.0) + used
+    return sorted(((n, 100.0 * c / seconds) for n, c in by_name.items()), key=lambda x: -x[1])
