@@ -33,7 +33,6 @@ from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table  # noqa: E402
 
 LINE_FPS = p.BAUD_DEFAULT / (p.FEEDBACK_LEN * p.BITS_PER_BYTE)     # 221.5 frames/s
-CPU_SECONDS = 30.0
 
 
 def pct(values: List[float], q: float) -> float:
@@ -190,14 +189,14 @@ def bench_latency(side: Side, commands: int, rate: float) -> Dict[str, Dict]:
     return out
 
 
-def bench_cpu(side: Side, cmd_rate: float, fb_rate: float) -> Dict[str, Dict]:
+def bench_cpu(side: Side, cmd_rate: float, fb_rate: float, window: float) -> Dict[str, Dict]:
     """CPU of each driver over the same window and load; wakeups; the node's threads."""
     before = {d.name: (d.cpu_seconds(), d.wakeups(), d.threads()) for d in side.drivers}
     t0 = time.monotonic()
     stop = threading.Event()
     pacer = feedback_pacer(side, fb_rate, stop, {}, start_id=2 * 10 ** 8)
     i = 0
-    while time.monotonic() - t0 < CPU_SECONDS:
+    while time.monotonic() - t0 < window:
         if cmd_rate > 0:
             side.command(100 + i % 100)
             i += 1
@@ -231,7 +230,7 @@ def thread_names(pid: int) -> Dict[str, str]:
     return out
 
 
-def run_side(core: harness.RosCore, workdir: str, rospy, commands: int, rate: float,
+def run_side(core: harness.RosCore, workdir: str, rospy, args: argparse.Namespace,
              twin: Optional[str]) -> Dict:
     names = ["node", "floor"] + (["twin"] if twin else [])
     drivers = [Driver(n, core, workdir, twin) for n in names]
@@ -241,9 +240,13 @@ def run_side(core: harness.RosCore, workdir: str, rospy, commands: int, rate: fl
             raise RuntimeError("the drivers did not come up; see " + workdir)
         time.sleep(1.0)
         out: Dict = {"rss_start_kib": {d.name: d.rss_kib() for d in drivers}}
-        out["latency"] = bench_latency(side, commands, rate)
-        out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(side, 10.0, 50.0)
-        out["cpu_line_rate_fb"] = bench_cpu(side, 0.0, LINE_FPS)
+        out["latency"] = bench_latency(side, args.commands, args.rate)
+        out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
+        out["cpu_line_rate_fb"] = bench_cpu(side, 0.0, LINE_FPS, args.cpu_seconds)
+        # what the odometry topic costs: the same load with nobody on /node/odom
+        side.subs.pop().unregister()
+        time.sleep(1.0)
+        out["cpu_10hz_cmd_50hz_fb_no_odom"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
         out["node_thread_names"] = thread_names(drivers[0].pid)
         return out
     finally:
@@ -329,6 +332,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--commands", type=int, default=2000, help="latency samples (2000)")
     ap.add_argument("--rate", type=float, default=50.0, help="command/feedback rate (50 Hz)")
+    ap.add_argument("--cpu-seconds", type=float, default=30.0, help="each CPU window (30 s)")
+    ap.add_argument("--keepalive-seconds", type=float, default=60.0,
+                    help="each keepalive window (60 s)")
+    ap.add_argument("--startup-runs", type=int, default=5, help="start-up samples (5)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench-results"))
     args = ap.parse_args(argv)
     workdir = os.path.join(args.out, "logs")
@@ -347,14 +354,15 @@ def main(argv: Optional[List[str]] = None) -> int:
         import rospy
         rospy.init_node("mctrl_bench", anonymous=True, disable_signals=True)
         print("bench: node, floor{} side by side ({} paired commands at {:g} Hz, then two "
-              "30 s CPU runs) ...".format(", twin" if twin else "", args.commands, args.rate),
-              flush=True)
-        results["side"] = run_side(core, workdir, rospy, args.commands, args.rate, twin)
-        print("bench: keepalive, 60 s idle and 60 s beside two CPU hogs ...", flush=True)
-        results["keepalive_idle"] = bench_keepalive(core, workdir, 60.0, hog=False)
-        results["keepalive_cpu_hog"] = bench_keepalive(core, workdir, 60.0, hog=True)
+              "{:g} s CPU runs) ...".format(", twin" if twin else "", args.commands, args.rate,
+                                             args.cpu_seconds), flush=True)
+        results["side"] = run_side(core, workdir, rospy, args, twin)
+        print("bench: keepalive, {0:g} s idle and {0:g} s beside two CPU hogs ...".format(
+            args.keepalive_seconds), flush=True)
+        for key, hog in (("keepalive_idle", False), ("keepalive_cpu_hog", True)):
+            results[key] = bench_keepalive(core, workdir, args.keepalive_seconds, hog=hog)
         print("bench: start-up ...", flush=True)
-        results["startup"] = bench_startup(core, workdir, 5)
+        results["startup"] = bench_startup(core, workdir, args.startup_runs)
     finally:
         core.stop()
     results["seconds"] = time.monotonic() - t_start

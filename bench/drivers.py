@@ -74,37 +74,30 @@ class Driver:
         self.emu.stop()
 
     def cpu_seconds(self) -> float:
-        return sum(cpu for _, cpu in self.threads().values())
+        return sum(t[1] for t in self.threads().values())
 
-    def threads(self) -> Dict[int, Tuple[str, float]]:
-        """Per thread: (name, CPU seconds so far), from /proc/<pid>/task."""
-        out: Dict[int, Tuple[str, float]] = {}
+    def wakeups(self) -> int:
+        """Context switches of all threads so far: every wakeup is one."""
+        return sum(t[2] for t in self.threads().values())
+
+    def threads(self) -> Dict[int, Tuple[str, float, int]]:
+        """Per thread: (name, CPU seconds, context switches) so far, from /proc/<pid>/task."""
+        out: Dict[int, Tuple[str, float, int]] = {}
         base = "/proc/{}/task".format(self.pid)
         for tid in os.listdir(base):
             try:
                 with open(os.path.join(base, tid, "stat")) as f:
                     text = f.read()
+                with open(os.path.join(base, tid, "status")) as f:
+                    switches = sum(int(line.split()[1]) for line in f
+                                   if line.startswith(("voluntary_ctxt_switches",
+                                                       "nonvoluntary_ctxt_switches")))
             except OSError:
-                continue
+                continue          # the thread ended in between
             name = text[text.index("(") + 1:text.rindex(")")]
             fields = text.rsplit(")", 1)[1].split()
-            out[int(tid)] = (name, (int(fields[11]) + int(fields[12])) / CLK_TCK)
+            out[int(tid)] = (name, (int(fields[11]) + int(fields[12])) / CLK_TCK, switches)
         return out
-
-    def wakeups(self) -> int:
-        """Context switches of all threads so far: every wakeup is one."""
-        total = 0
-        base = "/proc/{}/task".format(self.pid)
-        for tid in os.listdir(base):
-            try:
-                with open(os.path.join(base, tid, "status")) as f:
-                    for line in f:
-                        if line.startswith(("voluntary_ctxt_switches",
-                                            "nonvoluntary_ctxt_switches")):
-                            total += int(line.split()[1])
-            except OSError:
-                continue
-        return total
 
     def rss_kib(self) -> int:
         with open("/proc/{}/status".format(self.pid)) as f:
@@ -114,11 +107,12 @@ class Driver:
         return -1
 
 
-def thread_shares(before: Dict[int, Tuple[str, float]], after: Dict[int, Tuple[str, float]],
-                  seconds: float) -> List[Tuple[str, float]]:
-    """CPU % of a core per thread name over a window, largest first."""
-    by_name: Dict[str, float] = {}
-    for tid, (name, cpu) in after.items():
-        used = cpu - before.get(tid, (name, 0.0))[1]
-        by_name[name] = by_name.get(name, 0.0) + used
-    return sorted(((n, 100.0 * c / seconds) for n, c in by_name.items()), key=lambda x: -x[1])
+def thread_shares(before: Dict[int, Tuple[str, float, int]],
+                  after: Dict[int, Tuple[str, float, int]],
+                  seconds: float) -> List[Tuple[str, str, float, float]]:
+    """(thread id, comm name, CPU % of a core, wakeups/s) over a window, busiest first."""
+    rows = []
+    for tid, (name, cpu, switches) in after.items():
+        _, cpu0, sw0 = before.get(tid, (name, 0.0, 0))
+        rows.append((str(tid), name, 100.0 * (cpu - cpu0) / seconds, (switches - sw0) / seconds))
+    return sorted(rows, key=lambda row: (-row[2], -row[3]))

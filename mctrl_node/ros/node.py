@@ -80,6 +80,10 @@ class MCtrlNode:
         self._seq = 0
         self._shut = False
         self._pub = rospy.Publisher("DriverEncounterS", EncounterV, queue_size=50)
+        self._encounter_msg = EncounterV(cnt=[
+            Encounter(devadd=addr) for addr in chassis.WHEEL_ADDRS])
+        for e in self._encounter_msg.cnt:
+            e.header.frame_id = s.frame_id
         self.state = StatePublisher(s, self.odometry)
         self.diagnostics = Diagnostics(s, self.link, self.drive, self.odometry,
                                        lambda: self.feedback)
@@ -185,18 +189,15 @@ class MCtrlNode:
         warn_on_change(prev, fb)
 
     def _encounters(self, fb: protocol.Feedback, stamp: rospy.Time) -> EncounterV:
-        out = EncounterV()
-        frame_id = self.settings.frame_id
-        for addr, count, down in zip(chassis.WHEEL_ADDRS, fb.encoders, fb.driver_lost):
-            e = Encounter()
+        # One message, refilled per frame: publish() serializes it at once, and building
+        # five message objects per frame was most of the cost of this topic.
+        out = self._encounter_msg
+        for e, count, down in zip(out.cnt, fb.encoders, fb.driver_lost):
             e.header.seq = self._seq
             e.header.stamp = stamp
-            e.header.frame_id = frame_id
-            e.devadd = addr
             e.now = stamp
             e.encounter = count
             e.DrivStatus = 1 if down else 0
-            out.cnt.append(e)
         return out
 
     # --- exit --------------------------------------------------------------------------

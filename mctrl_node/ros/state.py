@@ -84,6 +84,7 @@ class StatePublisher:
         self._tf = tf2_ros.TransformBroadcaster() if s.publish_tf else None
         self._pose_cov = _diag(s.pose_covariance_diagonal)
         self._twist_cov = _diag(s.twist_covariance_diagonal)
+        self._odom_msg = self._new_odometry()
         self._last_status: Optional[float] = None
         self._reset = False
 
@@ -130,18 +131,22 @@ class StatePublisher:
 
     def _odometry(self, st: OdomState, stamp: rospy.Time, qz: float,
                   qw: float) -> Odometry:
-        s = self.s
-        o = Odometry()
+        # One message refilled per frame (publish() serializes it at once).
+        o = self._odom_msg
         o.header.stamp = stamp
-        o.header.frame_id = s.odom_frame
-        o.child_frame_id = s.base_frame
         o.pose.pose.position.x = st.x
         o.pose.pose.position.y = st.y
         o.pose.pose.orientation.z = qz
         o.pose.pose.orientation.w = qw
-        o.pose.covariance = self._pose_cov
         o.twist.twist.linear.x = st.v
         o.twist.twist.angular.z = st.w
+        return o
+
+    def _new_odometry(self) -> Odometry:
+        o = Odometry()
+        o.header.frame_id = self.s.odom_frame
+        o.child_frame_id = self.s.base_frame
+        o.pose.covariance = self._pose_cov
         o.twist.covariance = self._twist_cov
         return o
 

@@ -1,0 +1,98 @@
+"""The benchmark's table: every figure of the node against the lean floor and the C++
+twin measured in the same run, with the targets and the ratios."""
+from __future__ import annotations
+
+from typing import Dict, List, Optional, Tuple
+
+Row = Tuple[str, str, str, str, Optional[bool]]
+
+
+def ms(s: Dict[str, float]) -> str:
+    return "p50 {:.2f} / p99 {:.2f} / max {:.2f} ms".format(
+        s["p50"] * 1e3, s["p99"] * 1e3, s["max"] * 1e3)
+
+
+def ratio(a: float, b: float) -> float:
+    return a / b if b else float("inf")
+
+
+def others(values: Dict[str, str]) -> str:
+    return "; ".join("{} {}".format(k, v) for k, v in values.items() if k != "node")
+
+
+def latency_rows(lat: Dict[str, Dict]) -> List[Row]:
+    rows: List[Row] = []
+    for kind in ("command", "feedback"):
+        node = lat["node"][kind]
+        floor = lat["floor"][kind]
+        rows.append(("{} latency".format(kind), "node " + ms(node),
+                     others({k: ms(v[kind]) for k, v in lat.items()}),
+                     "p99 <= 1.0x floor ({:.2f}x)".format(ratio(node["p99"], floor["p99"])),
+                     node["p99"] <= floor["p99"]))
+    return rows
+
+
+def cpu_rows(name: str, cpu: Dict[str, Dict]) -> List[Row]:
+    node, floor = cpu["node"]["cpu_percent"], cpu["floor"]["cpu_percent"]
+    rows: List[Row] = [("CPU, " + name, "node {:.2f} %".format(node),
+                        others({k: "{:.2f} %".format(v["cpu_percent"]) for k, v in cpu.items()}),
+                        "<= 1.1x floor ({:.2f}x)".format(ratio(node, floor)),
+                        node <= 1.1 * floor)]
+    if "twin" in cpu:
+        twin = cpu["twin"]["cpu_percent"]
+        rows.append(("CPU vs the C++ twin, " + name, "node {:.2f} %".format(node),
+                     "twin {:.2f} %".format(twin),
+                     "<= 2.0x twin ({:.2f}x)".format(ratio(node, twin)), node <= 2.0 * twin))
+    rows.append(("wakeups/s, " + name, "node {:.0f}".format(cpu["node"]["wakeups_per_s"]),
+                 others({k: "{:.0f}".format(v["wakeups_per_s"]) for k, v in cpu.items()}),
+                 "", None))
+    return rows
+
+
+def threads_line(cpu: Dict[str, Dict], names: Dict[str, str]) -> str:
+    parts = []
+    for tid, comm, share, wakeups in cpu["node"]["threads"]:
+        if share > 0 or wakeups >= 1:
+            parts.append("{} {:.2f} % {:.0f}/s".format(names.get(tid, comm), share, wakeups))
+    return "node threads (CPU % of a core, wakeups/s): " + ", ".join(parts)
+
+
+def table(r: Dict) -> List[str]:
+    side = r["side"]
+    rss = side["cpu_line_rate_fb"]
+    start = r["startup"]
+    rows: List[Row] = [
+        ("parse rate (1 core)", "{:,.0f} frames/s = {:,.0f}x line".format(
+            r["parser"]["parse_fps"], r["parser"]["parse_vs_line"]), "line 221.5 frames/s",
+         ">= 1000x", r["parser"]["parse_vs_line"] >= 1000),
+    ]
+    rows += latency_rows(side["latency"])
+    rows += cpu_rows("10 Hz cmd + 50 Hz fb", side["cpu_10hz_cmd_50hz_fb"])
+    rows += cpu_rows("line-rate fb (221/s)", side["cpu_line_rate_fb"])
+    if "cpu_10hz_cmd_50hz_fb_no_odom" in side:
+        rows += cpu_rows("10/50 Hz, odom unsubscribed", side["cpu_10hz_cmd_50hz_fb_no_odom"])[:1]
+    rows.append(("RSS after the run", "node {:.1f} MiB".format(rss["node"]["rss_kib"] / 1024),
+                 others({k: "{:.1f} MiB".format(v["rss_kib"] / 1024) for k, v in rss.items()}),
+                 "<= floor", rss["node"]["rss_kib"] <= rss["floor"]["rss_kib"]))
+    for key, label in (("keepalive_idle", "idle"), ("keepalive_cpu_hog", "beside 2 CPU hogs")):
+        k = r[key]
+        rows.append(("keepalive gap, " + label, ms(k), "meter " + str(k["meter_priority"]),
+                     "max <= 110 ms", k["max"] <= 0.110))
+    rows.append(("start-up, rosrun -> 1st frame", "p50 {:.2f} s / max {:.2f} s".format(
+        start["node"]["p50"], start["node"]["max"]),
+        "rosrun trivial tool p50 {:.2f} s; import rospy+msgs p50 {:.2f} s".format(
+            start["rosrun_trivial"]["p50"], start["import_rospy"]["p50"]),
+        "p50 <= 0.6 s", start["node"]["p50"] <= 0.6))
+    out = ["{:<32} {:<44} {:<64} {:<26} {}".format("figure", "measured", "same run",
+                                                   "target", "")]
+    for name, meas, ref, target, ok in rows:
+        verdict = "" if ok is None else ("meets" if ok else "MISSES")
+        out.append("{:<32} {:<44} {:<64} {:<26} {}".format(name, meas, ref, target, verdict))
+    out.append("twin: " + str(r["twin"]))
+    for key in ("cpu_10hz_cmd_50hz_fb", "cpu_line_rate_fb", "cpu_10hz_cmd_50hz_fb_no_odom"):
+        if key in side:
+            out.append(key + ": " + threads_line(side[key], side.get("node_thread_names", {})))
+    lat = side["latency"]
+    out.append("lost (commands / feedback): " + "; ".join(
+        "{} {} / {}".format(k, v["lost_commands"], v["lost_feedback"]) for k, v in lat.items()))
+    return out
