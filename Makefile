@@ -31,6 +31,7 @@ clean:
 	rm -rf build .venv .pytest_cache .hypothesis
 
 bench: setup
+	@bash dev/bench_setup.sh
 	@$(RUN) .venv/bin/python bench/bench.py
 
 soak: setup

@@ -29,10 +29,8 @@ from ..core.keepalive import KeepaliveWriter
 from ..core.link import LinkError, SerialLink
 from ..core.odometry import Odometry
 from ..core.settings import USAGE, Settings, UsageError, make_settings, positional, unknown
-from .diagnostics import Diagnostics
 from .master_watch import MasterWatch
 from .startup import NODE_NAME, claim_port, read_private_params, wait_for_master
-from .state import StatePublisher
 
 WARN_PERIOD = 5.0
 
@@ -74,6 +72,11 @@ class MCtrlNode:
         self.writer = KeepaliveWriter(self.drive, self.link.write,
                                       lambda: self.link.connected_since, rate=s.rate,
                                       min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
+        # Frames (stops until a command comes) go out now, not after the dozen master
+        # round trips of the publishers below: the chassis hears from us ~50 ms sooner.
+        self.writer.start()
+        from .diagnostics import Diagnostics    # after the first frame: tf2_ros and the
+        from .state import StatePublisher       # message modules take tens of ms to import
         self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
                                  right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
         self.feedback: Optional[protocol.Feedback] = None
@@ -95,7 +98,6 @@ class MCtrlNode:
         warn_about_settings(self.settings)
         rospy.on_shutdown(self.shutdown)
         self.link.start()
-        self.writer.start()
         self._subs = [
             rospy.Subscriber("CtrlCmd", DriverVelocity, self._on_cmd, queue_size=1,
                              tcp_nodelay=True),

@@ -12,6 +12,7 @@ import math
 from typing import List, NamedTuple, Optional, Tuple
 
 from ..core import chassis, protocol
+from ..core.kinematics import Geometry
 
 #: Motor acceleration toward a commanded speed, and braked deceleration (RPM/s).
 ACCEL_RPM_S = 6000.0
@@ -34,17 +35,11 @@ class Pose(NamedTuple):
 class Firmware:
     """What the F407 does with the commands it receives, step by step in time."""
 
-    def __init__(self, *, wheel_diameter: float = chassis.WHEEL_DIAMETER,
-                 gear_ratio: float = chassis.GEAR_RATIO,
-                 wheel_separation: float = chassis.WHEEL_SEPARATION,
-                 mm_per_count: float = chassis.MM_PER_COUNT, accel: float = ACCEL_RPM_S,
+    def __init__(self, *, geometry: Geometry = Geometry(), accel: float = ACCEL_RPM_S,
                  coast: float = COAST_RPM_S, watchdog: float = chassis.CONTROLLER_WATCHDOG,
                  encoders: Tuple[int, int, int, int] = (0, 0, 0, 0),
                  length_byte: int = protocol.FEEDBACK_LENGTH_DEFAULT) -> None:
-        self.wheel_diameter = wheel_diameter
-        self.gear_ratio = gear_ratio
-        self.wheel_separation = wheel_separation
-        self.mm_per_count = mm_per_count
+        self.geometry = geometry
         self.accel = accel
         self.coast = coast
         self.watchdog = watchdog
@@ -52,7 +47,7 @@ class Firmware:
         self.last_command_time: Optional[float] = None
         self.watchdog_trips = 0
         self.rpm = [0.0, 0.0]               # actual motor RPM, left and right
-        self.travel_mm = [float(e) * mm_per_count for e in encoders]   # LF, RF, LB, RB
+        self.travel_mm = [float(e) * geometry.mm_per_count for e in encoders]   # LF RF LB RB
         self.pose = Pose(0.0, 0.0, 0.0)
         self._last_step: Optional[float] = None
         for name, value in REPORTED_DEFAULTS.items():
@@ -76,7 +71,7 @@ class Firmware:
     @property
     def encoders(self) -> Tuple[int, int, int, int]:
         """The counts the next feedback frame reports (mod 2^32)."""
-        m = self.mm_per_count
+        m = self.geometry.mm_per_count
         return tuple(int(round(v / m)) % protocol.ENCODER_MODULUS  # type: ignore[return-value]
                      for v in self.travel_mm)
 
@@ -101,7 +96,8 @@ class Firmware:
         dt = now - last
         self._check_watchdog(now)
         targets, rates = self._targets()
-        mm_per_rev = math.pi * self.wheel_diameter * 1000.0
+        geo = self.geometry
+        mm_per_rev = math.pi * geo.wheel_diameter * 1000.0
         travel: List[float] = []
         for side in (0, 1):
             old = self.rpm[side]
@@ -109,7 +105,7 @@ class Firmware:
             new = min(old + step, targets[side]) if targets[side] > old \
                 else max(old - step, targets[side])
             self.rpm[side] = new
-            travel.append((old + new) / 2.0 / self.gear_ratio / 60.0 * mm_per_rev * dt)
+            travel.append((old + new) / 2.0 / geo.gear_ratio / 60.0 * mm_per_rev * dt)
         self._move(travel[0], travel[1])
 
     def _check_watchdog(self, now: float) -> None:
@@ -139,7 +135,7 @@ class Firmware:
         self.travel_mm[1] += dr
         self.travel_mm[3] += dr
         ds = (dl + dr) / 2000.0
-        dth = (dr - dl) / 1000.0 / self.wheel_separation
+        dth = (dr - dl) / 1000.0 / self.geometry.wheel_separation
         x, y, th = self.pose
         mid = th + dth / 2.0
         self.pose = Pose(x + ds * math.cos(mid), y + ds * math.sin(mid), th + dth)

@@ -17,6 +17,7 @@ import time
 
 from ..core import chassis, protocol
 from ..core.capture import CaptureError, load_capture
+from ..core.kinematics import Geometry
 from . import emulator
 from .replay import Replay, compare
 
@@ -68,9 +69,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         except (CaptureError, ValueError) as err:
             print("mctrl-sim: {}".format(err), file=sys.stderr)
             return 2
-    emu = emulator.Emulator(feedback_rate=args.rate, gear_ratio=args.gear_ratio,
-                            wheel_diameter=args.wheel_diameter,
-                            wheel_separation=args.wheel_separation,
+    geometry = Geometry(wheel_diameter=args.wheel_diameter, gear_ratio=args.gear_ratio,
+                        wheel_separation=args.wheel_separation)
+    emu = emulator.Emulator(feedback_rate=args.rate, geometry=geometry,
                             length_byte=args.length_byte, link_path=args.link, replay=replay)
     done = threading.Event()
     signal.signal(signal.SIGINT, lambda *_: done.set())
