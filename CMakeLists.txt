@@ -30,9 +30,11 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)
   # The pytest suite (test/), as `catkin_make run_tests` and `catkin test` run it, with
-  # JUnit XML in the test results folder. It needs the workspace's devel space sourced.
+  # JUnit XML in the test results folder. The command runs in the devel space's own
+  # setup: the build's cached environment was taken before the first build created the
+  # devel space's Python folder, so it lacks the generated dgvmsg messages.
   set(pytest_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-mctrl.xml")
   catkin_run_tests_target("pytest" "mctrl" "pytest-mctrl.xml"
-    COMMAND "${PYTHON_EXECUTABLE} -m pytest ${PROJECT_SOURCE_DIR}/test -p no:cacheprovider --junitxml=${pytest_xml}"
+    COMMAND ". ${CATKIN_DEVEL_PREFIX}/setup.sh && ${PYTHON_EXECUTABLE} -m pytest ${PROJECT_SOURCE_DIR}/test -p no:cacheprovider --junitxml=${pytest_xml}"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
