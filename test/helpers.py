@@ -7,7 +7,8 @@ import sys
 import time
 from typing import Callable, List, Tuple
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+#: The repository (through the links of a workspace's package folder, as run_tests sees it).
+ROOT = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
 if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 

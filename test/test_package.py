@@ -47,6 +47,8 @@ def test_exactly_four_messages() -> None:
 
 def test_runtime_code_runs_on_python_3_8() -> None:
     vermin = shutil.which("vermin") or os.path.join(ROOT, ".venv", "bin", "vermin")
+    if not os.path.exists(vermin):
+        pytest.skip("vermin is not installed (pip install vermin; make test has it)")
     out = subprocess.run([vermin, "--no-tips", "--eval-annotations", "--backport", "typing",
                           "--violations", "-t=3.8-", "mctrl_node", "scripts"], cwd=ROOT,
                          capture_output=True, text=True, timeout=120)

@@ -1,8 +1,9 @@
-"""The one thread that writes control frames: at once on a command, and as keepalive.
+"""Control frames: at once on a command, as keepalive, and at the timeout.
 
 No ROS; every time is ``time.monotonic()`` (injectable for tests). The controller stops
 by itself after 500 ms without a frame, so frames go out at a steady rate whatever ROS
-does, at once when a new command arrives, and at the instant a command times out.
+does, at once when a new command arrives (from the thread that brings it), and at the
+instant a command times out.
 """
 from __future__ import annotations
 
@@ -16,12 +17,12 @@ Clock = Callable[[], float]
 
 
 class KeepaliveWriter:
-    """The one thread that writes control frames to the link.
+    """Writes the control frames: a command at once, from the thread that brings it; a
+    keepalive frame every ``1/rate`` s on a fixed schedule from its own thread; and one
+    at the instant the command times out or the acceleration ramp takes its next step.
 
-    ``poke()`` sends the current command at once (no earlier than ``min_gap`` after the
-    previous frame, so a command flood cannot outrun the line); besides, a keepalive
-    frame goes out every ``1/rate`` s on a fixed schedule, and one at the instant the
-    command times out or the acceleration ramp takes its next step.
+    Frames are never closer than ``min_gap`` (a flood cannot outrun the line): a command
+    within the gap is sent by the writer thread when the gap is over, the latest one.
     """
 
     def __init__(self, drive: Drive, write: Callable[[bytes], bool],
@@ -35,8 +36,11 @@ class KeepaliveWriter:
         self.period = 1.0 / rate
         self.min_gap = min_gap
         self._clock = clock
+        self._lock = threading.Lock()       # one frame at a time, whichever thread sends
         self._wake = threading.Event()
         self._stopping = False
+        self._pending = False               # a command waits for the gap to pass
+        self._waiting_until = float("inf")  # what the writer thread sleeps until
         self._thread: Optional[threading.Thread] = None
         self.last_sent: Optional[float] = None
 
@@ -45,46 +49,73 @@ class KeepaliveWriter:
         self._thread.start()
 
     def poke(self) -> None:
-        """A new command arrived: send it now."""
+        """A new command arrived: write it now, from this thread (no hand-off to the writer
+        thread, which only wakes when the command moved its next deadline earlier)."""
+        now = self._clock()
+        with self._lock:
+            if self._stopping:
+                return
+            if self.last_sent is not None and now - self.last_sent < self.min_gap:
+                self._pending = True
+            else:
+                self._send_locked(now)
+                deadline = self.drive.deadline(now)
+                if deadline is None or deadline >= self._waiting_until:
+                    return
         self._wake.set()
 
     def stop(self, timeout: float = 2.0) -> None:
-        self._stopping = True
+        with self._lock:
+            self._stopping = True
         self._wake.set()
         if self._thread is not None and self._thread is not threading.current_thread():
             self._thread.join(timeout)
 
     def send(self, now: float) -> bytes:
         """Compute and write the frame for ``now`` (one iteration, also for tests)."""
+        with self._lock:
+            return self._send_locked(now)
+
+    def _send_locked(self, now: float) -> bytes:
         frame = self.drive.frame(now, self._connected_since())
         self._write(frame)
         self.last_sent = now
+        self._pending = False
         return frame
 
     def _run(self) -> None:
         clock = self._clock
         next_tick = clock()
         while not self._stopping:
-            self._wait_until(next_tick)
-            if self._stopping:
-                break
             now = clock()
-            if self.last_sent is not None and now - self.last_sent < self.min_gap:
-                time.sleep(self.min_gap - (now - self.last_sent))
-                now = clock()
-            self.send(now)
+            due = self._due(next_tick, now)
+            if now < due:
+                self._waiting_until = due
+                poked = self._wake.wait(due - now)
+                self._wake.clear()
+                self._waiting_until = float("inf")
+                if poked:
+                    continue                 # a command moved the schedule: look again
+                now = clock()                # the moment has come (a timeout's deadline
+            with self._lock:                 # is gone once reached: do not look again)
+                if self._stopping:
+                    break
+                self._send_locked(now)
             if now >= next_tick:
                 next_tick += self.period
                 if next_tick <= now:  # fell behind (machine stalled): no burst of catch-up
                     next_tick = now + self.period
 
-    def _wait_until(self, next_tick: float) -> None:
-        """Sleep until the keepalive tick, the drive's own deadline, or a poke."""
-        now = self._clock()
+    def _due(self, next_tick: float, now: float) -> float:
+        """The next frame's moment: the keepalive tick, the drive's own deadline, or a
+        pending command's end of gap; never within ``min_gap`` of the last frame."""
         due = next_tick
         deadline = self.drive.deadline(now)
         if deadline is not None and deadline < due:
             due = deadline
-        if due > now:
-            self._wake.wait(due - now)
-        self._wake.clear()
+        last = self.last_sent
+        if last is not None:
+            if self._pending:
+                due = min(due, last + self.min_gap)
+            due = max(due, last + self.min_gap)
+        return due
