@@ -65,8 +65,13 @@ def test_sim_and_tools_use_only_public_names_of_the_core() -> None:
 
 
 #: What a clone must never point at: files outside it and the channel we work through.
-OUTSIDE = re.compile(r"shared/(spec|seed|hooks)|\.\./shared|VENDOR_INTERFACE|PROTOCOL\.md|"
-                     r"\bissue \"|\(issue \d|issue #\d|/work/")
+#: (Spelled in pieces, so that this file does not contain what it looks for.)
+SHARED = "shared" + "/"
+VENDOR_NOTES = "VENDOR" + "_INTERFACE"
+PROTOCOL_NOTES = "PROTOCOL" + ".md"
+OUTSIDE = re.compile(re.escape(SHARED) + r"(spec|seed|hooks)|\.\./" + "shared|" + VENDOR_NOTES +
+                     "|" + re.escape(PROTOCOL_NOTES) + r"|\bissue \"|\(issue \d|issue #\d|/" +
+                     "work/")
 
 
 def test_no_tracked_file_refers_outside_the_repository() -> None:
@@ -77,14 +82,14 @@ def test_no_tracked_file_refers_outside_the_repository() -> None:
             continue
         with open(full, encoding="utf-8", errors="replace") as f:
             for number, line in enumerate(f, 1):
-                if OUTSIDE.search(line) and path != "test/test_layout.py":
+                if OUTSIDE.search(line):
                     hits.append("{}:{}: {}".format(path, number, line.strip()[:100]))
     assert not hits, "\n".join(hits)
 
 
 def test_the_outside_pattern_catches_what_it_must() -> None:
-    for text in ("see shared/spec/PROTOCOL.md", "VENDOR_INTERFACE.md", "(issue 4)",
-                 'per issue "Measured"', "../shared/seed/x.txt"):
+    for text in ("see " + SHARED + "spec/" + PROTOCOL_NOTES, VENDOR_NOTES + ".md", "(issue 4)",
+                 'per issue "Measured"', "../" + SHARED + "seed/x.txt"):
         assert OUTSIDE.search(text), text
     assert not OUTSIDE.search("see docs/protocol.md, section 5.1")
 
