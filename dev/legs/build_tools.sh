@@ -39,7 +39,10 @@ check_space() {
     set +u; . "$setup"; set -u
     cd /tmp
     share=$(rospack find MCtrlNode)
-    case "$share" in "$repo"*) fail "$setup finds the package in the source tree: $share" ;; esac
+    case "$share" in
+      "$(dirname "$setup")"/*) ;;
+      *) fail "$setup finds the package outside the install space: $share" ;;
+    esac
     for f in udev/99-mctrl.rules config/mctrl.yaml launch/sim.launch launch/mctrl.launch \
              launch/Controller-test.launch docs/protocol.md; do
       [ -f "$share/$f" ] || fail "$share/$f is not installed"
