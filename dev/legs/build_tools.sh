@@ -100,10 +100,10 @@ check_space "$ws/install/setup.bash" demo
 
 say "catkin build (devel and --install), catkin test"
 ws=$(fresh_ws catkin_tools)
-build "$leg/catkin_build.log" bash -c "cd '$ws' && '$tools/bin/catkin' init -q && '$tools/bin/catkin' build --no-status"
+build "$leg/catkin_build.log" bash -c "cd '$ws' && '$tools/bin/catkin' init && '$tools/bin/catkin' build --no-status"
 ws_install=$(fresh_ws catkin_tools_install)
-build "$leg/catkin_build_install.log" bash -c "cd '$ws_install' && '$tools/bin/catkin' init -q &&
-  '$tools/bin/catkin' config -q --install && '$tools/bin/catkin' build --no-status"
+build "$leg/catkin_build_install.log" bash -c "cd '$ws_install' && '$tools/bin/catkin' init &&
+  '$tools/bin/catkin' config --install && '$tools/bin/catkin' build --no-status"
 check_space "$ws_install/install/setup.bash"
 (cd "$ws" && PYTEST_ADDOPTS="-k test_layout" "$tools/bin/catkin" test --no-status MCtrlNode \
   >"$leg/catkin_test.log" 2>&1) || { tail -20 "$leg/catkin_test.log" >&2; fail "catkin test"; }
