@@ -100,7 +100,10 @@ check_space "$ws/install/setup.bash" demo
 
 say "catkin build (devel and --install), catkin test"
 ws=$(fresh_ws catkin_tools)
-build "$leg/catkin_build.log" bash -c "cd '$ws' && '$tools/bin/catkin' init && '$tools/bin/catkin' build --no-status"
+# (the test venv's python, which has pytest, as for run_tests above)
+build "$leg/catkin_build.log" bash -c "cd '$ws' && '$tools/bin/catkin' init &&
+  '$tools/bin/catkin' config --cmake-args -DPYTHON_EXECUTABLE='$repo/.venv/bin/python' &&
+  '$tools/bin/catkin' build --no-status"
 ws_install=$(fresh_ws catkin_tools_install)
 build "$leg/catkin_build_install.log" bash -c "cd '$ws_install' && '$tools/bin/catkin' init &&
   '$tools/bin/catkin' config --install && '$tools/bin/catkin' build --no-status"
