@@ -15,7 +15,7 @@ import time
 from typing import List, Optional, TextIO
 
 from ..core import chassis, protocol as p
-from ..core.link import LinkError, SerialLink
+from ..core.link import LinkError, SerialLink, Tap
 from .explain import FrameError, explain, is_bad, lost_drivers
 
 #: How often ``drive`` repeats its frame: the keepalive the manual recommends, s.
@@ -57,8 +57,10 @@ class LatestFeedback:
         return float(len([x for x in self._times if now - x <= 1.0]))
 
 
-def open_link(port: str, baud: int, feed: LatestFeedback) -> SerialLink:
-    link = SerialLink(port, baud, on_frame=feed)
+def open_link(port: str, baud: int, feed: LatestFeedback,
+              tap: Optional[Tap] = None) -> SerialLink:
+    """The port opened now (ToolError with the reason if it cannot be), not yet read."""
+    link = SerialLink(port, baud, on_frame=feed, tap=tap)
     try:
         link.open_once()
     except LinkError as err:
@@ -180,12 +182,11 @@ def cmd_capture(args: argparse.Namespace, out: TextIO) -> int:
     except OSError as err:
         raise ToolError("cannot write {}: {}".format(args.file, err.strerror or err)) from None
     feed = LatestFeedback()
-    link = SerialLink(args.port, args.baud, on_frame=feed, tap=writer.record)
     try:
-        link.open_once()
-    except LinkError as err:
+        link = open_link(args.port, args.baud, feed, tap=writer.record)
+    except ToolError:
         writer.close()
-        raise ToolError(str(err)) from None
+        raise
     stopper = Stopper()
     link.start()
     print("capturing {} to {} (the tool sends nothing); Ctrl-C stops".format(

@@ -169,7 +169,7 @@ class Panel:
         elif key in SWITCHES:
             self.writer.drive = self.ctl.toggle(SWITCHES[key])
             self.writer.poke()
-        elif key in (ord("+"), ord("=")) or key == ord("-"):
+        elif key in (ord("+"), ord("="), ord("-")):
             self.ctl.faster(key != ord("-"))
         elif key == ord("c"):
             self.view.clear()

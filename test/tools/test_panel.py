@@ -91,7 +91,6 @@ def test_a_drive_key_reaches_the_wire_at_once_and_the_dead_man_stops(emu, panel)
     assert emu.wait_for(lambda: bool(emu.commands_since(t0 + DEADMAN + 0.1)), 2.0)
     after = [r for r in emu.received if r.time >= t0 + DEADMAN + 0.1]
     assert after and all(r.command.is_stop for r in after)
-    assert panel.shows("L  +100 R  +100") or True    # the sent line shows the command
     for key, want in (("Left", (-100, 100)), ("d", (100, -100)), ("x", (-100, -100))):
         t1 = time.monotonic()
         panel.keys(key)
@@ -102,6 +101,7 @@ def test_a_drive_key_reaches_the_wire_at_once_and_the_dead_man_stops(emu, panel)
 def test_steps_latch_and_keepalive(emu, panel) -> None:
     panel.keys("+", "l", "w")
     assert panel.shows("LATCHED (l)") and panel.shows("step 200 RPM")
+    assert panel.shows("control   L  +200 R  +200  run / run")   # the sent line, decoded
     t0 = time.monotonic()
     assert emu.wait_for(lambda: bool(emu.commands_since(t0 + 1.0)), 3.0)
     held = emu.commands_since(t0 + 0.3)
