@@ -248,6 +248,7 @@ def run_side(core: harness.RosCore, workdir: str, rospy, args: argparse.Namespac
         time.sleep(1.0)
         out["cpu_10hz_cmd_50hz_fb_no_odom"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
         out["node_thread_names"] = thread_names(drivers[0].pid)
+        out["floor_thread_names"] = thread_names(drivers[1].pid)
         return out
     finally:
         side.close()

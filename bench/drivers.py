@@ -18,7 +18,6 @@ sys.path.insert(0, ROOT)
 
 from mctrl_node.sim import emulator, harness  # noqa: E402
 
-CLK_TCK = os.sysconf("SC_CLK_TCK")
 TWIN_SOURCE = os.path.join(ROOT, "bench", "twin.cpp")
 
 
@@ -81,22 +80,26 @@ class Driver:
         return sum(t[2] for t in self.threads().values())
 
     def threads(self) -> Dict[int, Tuple[str, float, int]]:
-        """Per thread: (name, CPU seconds, context switches) so far, from /proc/<pid>/task."""
+        """Per thread: (name, CPU seconds, context switches) so far, from /proc/<pid>/task.
+
+        CPU time is the scheduler's own count in ns (``schedstat``), not ``stat``'s
+        clock ticks: those are sampled at 100 Hz, too coarse for a thread that wakes
+        for 50 us a few hundred times a second."""
         out: Dict[int, Tuple[str, float, int]] = {}
         base = "/proc/{}/task".format(self.pid)
         for tid in os.listdir(base):
             try:
-                with open(os.path.join(base, tid, "stat")) as f:
-                    text = f.read()
+                with open(os.path.join(base, tid, "comm")) as f:
+                    name = f.read().strip()
+                with open(os.path.join(base, tid, "schedstat")) as f:
+                    cpu_ns = int(f.read().split()[0])
                 with open(os.path.join(base, tid, "status")) as f:
                     switches = sum(int(line.split()[1]) for line in f
                                    if line.startswith(("voluntary_ctxt_switches",
                                                        "nonvoluntary_ctxt_switches")))
             except OSError:
                 continue          # the thread ended in between
-            name = text[text.index("(") + 1:text.rindex(")")]
-            fields = text.rsplit(")", 1)[1].split()
-            out[int(tid)] = (name, (int(fields[11]) + int(fields[12])) / CLK_TCK, switches)
+            out[int(tid)] = (name, cpu_ns / 1e9, switches)
         return out
 
     def rss_kib(self) -> int:

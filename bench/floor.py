@@ -70,8 +70,8 @@ def main() -> int:
                 pub.publish(out)
 
     rospy.Subscriber("CtrlCmd", DriverVelocity, on_cmd, queue_size=1, tcp_nodelay=True)
-    for target in (keepalive, reader):
-        threading.Thread(target=target, daemon=True).start()
+    for name, target in (("floor-keepalive", keepalive), ("floor-reader", reader)):
+        threading.Thread(target=target, name=name, daemon=True).start()
     rospy.loginfo("floor ready on %s", port)
     rospy.spin()
     return 0

@@ -49,12 +49,12 @@ def cpu_rows(name: str, cpu: Dict[str, Dict]) -> List[Row]:
     return rows
 
 
-def threads_line(cpu: Dict[str, Dict], names: Dict[str, str]) -> str:
+def threads_line(cpu: Dict[str, Dict], who: str, names: Dict[str, str]) -> str:
     parts = []
-    for tid, comm, share, wakeups in cpu["node"]["threads"]:
-        if share > 0 or wakeups >= 1:
+    for tid, comm, share, wakeups in cpu[who]["threads"]:
+        if share >= 0.005 or wakeups >= 1:
             parts.append("{} {:.2f} % {:.0f}/s".format(names.get(tid, comm), share, wakeups))
-    return "node threads (CPU % of a core, wakeups/s): " + ", ".join(parts)
+    return "{} threads (CPU % of a core, wakeups/s): {}".format(who, ", ".join(parts))
 
 
 def table(r: Dict) -> List[str]:
@@ -90,8 +90,10 @@ def table(r: Dict) -> List[str]:
         out.append("{:<32} {:<44} {:<64} {:<26} {}".format(name, meas, ref, target, verdict))
     out.append("twin: " + str(r["twin"]))
     for key in ("cpu_10hz_cmd_50hz_fb", "cpu_line_rate_fb", "cpu_10hz_cmd_50hz_fb_no_odom"):
-        if key in side:
-            out.append(key + ": " + threads_line(side[key], side.get("node_thread_names", {})))
+        for who in ("node", "floor"):
+            if key in side:
+                names = side.get("{}_thread_names".format(who), {})
+                out.append(key + ": " + threads_line(side[key], who, names))
     lat = side["latency"]
     out.append("lost (commands / feedback): " + "; ".join(
         "{} {} / {}".format(k, v["lost_commands"], v["lost_feedback"]) for k, v in lat.items()))
