@@ -100,6 +100,22 @@ def read_burst(ser: serial.Serial, timeout: float) -> bytes:
     return data
 
 
+def write_frame(ser: serial.Serial, frame: bytes) -> None:
+    """Write ``frame``: one ``os.write`` when the line takes it whole (pyserial's write
+    adds a select and a timer to every call), pyserial's write, with its timeout, for
+    whatever the line did not take."""
+    fd = getattr(ser, "fd", None)
+    if fd is None:                         # not pyserial's POSIX port: the portable way
+        ser.write(frame)
+        return
+    try:
+        n = os.write(fd, frame)            # pyserial opens the port non-blocking
+    except BlockingIOError:
+        n = 0
+    if n < len(frame):
+        ser.write(frame[n:])
+
+
 def try_open(link: "SerialLink") -> Optional[str]:
     """Open the link's port; None on success, else the one-line reason."""
     try:
@@ -219,7 +235,7 @@ class SerialLink:
             self.stats.write_failures += 1
             return False
         try:
-            ser.write(frame)
+            write_frame(ser, frame)
             if flush:
                 ser.flush()
         except serial.SerialTimeoutException:

@@ -148,3 +148,36 @@ def test_not_a_tty_is_explained(tmp_path, rec: Recorder) -> None:
     ln = make(str(f), rec)
     with pytest.raises(lk.LinkError, match=str(f)):
         ln.open_once()
+
+
+def test_write_frame_keeps_every_byte_when_the_line_backs_up() -> None:
+    """A port nobody reads fills; the partial writes lose and repeat nothing, and the
+    write that cannot finish raises pyserial's timeout (the link counts it, not crashes)."""
+    import os
+    import tty
+    master, slave = os.openpty()
+    tty.setraw(slave)
+    ser = serial.Serial(os.ttyname(slave), write_timeout=0.05)
+    sent = bytearray()
+    try:
+        with pytest.raises(serial.SerialTimeoutException):
+            for i in range(100000):
+                frame = p.encode_command(i % 1000, -(i % 1000))
+                lk.write_frame(ser, frame)
+                sent += frame
+        assert len(sent) > 10 * p.CMD_LEN           # it did write before it filled
+        os.set_blocking(master, False)
+        got = bytearray()
+        while True:
+            try:
+                chunk = os.read(master, 65536)
+            except BlockingIOError:
+                break
+            if not chunk:
+                break
+            got += chunk
+        assert bytes(got[:len(sent)]) == bytes(sent)  # in order, nothing lost or repeated
+    finally:
+        ser.close()
+        os.close(slave)
+        os.close(master)
