@@ -2,7 +2,7 @@
 
 rospy registers once at start and never again, so after the master dies and a new one
 comes up the node is invisible to it: new publishers never find our subscriptions.
-This watch asks the master for its pid every second and, when a different master
+This watch asks the master for its pid every 2 s and, when a different master
 answers (or one answers again after an outage), repeats what rospy's RegManager does at
 start. Existing connections (a publisher that stayed connected) keep working meanwhile.
 """
@@ -16,7 +16,7 @@ import rosgraph
 import rospy
 from rospy.impl import registration
 
-CHECK_PERIOD = 1.0
+CHECK_PERIOD = 2.0
 
 
 class MasterWatch:
