@@ -39,11 +39,11 @@ DEBIAN_PKGS="python3-rospy python3-rostopic python3-roslaunch python3-rosbag pyt
   python3-rosnode python3-rosmaster python3-rosparam python3-rosservice rosbash catkin
   ros-message-generation ros-message-runtime python3-std-msgs ros-std-msgs libstd-msgs-dev
   python3-serial python3-venv python3-pip python3-geometry-msgs python3-nav-msgs
-  python3-sensor-msgs python3-diagnostic-msgs python3-diagnostic-updater python3-tf2-ros
+  python3-sensor-msgs python3-diagnostic-msgs python3-diagnostic-updater python3-tf2-msgs
   python3-std-srvs tmux"
 OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosbash catkin message-generation
   message-runtime std-msgs geometry-msgs nav-msgs sensor-msgs std-srvs diagnostic-msgs
-  diagnostic-updater tf2-ros"
+  diagnostic-updater tf2-msgs"
 OPT_SYSTEM_PKGS="python3-serial python3-venv python3-pip tmux"
 
 # (no `cmd | grep -q` here: with pipefail, grep leaving early fails the pipeline)

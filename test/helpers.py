@@ -49,3 +49,42 @@ def up(node, emu: emulator.Emulator, pub=None, timeout: float = 20.0) -> None:
         time.sleep(0.2)  # the connection's header exchange finishes after the count rises
 
 
+
+
+class StalledSubscriber:
+    """A TCPROS subscriber that connects to ``topic``'s publisher and then never reads,
+    as a paused ``rostopic echo /odom | less`` does; its small receive buffer makes the
+    publisher's socket fill within some tens of kB."""
+
+    def __init__(self, master_uri: str, topic: str, msg_class: type, rcvbuf: int = 4096) -> None:
+        import socket
+        import struct
+        import xmlrpc.client
+        caller = "/stalled_subscriber"
+        master = xmlrpc.client.ServerProxy(master_uri)
+        _, _, state = master.getSystemState(caller)
+        node = next(nodes[0] for name, nodes in state[0] if name == topic)
+        _, _, node_uri = master.lookupNode(caller, node)
+        _, _, proto = xmlrpc.client.ServerProxy(node_uri).requestTopic(caller, topic,
+                                                                       [["TCPROS"]])
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf)
+        self.sock.connect((proto[1], proto[2]))
+        fields = [b"callerid=" + caller.encode(), b"topic=" + topic.encode(),
+                  b"md5sum=" + msg_class._md5sum.encode(), b"type=" + msg_class._type.encode()]
+        body = b"".join(struct.pack("<I", len(f)) + f for f in fields)
+        self.sock.sendall(struct.pack("<I", len(body)) + body)
+        size = struct.unpack("<I", self._read(4))[0]
+        self.header = self._read(size)      # the publisher's answer; nothing more is read
+
+    def _read(self, n: int) -> bytes:
+        data = b""
+        while len(data) < n:
+            chunk = self.sock.recv(n - len(data))
+            if not chunk:
+                raise ConnectionError("the publisher closed the connection")
+            data += chunk
+        return data
+
+    def close(self) -> None:
+        self.sock.close()

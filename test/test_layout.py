@@ -20,8 +20,8 @@ MAX_CLASS_LINES = 200
 
 BLOCK_ROS = r'''
 import importlib.abc, pkgutil, sys
-ROS = ("rospy", "rosgraph", "roslib", "genpy", "tf2_ros", "diagnostic_updater", "dgvmsg",
-       "rospkg", "rosbag")
+ROS = ("rospy", "rosgraph", "roslib", "genpy", "tf2_ros", "tf2_msgs", "diagnostic_updater",
+       "dgvmsg", "rospkg", "rosbag")
 class Block(importlib.abc.MetaPathFinder):
     def find_spec(self, name, path=None, target=None):
         if name.split(".")[0] in ROS or name.split(".")[0].endswith("_msgs"):

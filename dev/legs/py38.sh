@@ -2,9 +2,9 @@
 # `make test-py38`: the runtime and its suite on Noetic's Python 3.8, with Debian's
 # ros_comm Python packages. This is Noetic's interpreter with Debian's ROS, not an
 # Ubuntu 20.04 machine: pyenv's 3.8, a venv with pip's copies of the compiled or
-# version-bound packages, a .pth to the system's (pure Python) ROS 1 packages, a stand-in
-# for the compiled tf2_py, and a workspace built with -DPYTHON_EXECUTABLE set to the
-# venv's python, so `rosrun` starts the node on 3.8 (the suite checks that it did).
+# version-bound packages, a .pth to the system's (pure Python) ROS 1 packages (the node
+# needs none of the compiled ones, such as tf2_py), and a workspace built with
+# -DPYTHON_EXECUTABLE set to the venv's python, so `rosrun` starts the node on 3.8 (the suite checks that it did).
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -39,8 +39,6 @@ if [ ! -f "$venv/.requirements.stamp" ] || [ "$req" -nt "$venv/.requirements.sta
   touch "$venv/.requirements.stamp"
 fi
 echo "$SYSTEM_ROS" >"$site/system-ros1.pth"     # after the venv's own: pip's copies win
-mkdir -p "$site/tf2_py"
-cp "$repo/dev/legs/tf2_py_standin.py" "$site/tf2_py/__init__.py"
 
 MCTRL_PYTHON="$venv/bin/python" MCTRL_VENV="$venv" MCTRL_WS="$leg/ws" \
   MCTRL_REQUIREMENTS="$req" bash "$repo/dev/setup.sh"

@@ -1,10 +1,13 @@
 """/diagnostics through diagnostic_updater: the link, the drivers, the battery, commands.
 
 Published every ``~diagnostic_period`` (1 s), and at once when the serial link's level
-changes, so a controller gone silent shows ERROR within ``~feedback_timeout`` + 0.1 s.
+changes: the thread sleeps until the next period or the moment the feedback would go
+stale, whichever is first, and is woken when the port opens or closes and by the first
+frame after an ERROR. A controller gone silent shows ERROR at ``~feedback_timeout``.
 """
 from __future__ import annotations
 
+import threading
 import time
 from typing import Callable, Optional, Tuple
 
@@ -19,8 +22,10 @@ from ..core.odometry import Odometry
 from ..core.settings import Settings
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
-#: How often the link level is checked for a forced update, s.
-CHECK_PERIOD = 0.1
+#: Past the stale moment, so the check that wakes for it finds the feedback stale, s.
+STALE_MARGIN = 0.005
+#: The shortest ~diagnostic_period honoured, s.
+MIN_PERIOD = 0.1
 
 
 class _Updater(diagnostic_updater.Updater):
@@ -55,48 +60,95 @@ class Rate:
 
 
 class Diagnostics:
-    """The node's diagnostic tasks; ``feedback()`` returns the latest frame or None."""
+    """Publishes the tasks on /diagnostics from a thread of its own: every period, and
+    at once when the link's level changes."""
 
     def __init__(self, s: Settings, link: SerialLink, drive: Drive,
                  odometry: Odometry,
-                 feedback: Callable[[], Optional[protocol.Feedback]]) -> None:
+                 feedback: Callable[[], Optional[protocol.Feedback]],
+                 missed: Callable[[], int] = lambda: 0) -> None:
+        self.s = s
+        self.link = link
+        self.tasks = Tasks(s, link, drive, odometry, feedback, missed)
+        self.period = max(MIN_PERIOD, float(rospy.get_param("~diagnostic_period", 1.0)))
+        self.updater = _Updater(self.period)
+        self.updater.setHardwareID("F407 motion controller on {}".format(s.port))
+        t = self.tasks
+        for name, fn in (("serial link", t.link_status), ("motor drivers", t.drivers),
+                         ("BMS and sensors", t.comm), ("battery", t.battery),
+                         ("RC override", t.rc), ("bumpers", t.bumpers),
+                         ("commands", t.commands)):
+            self.updater.add(name, fn)
+        self.level: Optional[int] = None
+        self._stopping = False
+        self._wake = threading.Event()
+        self._thread: Optional[threading.Thread] = None
+
+    def start(self) -> None:
+        self._thread = threading.Thread(target=self._run, name="mctrl-diagnostics",
+                                        daemon=True)
+        self._thread.start()
+
+    def stop(self, timeout: float = 2.0) -> None:
+        self._stopping = True
+        self._wake.set()
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join(timeout)
+
+    def poke(self) -> None:
+        """The link's level may have changed (port opened or closed, feedback back)."""
+        self._wake.set()
+
+    def on_frame(self) -> None:
+        """Per feedback frame, from the reader: wake the thread if this ends an ERROR."""
+        if self.level != OK:
+            self._wake.set()
+
+    def _run(self) -> None:
+        next_update = time.monotonic()
+        while not self._stopping:
+            self._wake.clear()       # before looking: a poke from now on is not lost
+            now = time.monotonic()
+            level = self.tasks.link_level()[0]
+            if level != self.level or now >= next_update:
+                self.level = level
+                next_update = now + self.period
+                self._publish()
+            self._wake.wait(max(0.0, min(next_update, self._stale_at()) - time.monotonic()))
+
+    def _publish(self) -> None:
+        try:
+            self.updater.force_update()
+        except (OSError, rospy.ROSException) as err:   # the master is gone: keep going
+            rospy.logdebug_throttle(10.0, "diagnostics not published: %s", err)
+
+    def _stale_at(self) -> float:
+        """When the link turns ERROR for silence if no frame comes (inf: it is not OK)."""
+        ln = self.link
+        last = ln.stats.last_frame_time
+        since = ln.connected_since if last is None else last
+        if self.level != OK or since is None:
+            return float("inf")
+        return since + self.s.feedback_timeout + STALE_MARGIN
+
+
+class Tasks:
+    """What each diagnostic status says; ``feedback()`` returns the latest frame or
+    None, ``missed()`` the messages subscribers missed."""
+
+    def __init__(self, s: Settings, link: SerialLink, drive: Drive, odometry: Odometry,
+                 feedback: Callable[[], Optional[protocol.Feedback]],
+                 missed: Callable[[], int]) -> None:
         self.s = s
         self.link = link
         self.drive = drive
         self.odometry = odometry
         self.feedback = feedback
-        self.updater = _Updater(float(rospy.get_param("~diagnostic_period", 1.0)))
-        self.updater.setHardwareID("F407 motion controller on {}".format(s.port))
+        self.missed = missed
         self._fb_rate = Rate(lambda: link.parser.stats.frames)
         self._cmd_rate = Rate(lambda: drive.commands)
         self._tx_rate = Rate(lambda: link.stats.frames_written)
-        for name, fn in (("serial link", self.link_status), ("motor drivers", self.drivers),
-                         ("BMS and sensors", self.comm), ("battery", self.battery),
-                         ("RC override", self.rc), ("bumpers", self.bumpers),
-                         ("commands", self.commands)):
-            self.updater.add(name, fn)
-        self._level: Optional[int] = None
-        self._timer: Optional[rospy.Timer] = None
 
-    def start(self) -> None:
-        self._timer = rospy.Timer(rospy.Duration(CHECK_PERIOD), self._tick)
-
-    def stop(self) -> None:
-        if self._timer is not None:
-            self._timer.shutdown()
-
-    def _tick(self, _event: object) -> None:
-        level = self.link_level()[0]
-        try:
-            if level != self._level:
-                self._level = level
-                self.updater.force_update()
-            else:
-                self.updater.update()
-        except (OSError, rospy.ROSException) as err:   # the master is gone: keep ticking
-            rospy.logdebug_throttle(10.0, "diagnostics not published: %s", err)
-
-    # --- tasks -------------------------------------------------------------------------
     def link_level(self) -> Tuple[int, str]:
         ln = self.link
         if not ln.connected:
@@ -134,6 +186,7 @@ class Diagnostics:
             "0x{:02X} x{}".format(k, v) for k, v in sorted(ps.length_values.items())) or "none")
         stat.add("odometry deltas dropped", str(self.odometry.dropped))
         stat.add("write failures", str(ln.stats.write_failures))
+        stat.add("messages missed by subscribers not reading", str(self.missed()))
         stat.add("reconnects", str(max(ln.stats.connects - 1, 0)))
         return stat
 

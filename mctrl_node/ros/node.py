@@ -30,6 +30,7 @@ from ..core.link import LinkError, SerialLink
 from ..core.odometry import Odometry
 from ..core.settings import USAGE, Settings, UsageError, make_settings, positional, unknown
 from .master_watch import MasterWatch
+from .publish import DirectPublisher
 from .startup import NODE_NAME, claim_port, read_private_params, wait_for_master
 
 WARN_PERIOD = 5.0
@@ -75,21 +76,21 @@ class MCtrlNode:
         # Frames (stops until a command comes) go out now, not after the dozen master
         # round trips of the publishers below: the chassis hears from us ~50 ms sooner.
         self.writer.start()
-        from .diagnostics import Diagnostics    # after the first frame: tf2_ros and the
-        from .state import StatePublisher       # message modules take tens of ms to import
+        from .diagnostics import Diagnostics    # after the first frame: the message
+        from .state import StatePublisher       # modules take tens of ms to import
         self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
                                  right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
         self.feedback: Optional[protocol.Feedback] = None
         self._seq = 0
         self._shut = False
-        self._pub = rospy.Publisher("DriverEncounterS", EncounterV, queue_size=50)
+        self._pub = DirectPublisher("DriverEncounterS", EncounterV)
         self._encounter_msg = EncounterV(cnt=[
             Encounter(devadd=addr) for addr in chassis.WHEEL_ADDRS])
         for e in self._encounter_msg.cnt:
             e.header.frame_id = s.frame_id
         self.state = StatePublisher(s, self.odometry)
         self.diagnostics = Diagnostics(s, self.link, self.drive, self.odometry,
-                                       lambda: self.feedback)
+                                       lambda: self.feedback, self._missed)
         self._subs: List[rospy.Subscriber] = []
         self._services: List[rospy.Service] = []
         self.master_watch = MasterWatch()
@@ -166,6 +167,11 @@ class MCtrlNode:
     def _on_connection(self, up: bool) -> None:
         if up:
             self.writer.poke()   # first frame at once: a stop, until a fresh command
+        self.diagnostics.poke()
+
+    def _missed(self) -> int:
+        """Messages of the per-frame topics that subscribers not reading missed."""
+        return self._pub.missed + self.state.missed()
 
     def _record(self, direction: str, data: bytes) -> None:
         cap = self.capture
@@ -188,6 +194,7 @@ class MCtrlNode:
             self.state.on_frame(fb, t, stamp)
         except rospy.ROSException:
             return  # shutting down
+        self.diagnostics.on_frame()
         warn_on_change(prev, fb)
 
     def _encounters(self, fb: protocol.Feedback, stamp: rospy.Time) -> EncounterV:
@@ -304,9 +311,6 @@ def run(args: dict, opened: Optional[serial.Serial]) -> int:
         return 2
     for name in unknown(params):
         rospy.logwarn("unknown parameter ~%s is ignored (a typo? see config/mctrl.yaml)", name)
-    # The GIL is handed between threads every 5 ms by default; a command waiting for the
-    # writer thread should not wait that long behind the reader.
-    sys.setswitchinterval(0.001)
     try:
         capture = open_capture(settings)
     except OSError as err:

@@ -9,15 +9,16 @@ import math
 from typing import Dict, Optional
 
 import rospy
-import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import BatteryState, JointState, RelativeHumidity, Temperature
 from std_msgs.msg import Bool
+from tf2_msgs.msg import TFMessage
 
 from ..core import protocol
 from ..core.odometry import OdomState, Odometry as EncoderOdometry
 from ..core.settings import Settings
+from .publish import DirectPublisher
 
 _TECHNOLOGY = {
     "Li-ion": BatteryState.POWER_SUPPLY_TECHNOLOGY_LION,
@@ -72,8 +73,9 @@ class StatePublisher:
     def __init__(self, s: Settings, odometry: EncoderOdometry) -> None:
         self.s = s
         self.odometry = odometry
-        self._odom = rospy.Publisher("odom", Odometry, queue_size=50)
-        self._joints = rospy.Publisher("joint_states", JointState, queue_size=50)
+        # Per-frame topics: written from the reader's thread (see .publish).
+        self._odom = DirectPublisher("odom", Odometry)
+        self._joints = DirectPublisher("joint_states", JointState)
         self._battery = rospy.Publisher("battery", BatteryState, queue_size=2)
         self._temperature = rospy.Publisher("temperature", Temperature, queue_size=2)
         self._humidity = rospy.Publisher("humidity", RelativeHumidity, queue_size=2)
@@ -81,12 +83,19 @@ class StatePublisher:
             name: rospy.Publisher(name, Bool, queue_size=1, latch=True)
             for name in ("bumper/front", "bumper/rear", "rc_override")}
         self._flag_state: Dict[str, Optional[bool]] = {name: None for name in self._flags}
-        self._tf = tf2_ros.TransformBroadcaster() if s.publish_tf else None
+        # What tf2_ros.TransformBroadcaster does (one TFMessage on /tf), without its queue
+        # thread and the tf2 import.
+        self._tf = DirectPublisher("/tf", TFMessage) if s.publish_tf else None
+        self._tf_msg = TFMessage(transforms=[self._new_transform()])
         self._pose_cov = _diag(s.pose_covariance_diagonal)
         self._twist_cov = _diag(s.twist_covariance_diagonal)
         self._odom_msg = self._new_odometry()
         self._last_status: Optional[float] = None
         self._reset = False
+
+    def missed(self) -> int:
+        """Messages that subscribers not reading missed (see .publish)."""
+        return sum(p.missed for p in (self._odom, self._joints, self._tf) if p is not None)
 
     def reset_odometry(self) -> None:
         """Zero the pose at the next frame (applied in the reader thread, no lock needed)."""
@@ -111,16 +120,14 @@ class StatePublisher:
         qz, qw = math.sin(st.theta / 2.0), math.cos(st.theta / 2.0)
         if self._odom.get_num_connections():
             self._odom.publish(self._odometry(st, stamp, qz, qw))
-        if self._tf is not None and self._tf.pub_tf.get_num_connections():
-            tf = TransformStamped()
+        if self._tf is not None and self._tf.get_num_connections():
+            tf = self._tf_msg.transforms[0]
             tf.header.stamp = stamp
-            tf.header.frame_id = s.odom_frame
-            tf.child_frame_id = s.base_frame
             tf.transform.translation.x = st.x
             tf.transform.translation.y = st.y
             tf.transform.rotation.z = qz
             tf.transform.rotation.w = qw
-            self._tf.sendTransform(tf)
+            self._tf.publish(self._tf_msg)
         if self._joints.get_num_connections():
             j = JointState()
             j.header.stamp = stamp
@@ -142,6 +149,12 @@ class StatePublisher:
         o.twist.twist.angular.z = st.w
         return o
 
+    def _new_transform(self) -> TransformStamped:
+        tf = TransformStamped()
+        tf.header.frame_id = self.s.odom_frame
+        tf.child_frame_id = self.s.base_frame
+        return tf
+
     def _new_odometry(self) -> Odometry:
         o = Odometry()
         o.header.frame_id = self.s.odom_frame
@@ -158,18 +171,27 @@ class StatePublisher:
                 self._flags[name].publish(Bool(data=value))
 
     def _publish_status(self, fb: protocol.Feedback, stamp: rospy.Time) -> None:
-        self._battery.publish(battery_message(fb, self.s, stamp))
+        if self._battery.get_num_connections():
+            self._battery.publish(battery_message(fb, self.s, stamp))
         if fb.sensor_lost:
             return
+        if self._temperature.get_num_connections():
+            self._temperature.publish(self._temperature_message(fb, stamp))
+        if self._humidity.get_num_connections():
+            self._humidity.publish(self._humidity_message(fb, stamp))
+
+    def _temperature_message(self, fb: protocol.Feedback, stamp: rospy.Time) -> Temperature:
         t = Temperature()
         t.header.stamp = stamp
         t.header.frame_id = self.s.base_frame
         t.temperature = float(fb.temperature)
         t.variance = 0.0
-        self._temperature.publish(t)
+        return t
+
+    def _humidity_message(self, fb: protocol.Feedback, stamp: rospy.Time) -> RelativeHumidity:
         h = RelativeHumidity()
         h.header.stamp = stamp
         h.header.frame_id = self.s.base_frame
         h.relative_humidity = min(fb.humidity, 100) / 100.0
         h.variance = 0.0
-        self._humidity.publish(h)
+        return h

@@ -15,7 +15,7 @@ import pytest
 from helpers import ROOT, wait_until
 from mctrl_node.core import kinematics, protocol as p
 from mctrl_node.sim import emulator
-from helpers import sides_since, up
+from helpers import StalledSubscriber, sides_since, up
 
 GEO = kinematics.Geometry()
 
@@ -88,8 +88,8 @@ def square_run(rosclient, roscore, tmp_path_factory, cmd_vel):
                             env=roscore.env(), stdout=open(str(tmp / "node.log"), "wb"),
                             stderr=subprocess.STDOUT, start_new_session=True)
     bag = str(tmp / "square.bag")
-    rec = subprocess.Popen(["rosbag", "record", "-O", bag, "/odom", "/joint_states", "/battery"],
-                           env=roscore.env(), stdout=subprocess.DEVNULL,
+    rec = subprocess.Popen(["rosbag", "record", "-O", bag, "/odom", "/joint_states", "/battery",
+                            "/tf"], env=roscore.env(), stdout=subprocess.DEVNULL,
                            stderr=subprocess.DEVNULL, start_new_session=True)
     odom = Latest(rosclient, "/odom", Odometry)
     try:
@@ -169,6 +169,35 @@ def test_both_bag_readers_read_the_same(square_run) -> None:
         assert [t for t, _ in d["/odom"]] == pytest.approx([t for t, _ in readers[0]["/odom"]],
                                                            abs=1e-6)
     assert len(readers) == (2 if sys.version_info >= (3, 10) else 1)
+
+
+def test_tf_and_joint_states_follow_the_odometry(square_run) -> None:
+    """Every odom message has its odom -> base_link transform with the same stamp and
+    pose on /tf, and joint_states names the four wheels that turned."""
+    import rosbag
+    odom, tf, joints = {}, {}, []
+    with rosbag.Bag(square_run["bag"]) as bag:
+        for topic, m, _t in bag.read_messages(topics=["/odom", "/tf", "/joint_states"]):
+            if topic == "/odom":
+                odom[m.header.stamp.to_nsec()] = m.pose.pose
+            elif topic == "/tf":
+                for t in m.transforms:
+                    assert (t.header.frame_id, t.child_frame_id) == ("odom", "base_link")
+                    tf[t.header.stamp.to_nsec()] = t.transform
+            else:
+                joints.append(m)
+    # rosbag subscribes its topics one by one: compare while it recorded both
+    lo, hi = max(min(odom), min(tf)), min(max(odom), max(tf))
+    both = {k for k in odom if lo <= k <= hi}
+    assert len(both) > 100 and both == {k for k in tf if lo <= k <= hi}
+    for stamp in both:
+        pose, t = odom[stamp], tf[stamp]
+        assert (t.translation.x, t.translation.y) == (pose.position.x, pose.position.y)
+        assert (t.rotation.z, t.rotation.w) == (pose.orientation.z, pose.orientation.w)
+    assert len(joints) > 100
+    assert joints[-1].name == ["front_left_wheel_joint", "front_right_wheel_joint",
+                               "rear_left_wheel_joint", "rear_right_wheel_joint"]
+    assert all(abs(x) > 10.0 for x in joints[-1].position)   # rad: metres of travel
 
 
 # --- limits --------------------------------------------------------------------------------
@@ -396,6 +425,41 @@ def test_state_topics_and_diagnostic_levels(roscore, emu, start_node, rosclient)
     finally:
         for s in subs.values():
             s.close()
+        diag.sub.unregister()
+
+
+def test_a_subscriber_that_stops_reading_stalls_nothing(roscore, emu, start_node,
+                                                         rosclient) -> None:
+    """A paused ``rostopic echo /odom | less``: its messages are missed (and counted),
+    every other topic flows on from the same thread."""
+    from dgvmsg.msg import EncounterV
+    from nav_msgs.msg import Odometry
+    diag = Diag(rosclient)
+    enc = Latest(rosclient, "/DriverEncounterS", EncounterV)
+    stalled = None
+    missed = lambda: int(diag.value("serial link",  # noqa: E731
+                                    "messages missed by subscribers not reading") or -1)
+    try:
+        node = start_node(emu.path, "115200", "1", "1")
+        up(node, emu)
+        assert wait_until(lambda: enc.last is not None and missed() == 0, 10.0)
+        stalled = StalledSubscriber(roscore.uri, "/odom", Odometry)
+        # Its socket takes ~2 MB before it is full: feed 4000 frames at 40x the line rate
+        # (~3 MB of odometry), then the controller's own 50 Hz again.
+        emu.faults.silent = True
+        burst = p.encode_feedback(p.make_feedback((0, 0, 0, 0))) * 80
+        for _ in range(50):
+            emu.inject(burst)
+            time.sleep(0.01)
+        assert wait_until(lambda: missed() > 0, 10.0), node.log()    # it did fill
+        emu.faults.silent = False
+        seq = enc.last.cnt[0].header.seq
+        assert wait_until(lambda: enc.last.cnt[0].header.seq >= seq + 25, 5.0)
+        assert diag.level("serial link") == 0
+    finally:
+        if stalled is not None:
+            stalled.close()
+        enc.close()
         diag.sub.unregister()
 
 
