@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import select
 import warnings
-from typing import Any, Dict, List
+from typing import Any, Dict, List, Optional
 
 import rospy
 
@@ -29,6 +29,7 @@ class DirectPublisher:
             warnings.simplefilter("ignore", SyntaxWarning)   # no queue_size is the point
             self._pub = rospy.Publisher(name, data_class, queue_size=None)
         self._impl = self._pub.impl
+        self._sockets = SocketCheck()
         self.missed = 0
 
     @property
@@ -41,20 +42,19 @@ class DirectPublisher:
     def publish(self, msg: Any) -> None:
         """Send ``msg`` to every subscriber that can take it now; raises what rospy's
         publish raises (rospy.ROSException once the topic is closed)."""
-        conns = list(self._impl.connections)
+        impl = self._impl
+        conns = impl.connections
         if not conns:
             return
-        full = full_connections(conns)
-        if not full:
-            self._pub.publish(msg)
-            return
-        self.missed += len(full)
-        skip = {id(c) for c in full}
-        impl = self._impl
+        full = self._sockets.full(conns)
         impl.acquire()
         try:
+            if not full:
+                impl.publish(msg)
+                return
+            self.missed += len(full)
             for c in conns:
-                if id(c) not in skip:
+                if not any(c is f for f in full):
                     impl.publish(msg, connection_override=c)
         finally:
             impl.release()
@@ -63,25 +63,40 @@ class DirectPublisher:
         self._pub.unregister()
 
 
-def full_connections(conns: List[Any]) -> List[Any]:
-    """The connections whose socket cannot take more data now (one ``poll``, no wait).
+class SocketCheck:
+    """Which of a topic's connections cannot take more data now: one ``poll``, no wait.
 
+    rospy replaces a topic's list of connections whenever one comes or goes (it never
+    changes a list in place), so the poll set is rebuilt only for a new list.
     A connection without a socket to ask, or one whose peer hung up, is not counted
     full: rospy's own write finds out what became of it and drops it.
     """
-    by_fd: Dict[int, Any] = {}
-    for c in conns:
-        sock = getattr(c, "socket", None)
-        try:
-            fd = sock.fileno() if sock is not None else -1
-        except OSError:
-            fd = -1
-        if fd >= 0:
-            by_fd[fd] = c
-    if not by_fd:
-        return []
-    poller = select.poll()
-    for fd in by_fd:
-        poller.register(fd, select.POLLOUT)
-    ready = {fd for fd, events in poller.poll(0) if events & WRITE_OR_ERROR}
-    return [c for fd, c in by_fd.items() if fd not in ready]
+
+    def __init__(self) -> None:
+        self._conns: Optional[List[Any]] = None
+        self._by_fd: Dict[int, Any] = {}
+        self._poller = select.poll()
+
+    def full(self, conns: List[Any]) -> List[Any]:
+        if conns is not self._conns:
+            self._watch(conns)
+        if not self._by_fd:
+            return []
+        ready = [fd for fd, events in self._poller.poll(0) if events & WRITE_OR_ERROR]
+        if len(ready) == len(self._by_fd):
+            return []
+        return [c for fd, c in self._by_fd.items() if fd not in ready]
+
+    def _watch(self, conns: List[Any]) -> None:
+        self._conns = conns
+        self._by_fd = {}
+        self._poller = select.poll()
+        for c in conns:
+            sock = getattr(c, "socket", None)
+            try:
+                fd = sock.fileno() if sock is not None else -1
+            except OSError:
+                fd = -1
+            if fd >= 0:
+                self._by_fd[fd] = c
+                self._poller.register(fd, select.POLLOUT)
