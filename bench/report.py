@@ -49,6 +49,14 @@ def cpu_rows(name: str, cpu: Dict[str, Dict]) -> List[Row]:
     return rows
 
 
+def odom_row(on: Dict[str, Dict], off: Dict[str, Dict], fps: float = 50.0) -> Row:
+    """What one subscriber on odom costs the node: the same load with and without it."""
+    extra = on["node"]["cpu_percent"] - off["node"]["cpu_percent"]
+    return ("odom topic, one subscriber", "node +{:.2f} % = {:.0f} us/frame".format(
+        extra, extra / 100.0 / fps * 1e6), "its 2nd TCP send per frame; the floor has none",
+        "", None)
+
+
 def threads_line(cpu: Dict[str, Dict], who: str, names: Dict[str, str]) -> str:
     parts = []
     for tid, comm, share, wakeups in cpu[who]["threads"]:
@@ -71,6 +79,7 @@ def table(r: Dict) -> List[str]:
     rows += cpu_rows("line-rate fb (221/s)", side["cpu_line_rate_fb"])
     if "cpu_10hz_cmd_50hz_fb_no_odom" in side:
         rows += cpu_rows("10/50 Hz, odom unsubscribed", side["cpu_10hz_cmd_50hz_fb_no_odom"])[:1]
+        rows.append(odom_row(side["cpu_10hz_cmd_50hz_fb"], side["cpu_10hz_cmd_50hz_fb_no_odom"]))
     rows.append(("RSS after the run", "node {:.1f} MiB".format(rss["node"]["rss_kib"] / 1024),
                  others({k: "{:.1f} MiB".format(v["rss_kib"] / 1024) for k, v in rss.items()}),
                  "<= floor", rss["node"]["rss_kib"] <= rss["floor"]["rss_kib"]))
