@@ -482,6 +482,11 @@ def test_silent_controller_turns_the_link_error_within_1_s(roscore, emu, start_n
         emu.faults.corrupt_next(3, "length")
         assert wait_until(lambda: diag.value("serial link", "rejected length values")
                           == "0x30 x3", 4.0)
+        emu.unplug()                                 # the port goes, then comes back
+        assert wait_until(lambda: diag.level("serial link") == 2 and
+                          "not open" in diag.status("serial link").message, 3.0)
+        emu.replug()
+        assert wait_until(lambda: diag.level("serial link") == 0, 5.0)
     finally:
         diag.sub.unregister()
 
