@@ -21,8 +21,11 @@ class KeepaliveWriter:
     keepalive frame every ``1/rate`` s on a fixed schedule from its own thread; and one
     at the instant the command times out or the acceleration ramp takes its next step.
 
-    Frames are never closer than ``min_gap`` (a flood cannot outrun the line): a command
-    within the gap is sent by the writer thread when the gap is over, the latest one.
+    ``min_gap`` is one frame's time on the wire: the line is never given more than one
+    frame to hold behind the one it is sending, so a flood cannot outrun it. A command
+    that would be the second one waiting is sent by the writer thread when the line has
+    room, the latest one. (A command right after a keepalive goes at once: it leaves the
+    wire just behind it, as early as it could.)
     """
 
     def __init__(self, drive: Drive, write: Callable[[bytes], bool],
@@ -41,6 +44,7 @@ class KeepaliveWriter:
         self._stopping = False
         self._pending = False               # a command waits for the gap to pass
         self._waiting_until = float("inf")  # what the writer thread sleeps until
+        self._line_free = float("-inf")     # when the line has sent all we gave it
         self._thread: Optional[threading.Thread] = None
         self.last_sent: Optional[float] = None
 
@@ -55,7 +59,7 @@ class KeepaliveWriter:
         with self._lock:
             if self._stopping:
                 return
-            if self.last_sent is not None and now - self.last_sent < self.min_gap:
+            if now < self._room_at():
                 self._pending = True
             else:
                 self._send_locked(now)
@@ -80,8 +84,13 @@ class KeepaliveWriter:
         frame = self.drive.frame(now, self._connected_since())
         self._write(frame)
         self.last_sent = now
+        self._line_free = max(now, self._line_free) + self.min_gap
         self._pending = False
         return frame
+
+    def _room_at(self) -> float:
+        """When the line holds no more than the frame it is sending."""
+        return self._line_free - self.min_gap
 
     def _run(self) -> None:
         clock = self._clock
@@ -107,15 +116,13 @@ class KeepaliveWriter:
                     next_tick = now + self.period
 
     def _due(self, next_tick: float, now: float) -> float:
-        """The next frame's moment: the keepalive tick, the drive's own deadline, or a
-        pending command's end of gap; never within ``min_gap`` of the last frame."""
+        """The next frame's moment: the keepalive tick, the drive's own deadline, or when
+        the line has room for a pending command; never before the line has room."""
         due = next_tick
         deadline = self.drive.deadline(now)
         if deadline is not None and deadline < due:
             due = deadline
-        last = self.last_sent
-        if last is not None:
-            if self._pending:
-                due = min(due, last + self.min_gap)
-            due = max(due, last + self.min_gap)
-        return due
+        room = self._room_at()
+        if self._pending:
+            due = min(due, room)
+        return max(due, room)

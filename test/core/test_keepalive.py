@@ -6,6 +6,8 @@ import time
 from typing import List, Tuple
 from unittest import mock
 
+import pytest
+
 from helpers import wait_until
 from mctrl_node.core import protocol as p
 from mctrl_node.core.command import Drive
@@ -98,3 +100,23 @@ def test_wall_clock_jump_changes_nothing() -> None:
             assert running and max(running) < t0 + 0.4
         finally:
             w.stop()
+
+
+def test_the_line_holds_at_most_one_frame_behind_the_one_it_sends() -> None:
+    """A command right after a keepalive goes at once (it leaves the wire just behind
+    it); a third frame within one frame time waits until the line has room for it."""
+    now = [100.0]
+    wire = Wire()
+    d = Drive(cmd_timeout=0.0)
+    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=10.0, min_gap=0.01,
+                        clock=lambda: now[0])
+    w.send(now[0])                                          # a keepalive: 100.00-100.01
+    for rpm in (5, 6):
+        now[0] += 0.002
+        d.set_wheel_rpm(rpm, rpm, stamp=now[0])
+        w.poke()
+    assert [sides(f) for _, f in wire.frames] == [(0, 0), (5, 5)]   # 6 waits
+    # the writer thread sends it when the keepalive has left the wire, not a tick later
+    assert w._due(next_tick=now[0] + 0.1, now=now[0]) == pytest.approx(100.01)
+    w.send(100.01)
+    assert sides(wire.frames[-1][1]) == (6, 6)
