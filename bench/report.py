@@ -50,11 +50,15 @@ def cpu_rows(name: str, cpu: Dict[str, Dict]) -> List[Row]:
 
 
 def odom_row(on: Dict[str, Dict], off: Dict[str, Dict], fps: float = 50.0) -> Row:
-    """What one subscriber on odom costs the node: the same load with and without it."""
-    extra = on["node"]["cpu_percent"] - off["node"]["cpu_percent"]
+    """What one subscriber on odom costs the node: the same load with and without it,
+    the window without it scaled by the floor's own drift between the two windows."""
+    floor_on, floor_off = on["floor"]["cpu_percent"], off["floor"]["cpu_percent"]
+    without = off["node"]["cpu_percent"] * ratio(floor_on, floor_off)
+    extra = on["node"]["cpu_percent"] - without
     return ("odom topic, one subscriber", "node +{:.2f} % = {:.0f} us/frame".format(
-        extra, extra / 100.0 / fps * 1e6), "its 2nd TCP send per frame; the floor has none",
-        "", None)
+        extra, extra / 100.0 / fps * 1e6), "node/floor {:.2f}x with it, {:.2f}x without".format(
+            ratio(on["node"]["cpu_percent"], floor_on),
+            ratio(off["node"]["cpu_percent"], floor_off)), "", None)
 
 
 def threads_line(cpu: Dict[str, Dict], who: str, names: Dict[str, str]) -> str:
