@@ -1,0 +1,40 @@
+"""``make bench`` in miniature: it runs end to end and reports every figure against the
+lean floor (and the C++ twin where it can be built). No timing is asserted here."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+from helpers import ROOT
+
+ROWS = ("command latency", "feedback latency", "CPU, 10 Hz cmd + 50 Hz fb",
+        "CPU, line-rate fb", "CPU, 10/50 Hz, odom unsubscribed", "odom topic, one subscriber",
+        "RSS after the run", "keepalive gap, idle", "keepalive gap, beside 2 CPU hogs",
+        "start-up, rosrun -> 1st frame", "node threads", "floor threads")
+
+
+def test_a_short_bench_reports_every_figure(tmp_path) -> None:
+    res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "bench.py"),
+                          "--commands", "100", "--cpu-seconds", "2",
+                          "--keepalive-seconds", "2", "--startup-runs", "1",
+                          "--out", str(tmp_path)], capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    for row in ROWS:
+        assert row in res.stdout, row
+    with open(str(tmp_path / "latest.json")) as f:
+        r = json.load(f)
+    drivers = {"node", "floor"} | ({"twin"} if r["twin"] == "built" else set())
+    if r["twin"] != "built":
+        assert "no C++ twin: " in res.stdout                # said in one line, went on
+    side = r["side"]
+    assert set(side["latency"]) == drivers
+    for window in ("cpu_10hz_cmd_50hz_fb", "cpu_line_rate_fb", "cpu_10hz_cmd_50hz_fb_no_odom"):
+        assert set(side[window]) == drivers
+        assert all(side[window][d]["cpu_percent"] > 0 for d in drivers)
+    for d in drivers:
+        assert side["latency"][d]["command"]["n"] > 50      # paired samples arrived
+        assert side["latency"][d]["feedback"]["n"] > 50
+    assert r["startup"]["node"]["n"] == 1 and r["keepalive_idle"]["n"] > 10
