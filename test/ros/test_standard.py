@@ -485,8 +485,9 @@ def test_silent_controller_turns_the_link_error_within_1_s(roscore, emu, start_n
         emu.unplug()                                 # the port goes, then comes back
         assert wait_until(lambda: diag.level("serial link") == 2 and
                           "not open" in diag.status("serial link").message, 3.0)
-        emu.replug()
-        assert wait_until(lambda: diag.level("serial link") == 0, 5.0)
+        emu.replug()                # connected again (WARN: the rejected frames still count)
+        assert wait_until(lambda: diag.level("serial link") == 1 and
+                          diag.status("serial link").message.startswith("connected"), 5.0)
     finally:
         diag.sub.unregister()
 
