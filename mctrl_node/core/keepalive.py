@@ -23,9 +23,9 @@ class KeepaliveWriter:
 
     ``min_gap`` is one frame's time on the wire: the line is never given more than one
     frame to hold behind the one it is sending, so a flood cannot outrun it. A command
-    that would be the second one waiting is sent by the writer thread when the line has
-    room, the latest one. (A command right after a keepalive goes at once: it leaves the
-    wire just behind it, as early as it could.)
+    that would be a second frame waiting is left to the writer thread, which sends the
+    latest command when the line has room. (A command right after a keepalive goes at
+    once: it leaves the wire just behind it, as early as it could.)
     """
 
     def __init__(self, drive: Drive, write: Callable[[bytes], bool],
@@ -42,7 +42,7 @@ class KeepaliveWriter:
         self._lock = threading.Lock()       # one frame at a time, whichever thread sends
         self._wake = threading.Event()
         self._stopping = False
-        self._pending = False               # a command waits for the gap to pass
+        self._pending = False               # a command waits for the line to have room
         self._waiting_until = float("inf")  # what the writer thread sleeps until
         self._line_free = float("-inf")     # when the line has sent all we gave it
         self._thread: Optional[threading.Thread] = None
