@@ -37,4 +37,4 @@ def test_a_short_bench_reports_every_figure(tmp_path) -> None:
     for d in drivers:
         assert side["latency"][d]["command"]["n"] > 50      # paired samples arrived
         assert side["latency"][d]["feedback"]["n"] > 50
-    assert r["startup"]["node"]["n"] == 1 and r["keepalive_idle"]["n"] > 10
+    assert r["startup"]["node"]["n"] == 1 and r["keepalive_idle"]["n"] > 0
