@@ -312,7 +312,7 @@ def run(args: dict, opened: Optional[serial.Serial]) -> int:
     for name in unknown(params):
         rospy.logwarn("unknown parameter ~%s is ignored (a typo? see config/mctrl.yaml)", name)
     # The GIL changes hands every 5 ms by default: the keepalive writer waiting that long
-    # behind another thread, beside two CPU hogs, left gaps of 120-148 ms (1 ms: 104 ms).
+    # behind another thread, beside two CPU hogs, left gaps of 120-148 ms (1 ms: <= 105 ms).
     sys.setswitchinterval(0.001)
     try:
         capture = open_capture(settings)
