@@ -53,8 +53,8 @@ def up(node, emu: emulator.Emulator, pub=None, timeout: float = 20.0) -> None:
 
 class StalledSubscriber:
     """A TCPROS subscriber that connects to ``topic``'s publisher and then never reads,
-    as a paused ``rostopic echo /odom | less`` does; its small receive buffer makes the
-    publisher's socket fill within some tens of kB."""
+    as a paused ``rostopic echo /odom | less`` does. Its receive buffer is small; on
+    loopback the publisher's socket still takes about 2 MB before it is full."""
 
     def __init__(self, master_uri: str, topic: str, msg_class: type, rcvbuf: int = 4096) -> None:
         import socket

@@ -46,7 +46,6 @@ class KeepaliveWriter:
         self._waiting_until = float("inf")  # what the writer thread sleeps until
         self._line_free = float("-inf")     # when the line has sent all we gave it
         self._thread: Optional[threading.Thread] = None
-        self.last_sent: Optional[float] = None
 
     def start(self) -> None:
         self._thread = threading.Thread(target=self._run, name="mctrl-writer", daemon=True)
@@ -83,7 +82,6 @@ class KeepaliveWriter:
     def _send_locked(self, now: float) -> bytes:
         frame = self.drive.frame(now, self._connected_since())
         self._write(frame)
-        self.last_sent = now
         self._line_free = max(now, self._line_free) + self.min_gap
         self._pending = False
         return frame

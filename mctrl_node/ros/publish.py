@@ -40,8 +40,8 @@ class DirectPublisher:
         return self._pub.get_num_connections()
 
     def publish(self, msg: Any) -> None:
-        """Send ``msg`` to every subscriber that can take it now; raises what rospy's
-        publish raises (rospy.ROSException once the topic is closed)."""
+        """Send ``msg`` to every subscriber that can take it now. Raises
+        rospy.ROSException once the topic is closed (as rospy's publish does)."""
         impl = self._impl
         conns = impl.connections
         if not conns:
