@@ -72,6 +72,18 @@ check_space() {
   say "ok: $setup"
 }
 
+failed_tests() {   # failed_tests XML: each failing test and the last lines of its message
+  /usr/bin/python3 - "$1" <<'PY'
+import sys
+import xml.etree.ElementTree as ET
+for case in ET.parse(sys.argv[1]).getroot().iter("testcase"):
+    for bad in list(case.findall("failure")) + list(case.findall("error")):
+        print("failed: %s::%s" % (case.get("classname"), case.get("name")))
+        for line in (bad.text or bad.get("message") or "").splitlines()[-15:]:
+            print("    " + line)
+PY
+}
+
 build() {   # build LOG CMD...: run a build quietly, its log kept
   local log=$1; shift
   "$@" >"$log" 2>&1 || { tail -30 "$log" >&2; fail "$*"; }
@@ -91,7 +103,10 @@ build "$leg/catkin_make.log" bash -c "cd '$ws' && catkin_make -DPYTHON_EXECUTABL
  catkin_make run_tests -DPYTHON_EXECUTABLE="$repo/.venv/bin/python" >"$leg/run_tests.log" 2>&1) || true
 xml="$ws/build/test_results/MCtrlNode/pytest-mctrl.xml"
 [ -f "$xml" ] || { tail -30 "$leg/run_tests.log" >&2; fail "run_tests left no $xml"; }
-(cd "$ws" && catkin_test_results build/test_results) || fail "run_tests: failures (log: $leg/run_tests.log)"
+if ! (cd "$ws" && catkin_test_results build/test_results); then
+  failed_tests "$xml" >&2
+  fail "run_tests: failures (log: $leg/run_tests.log)"
+fi
 tests=$(grep -o 'tests="[0-9]*"' "$xml" | head -1 | tr -dc 0-9)
 [ "${tests:-0}" -ge 200 ] || fail "run_tests ran ${tests:-0} tests, not the whole suite"
 say "run_tests ran $tests tests, JUnit XML in $xml"
