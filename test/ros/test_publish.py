@@ -3,14 +3,17 @@ subscriber that stops reading."""
 from __future__ import annotations
 
 import threading
-import time
 from typing import List
 
 from helpers import StalledSubscriber, wait_until
 from mctrl_node.ros.publish import DirectPublisher
 
 PAYLOAD = 16 * 1024
-MESSAGES = 400      # 6.4 MB: far beyond what the stalled connection's buffers hold
+# How much a loopback socket takes before it is full depends on the kernel's buffer
+# tuning (~2 MB here): the flood goes on until the stalled one has missed AFTER_FULL
+# messages, up to 64 MB.
+MESSAGES_MAX = 4000
+AFTER_FULL = 50
 
 
 def test_a_stalled_subscriber_misses_messages_and_the_others_get_them(roscore,
@@ -19,26 +22,30 @@ def test_a_stalled_subscriber_misses_messages_and_the_others_get_them(roscore,
     pub = DirectPublisher("/direct_publisher_test", String)
     got: List[str] = []
     live = rosclient.Subscriber("/direct_publisher_test", String,
-                                lambda m: got.append(m.data[:8]), queue_size=MESSAGES)
+                                lambda m: got.append(m.data[:8]), queue_size=AFTER_FULL)
     stalled = None
     try:
         assert wait_until(lambda: pub.get_num_connections() == 1, 10.0)
         stalled = StalledSubscriber(roscore.uri, pub.name, String)
         assert wait_until(lambda: pub.get_num_connections() == 2, 10.0)
         done = threading.Event()
+        sent: List[str] = []
 
         def flood() -> None:
-            for i in range(MESSAGES):
-                pub.publish(String(data="{:08d}".format(i) + "x" * PAYLOAD))
+            for i in range(MESSAGES_MAX):
+                sent.append("{:08d}".format(i))
+                pub.publish(String(data=sent[-1] + "x" * PAYLOAD))
                 # in step with the live subscriber: its socket never has a backlog
                 if not wait_until(lambda: len(got) > i, 5.0):
                     return
+                if pub.missed >= AFTER_FULL:
+                    break
             done.set()
 
         threading.Thread(target=flood, daemon=True).start()
-        assert done.wait(60.0), "publish() blocked, or the live subscriber missed some"
-        assert pub.missed > 0                      # the stalled socket did fill
-        assert got == ["{:08d}".format(i) for i in range(MESSAGES)]   # it missed none
+        assert done.wait(120.0), "publish() blocked, or the live subscriber missed some"
+        assert pub.missed >= AFTER_FULL, pub.missed     # the stalled socket did fill
+        assert got == sent                               # and the live one missed none
     finally:
         if stalled is not None:
             stalled.close()

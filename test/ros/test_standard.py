@@ -444,14 +444,16 @@ def test_a_subscriber_that_stops_reading_stalls_nothing(roscore, emu, start_node
         up(node, emu)
         assert wait_until(lambda: enc.last is not None and missed() == 0, 10.0)
         stalled = StalledSubscriber(roscore.uri, "/odom", Odometry)
-        # Its socket takes ~2 MB before it is full: feed 4000 frames at 40x the line rate
-        # (~3 MB of odometry), then the controller's own 50 Hz again.
+        # Its socket takes a few MB before it is full (~2 MB here; the kernel's buffer
+        # tuning decides): frames at ~40x the line rate until the node counts a miss,
+        # then the controller's own 50 Hz again.
         emu.faults.silent = True
         burst = p.encode_feedback(p.make_feedback((0, 0, 0, 0))) * 80
-        for _ in range(50):
+
+        def fed_until_missed() -> bool:
             emu.inject(burst)
-            time.sleep(0.01)
-        assert wait_until(lambda: missed() > 0, 10.0), node.log()    # it did fill
+            return missed() > 0
+        assert wait_until(fed_until_missed, 60.0), node.log()    # it did fill
         emu.faults.silent = False
         seq = enc.last.cnt[0].header.seq
         assert wait_until(lambda: enc.last.cnt[0].header.seq >= seq + 25, 5.0)
