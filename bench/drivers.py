@@ -26,14 +26,17 @@ def build_twin(out_dir: str) -> Tuple[Optional[str], str]:
     gxx = shutil.which("g++")
     if gxx is None:
         return None, "no C++ compiler (apt-get install g++)"
+    if shutil.which("pkg-config") is None:
+        return None, "no pkg-config to find roscpp with (apt-get install pkg-config)"
     flags = subprocess.run(["pkg-config", "--cflags", "--libs", "roscpp"], capture_output=True,
                            text=True)
-    if flags.returncode != 0 or not os.path.exists("/usr/include/ros/ros.h") and \
-            not any(os.path.exists(os.path.join(p, "include", "ros", "ros.h"))
-                    for p in os.environ.get("CMAKE_PREFIX_PATH", "").split(":") if p):
+    prefixes = [p for p in os.environ.get("CMAKE_PREFIX_PATH", "").split(":") if p]
+    headers = ["/usr/include/ros/ros.h"] + [os.path.join(p, "include", "ros", "ros.h")
+                                            for p in prefixes]
+    if flags.returncode != 0 or not any(os.path.exists(h) for h in headers):
         return None, "no roscpp headers (Debian: apt-get install libroscpp-dev)"
-    include = [os.path.join(p, "include") for p in os.environ.get("CMAKE_PREFIX_PATH", "")
-               .split(":") if p and os.path.isdir(os.path.join(p, "include", "dgvmsg"))]
+    include = [os.path.join(p, "include") for p in prefixes
+               if os.path.isdir(os.path.join(p, "include", "dgvmsg"))]
     if not include:
         return None, "no generated dgvmsg headers (build the workspace: make setup)"
     binary = os.path.join(out_dir, "twin")
@@ -41,7 +44,9 @@ def build_twin(out_dir: str) -> Tuple[Optional[str], str]:
         ["-I" + i for i in include] + flags.stdout.split()
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
-        return None, "the twin does not compile: " + res.stderr.strip().splitlines()[-1]
+        lines = res.stderr.strip().splitlines() or ["(no message)"]
+        first_error = next((ln for ln in lines if "error" in ln), lines[-1])
+        return None, "the twin does not compile: " + first_error.strip()
     return binary, ""
 
 

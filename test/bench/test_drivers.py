@@ -1,0 +1,65 @@
+"""The C++ twin's build: where it cannot be built, one line says why and what to install."""
+from __future__ import annotations
+
+import importlib.util
+import os
+import shutil
+from types import ModuleType
+from typing import Optional
+
+import pytest
+
+from helpers import ROOT
+
+
+def load_drivers() -> ModuleType:
+    spec = importlib.util.spec_from_file_location(
+        "bench_drivers", os.path.join(ROOT, "bench", "drivers.py"))
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+drivers = load_drivers()
+real_which = shutil.which
+
+
+def without(tool: str):
+    def which(name: str, *args, **kwargs) -> Optional[str]:
+        return None if name == tool else real_which(name, *args, **kwargs)
+    return which
+
+
+@pytest.mark.parametrize("tool, reason", [
+    ("g++", "no C++ compiler (apt-get install g++)"),
+    ("pkg-config", "no pkg-config to find roscpp with (apt-get install pkg-config)"),
+])
+def test_a_missing_tool_is_named(monkeypatch, tmp_path, tool: str, reason: str) -> None:
+    if tool != "g++" and real_which("g++") is None:
+        pytest.skip("no g++ here: the compiler is the first thing missing")
+    monkeypatch.setattr(drivers.shutil, "which", without(tool))
+    assert drivers.build_twin(str(tmp_path)) == (None, reason)
+
+
+def test_missing_headers_are_named(monkeypatch, tmp_path) -> None:
+    if real_which("g++") is None or real_which("pkg-config") is None:
+        pytest.skip("no g++ or pkg-config here: those are named first")
+    monkeypatch.setenv("CMAKE_PREFIX_PATH", str(tmp_path))   # no dgvmsg (nor ros) in it
+    binary, why = drivers.build_twin(str(tmp_path))
+    assert binary is None
+    want = ("no generated dgvmsg headers (build the workspace: make setup)"
+            if os.path.exists("/usr/include/ros/ros.h")
+            else "no roscpp headers (Debian: apt-get install libroscpp-dev)")
+    assert why == want
+
+
+def test_a_compile_error_is_one_line(monkeypatch, tmp_path) -> None:
+    broken = tmp_path / "broken.cpp"
+    broken.write_text("int main( {\n")
+    monkeypatch.setattr(drivers, "TWIN_SOURCE", str(broken))
+    binary, why = drivers.build_twin(str(tmp_path))
+    assert binary is None
+    if not why.startswith("the twin does not compile: "):
+        pytest.skip("the twin cannot be built here: " + why)
+    assert "\n" not in why and "error" in why
