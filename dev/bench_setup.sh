@@ -1,12 +1,12 @@
-# What `make bench` adds to `make setup`, where it can: roscpp headers and g++ for the
-# C++ twin (bench/twin.cpp), py-spy for the node's thread names. Without them the bench
-# says so in one line and goes on. Run with bash.
+# What `make bench` adds to `make setup`, where it can: roscpp headers, g++ and pkg-config
+# for the C++ twin (bench/twin.cpp), py-spy for the node's thread names. Without them the
+# bench says so in one line and goes on. Run with bash.
 set -uo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 say() { echo "bench-setup: $*" >&2; }
 as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@"; else return 1; fi; }
 need=""
-for p in libroscpp-dev g++; do
+for p in libroscpp-dev g++ pkg-config; do
   [ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null)" = "install ok installed" ] || need="$need $p"
 done
 if [ -n "$need" ] && command -v apt-get >/dev/null; then
