@@ -37,20 +37,23 @@ class Wire:
 
 
 def test_writer_keepalive_poke_and_timeout_edge() -> None:
+    """Keepalive ticks every 0.5 s; a command just after a tick times out at 0.3 s, and
+    its stop goes out then, not at the next tick (0.5 s)."""
     wire = Wire()
     d = Drive(cmd_timeout=0.3)
-    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=20.0)
+    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=2.0)
     w.start()
     try:
-        assert wait_until(lambda: len(wire.frames) >= 3, 2.0)
+        assert wait_until(lambda: len(wire.frames) >= 2, 3.0)      # two ticks: on schedule
+        n = len(wire.frames)
+        assert wait_until(lambda: len(wire.frames) > n, 1.0)       # a tick just went out
         t0 = time.monotonic()
         d.set_wheel_rpm(250, 250, stamp=t0)
         w.poke()
-        assert wait_until(lambda: any(sides(f) == (250, 250) for _, f in wire.since(t0)), 1.0)
-        assert wait_until(lambda: any(f == p.stop_frame() for _, f in wire.since(t0 + 0.3)), 1.0)
+        assert sides(wire.since(t0)[0][1]) == (250, 250)           # at once, from this thread
+        assert wait_until(lambda: any(f == p.stop_frame() for _, f in wire.since(t0)), 2.0)
         first_stop = next(t for t, f in wire.since(t0) if f == p.stop_frame())
-        # the stop goes out at the timeout, not at the next keepalive tick
-        assert first_stop - t0 < 0.3 + 0.04
+        assert 0.3 <= first_stop - t0 < 0.45, first_stop - t0
     finally:
         w.stop()
     assert not w._thread.is_alive()
