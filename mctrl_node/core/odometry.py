@@ -5,10 +5,18 @@ No ROS here; the node turns ``OdomState`` into nav_msgs/Odometry, TF and joint s
 from __future__ import annotations
 
 import math
-from typing import List, NamedTuple, Optional, Sequence, Tuple
+from collections import deque
+from typing import Deque, List, NamedTuple, Optional, Sequence, Tuple
 
 from . import protocol
 from .kinematics import Geometry
+
+#: How late the reader may be: frames that queued meanwhile arrive together, 0 s apart,
+#: so each frame's travel is judged against this much more time than its arrival gap.
+READ_LATENESS = 0.25    # s
+#: Velocities are the travel over the last frames spanning at least this long (frames
+#: read together are 0 s apart; one arrival gap alone would give spikes).
+VELOCITY_WINDOW = 0.1   # s
 
 
 class OdomState(NamedTuple):
@@ -21,13 +29,21 @@ class OdomState(NamedTuple):
     wheel_vel: Tuple[float, float, float, float]   # rad/s
 
 
+class _Sample(NamedTuple):
+    t: float
+    travel: float                  # m, signed, since the start
+    heading: float                 # rad, not wrapped
+    wheel_pos: Tuple[float, ...]
+
+
 class Odometry:
     """Dead reckoning from the four encoder counts of each feedback frame.
 
     A count's delta is the difference modulo 2^32 read as int32, so the wrap changes
     nothing. Each side's travel is the mean of its front and back wheel; the direction
     arguments are applied, so forward is forward. A delta implying more than twice the
-    possible wheel speed is dropped (and counted), not integrated.
+    possible wheel speed (over its arrival gap plus ``READ_LATENESS``) is dropped and
+    counted, not integrated. Velocities are taken over ``VELOCITY_WINDOW``.
     """
 
     def __init__(self, geometry: Geometry, *, left_dir: int = 1, right_dir: int = 1,
@@ -38,6 +54,8 @@ class Odometry:
         self.dropped = 0
         self._last: Optional[Sequence[int]] = None
         self._last_t = 0.0
+        self._travel = self._heading = 0.0
+        self._window: Deque[_Sample] = deque()
         self.reset()
 
     def reset(self) -> None:
@@ -46,6 +64,7 @@ class Odometry:
         self.v = self.w = 0.0
         self.wheel_pos: List[float] = [0.0, 0.0, 0.0, 0.0]
         self.wheel_vel: List[float] = [0.0, 0.0, 0.0, 0.0]
+        self._window.clear()
 
     def update(self, counts: Sequence[int], t: float) -> Optional[OdomState]:
         """Integrate one frame's counts read at monotonic time ``t``; None for the first
@@ -54,10 +73,9 @@ class Odometry:
         last_t, self._last_t = self._last_t, t
         if last is None:
             return None
-        dt = t - last_t
         m = self.geo.mm_per_count / 1000.0
         d = [protocol.encoder_delta(c, p) * m * s for c, p, s in zip(counts, last, self.dirs)]
-        limit = 2.0 * self.max_wheel_speed * max(dt, 1e-3) + 2.0 * m
+        limit = 2.0 * self.max_wheel_speed * (max(t - last_t, 0.0) + READ_LATENESS) + 2.0 * m
         if any(abs(x) > limit for x in d):
             self.dropped += 1
             return None
@@ -69,13 +87,28 @@ class Odometry:
         self.x += ds * math.cos(mid)
         self.y += ds * math.sin(mid)
         self.theta = math.atan2(math.sin(self.theta + dth), math.cos(self.theta + dth))
+        self._travel += ds
+        self._heading += dth
         radius = self.geo.wheel_diameter / 2.0
         for i in range(4):
             self.wheel_pos[i] += d[i] / radius
-            self.wheel_vel[i] = d[i] / radius / dt if dt > 0 else 0.0
-        if dt > 0:
-            self.v, self.w = ds / dt, dth / dt
+        self._velocities(t)
         return self.state()
+
+    def _velocities(self, t: float) -> None:
+        """Body and wheel velocities over the window that ends with this frame."""
+        window = self._window
+        window.append(_Sample(t, self._travel, self._heading, tuple(self.wheel_pos)))
+        while len(window) > 1 and window[1].t <= t - VELOCITY_WINDOW:
+            window.popleft()            # the oldest left is the newest a window ago
+        base = window[0]
+        span = t - base.t
+        if span <= 0.0:
+            return                      # read together with the first: nothing to go on
+        self.v = (self._travel - base.travel) / span
+        self.w = (self._heading - base.heading) / span
+        for i in range(4):
+            self.wheel_vel[i] = (self.wheel_pos[i] - base.wheel_pos[i]) / span
 
     def state(self) -> OdomState:
         return OdomState(self.x, self.y, self.theta, self.v, self.w,
