@@ -16,6 +16,17 @@ from helpers import ROOT  # noqa: F401  (puts the repository on sys.path)
 from mctrl_node.sim import emulator, harness
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    """A SIGTERM (a CI job's timeout, a `kill`) ends the run as Ctrl-C does, so every
+    fixture's teardown runs and no roscore, node or emulator is left running."""
+    signal.signal(signal.SIGTERM, _interrupt)
+
+
+def _interrupt(signum: int, _frame: object) -> None:
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)       # a second one ends it at once
+    raise KeyboardInterrupt("signal {}".format(signum))
+
+
 @pytest.fixture(scope="session")
 def roscore(tmp_path_factory: pytest.TempPathFactory) -> Iterator[harness.RosCore]:
     core = harness.RosCore(log_dir=str(tmp_path_factory.mktemp("roscore")))
