@@ -124,12 +124,10 @@ class Diagnostics:
 
     def _stale_at(self) -> float:
         """When the link turns ERROR for silence if no frame comes (inf: it is not OK)."""
-        ln = self.link
-        last = ln.stats.last_frame_time
-        since = ln.connected_since if last is None else last
-        if self.level != OK or since is None:
+        heard = self.tasks.heard_at()
+        if self.level != OK or heard is None:
             return float("inf")
-        return since + self.s.feedback_timeout + STALE_MARGIN
+        return heard + self.s.feedback_timeout + STALE_MARGIN
 
 
 class Tasks:
@@ -149,13 +147,17 @@ class Tasks:
         self._cmd_rate = Rate(lambda: drive.commands)
         self._tx_rate = Rate(lambda: link.stats.frames_written)
 
+    def heard_at(self) -> Optional[float]:
+        """Since when silence counts: the last valid frame, else the port's opening."""
+        last = self.link.stats.last_frame_time
+        return self.link.connected_since if last is None else last
+
     def link_level(self) -> Tuple[int, str]:
         ln = self.link
-        if not ln.connected:
+        heard = self.heard_at() if ln.connected else None
+        if heard is None:
             return ERROR, "serial port {} not open".format(ln.port)
-        last = ln.stats.last_frame_time
-        since = (time.monotonic() - ln.connected_since) if last is None \
-            else time.monotonic() - last
+        since = time.monotonic() - heard
         if since > self.s.feedback_timeout:
             return ERROR, "no valid feedback for {:.1f} s: the controller is silent".format(since)
         return OK, "connected, feedback arriving"
