@@ -1,5 +1,12 @@
-cmake_minimum_required(VERSION 3.0.2)
+cmake_minimum_required(VERSION 3.5)
 project(MCtrlNode)
+
+# One package for both ROS generations (REP 149): ROS 2's environment sets ROS_VERSION=2,
+# and colcon builds this package with ament_cmake (package.xml's build_type).
+if("$ENV{ROS_VERSION}" STREQUAL "2")
+  include(cmake/ros2.cmake)
+  return()
+endif()
 
 find_package(catkin REQUIRED)
 

@@ -15,28 +15,39 @@
   <url type="repository">https://example.com/mctrlnode.git</url>
   <url type="bugtracker">https://example.com/mctrlnode/issues</url>
 
-  <buildtool_depend>catkin</buildtool_depend>
+  <!-- One package for both ROS generations (REP 149): ROS 2's environment sets
+       ROS_VERSION=2; Debian's ROS 1 may leave it unset, hence "!= 2" for ROS 1. -->
+  <buildtool_depend condition="$ROS_VERSION != 2">catkin</buildtool_depend>
+  <buildtool_depend condition="$ROS_VERSION == 2">ament_cmake</buildtool_depend>
+  <buildtool_depend condition="$ROS_VERSION == 2">ament_cmake_python</buildtool_depend>
   <depend>dgvmsg</depend>
-  <depend>rospy</depend>
   <depend>std_msgs</depend>
-  <exec_depend>rosgraph</exec_depend>
+  <depend condition="$ROS_VERSION != 2">rospy</depend>
+  <exec_depend condition="$ROS_VERSION != 2">rosgraph</exec_depend>
+  <exec_depend condition="$ROS_VERSION != 2">diagnostic_updater</exec_depend>
+  <exec_depend condition="$ROS_VERSION != 2">roslaunch</exec_depend>
+  <exec_depend condition="$ROS_VERSION == 2">rclpy</exec_depend>
+  <exec_depend condition="$ROS_VERSION == 2">rcl_interfaces</exec_depend>
+  <exec_depend condition="$ROS_VERSION == 2">builtin_interfaces</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
-  <exec_depend>diagnostic_updater</exec_depend>
   <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>python3-serial</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>roslaunch</exec_depend>
-  <test_depend>roslaunch</test_depend>
-  <test_depend>rosbag</test_depend>
-  <test_depend>rosbash</test_depend>
-  <test_depend>rosnode</test_depend>
-  <test_depend>rosparam</test_depend>
-  <test_depend>rosservice</test_depend>
-  <test_depend>rostopic</test_depend>
+  <test_depend condition="$ROS_VERSION != 2">roslaunch</test_depend>
+  <test_depend condition="$ROS_VERSION != 2">rosbag</test_depend>
+  <test_depend condition="$ROS_VERSION != 2">rosbash</test_depend>
+  <test_depend condition="$ROS_VERSION != 2">rosnode</test_depend>
+  <test_depend condition="$ROS_VERSION != 2">rosparam</test_depend>
+  <test_depend condition="$ROS_VERSION != 2">rosservice</test_depend>
+  <test_depend condition="$ROS_VERSION != 2">rostopic</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+
+  <export>
+    <build_type condition="$ROS_VERSION == 2">ament_cmake</build_type>
+  </export>
 </package>

@@ -14,7 +14,7 @@ import pytest
 from helpers import ROOT
 
 #: Subpackages that must import and work without any ROS package.
-ROS_FREE = ("mctrl_node.core", "mctrl_node.sim", "mctrl_node.tools")
+ROS_FREE = ("mctrl_node.core", "mctrl_node.common", "mctrl_node.sim", "mctrl_node.tools")
 EXECUTABLES = ["MCtrlNode", "mctrl-sim", "mctrl-tool"]
 MAX_CLASS_LINES = 200
 
@@ -55,7 +55,7 @@ def test_core_sim_and_tools_import_without_ros() -> None:
 def test_sim_and_tools_use_only_public_names_of_the_core() -> None:
     private = re.compile(r"\b(protocol|link|command|keepalive|kinematics|odometry|settings|"
                          r"chassis|ctrlcmd|ramp)\._[a-z]|from \.\.core[\w.]* import .*\b_[a-z]")
-    for sub in ("sim", "tools", "ros"):
+    for sub in ("common", "sim", "tools", "ros", "ros2"):
         folder = os.path.join(ROOT, "mctrl_node", sub)
         for name in sorted(os.listdir(folder)):
             if name.endswith(".py"):

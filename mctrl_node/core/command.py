@@ -115,6 +115,18 @@ class Drive:
                 self._enabled_since = stamp
             self._enabled = enabled
 
+    def set_limits(self, max_rpm: int, cmd_timeout: float, limits: kinematics.Limits) -> None:
+        """New RPM limit, command timeout and cmd_vel limits, from the next frame on (a
+        run-time parameter change); a command already stored is limited again."""
+        with self._lock:
+            self.max_rpm = min(abs(int(max_rpm)), protocol.RPM_MAX)
+            self.cmd_timeout = cmd_timeout
+            self.ramp.limits = limits
+            left, right = self._sides
+            self._sides = (SideCommand(self.clamp(left.rpm), left.stamp),
+                           SideCommand(self.clamp(right.rpm), right.stamp))
+            self._velocity = kinematics.limit_velocity(*self._velocity, limits)
+
     # --- state -------------------------------------------------------------------------
     @property
     def enabled(self) -> bool:

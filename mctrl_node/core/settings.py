@@ -11,8 +11,16 @@ from typing import Any, Callable, Dict, List, Sequence, Tuple
 
 from . import chassis, protocol
 
-USAGE = ("usage: rosrun MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]]"
-         "  (defaults: /dev/ttyUSB0 115200 1 1; DIR: 1 = as commanded, -1 or 0 = inverted)")
+
+
+def usage(launcher: str, more: str = "") -> str:
+    """The usage line, as ``launcher`` (rosrun, ros2 run) starts the node."""
+    return ("usage: {} MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]]{}"
+            "  (defaults: /dev/ttyUSB0 115200 1 1; DIR: 1 = as commanded, -1 or 0 = inverted)"
+            .format(launcher, " " + more if more else ""))
+
+
+USAGE = usage("rosrun")
 POSITIONAL = ("port", "baud", "left_dir", "right_dir")
 #: Private parameters read by libraries we use, not unknown to us.
 FOREIGN_PARAMS = frozenset({"diagnostic_period"})

@@ -10,7 +10,6 @@ diagnostics in standard messages. The serial work lives in ``core.link``, the ti
 from __future__ import annotations
 
 import logging
-import math
 import platform
 import sys
 import time
@@ -22,9 +21,9 @@ from dgvmsg.msg import DriverVelocity, Encounter, EncounterV
 from geometry_msgs.msg import Twist
 from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse
 
-from ..core import chassis, ctrlcmd, kinematics, protocol
+from ..common import intake
+from ..core import chassis, protocol
 from ..core.capture import CaptureWriter
-from ..core.command import Drive
 from ..core.keepalive import KeepaliveWriter
 from ..core.link import LinkError, SerialLink
 from ..core.odometry import Odometry
@@ -33,24 +32,6 @@ from .master_watch import MasterWatch
 from .publish import DirectPublisher
 from .startup import NODE_NAME, claim_port, read_private_params, wait_for_master
 
-WARN_PERIOD = 5.0
-
-
-def make_drive(s: Settings) -> Drive:
-    """The command store for these settings."""
-    return Drive(left_dir=s.left_dir, right_dir=s.right_dir, max_rpm=s.max_rpm,
-                 cmd_timeout=s.cmd_timeout, front_bumper=s.front_bumper,
-                 rear_bumper=s.rear_bumper, geometry=geometry_of(s), idle_mode=s.idle_mode,
-                 limits=kinematics.Limits(s.max_linear_velocity, s.max_angular_velocity,
-                                          s.max_linear_acceleration,
-                                          s.max_angular_acceleration))
-
-
-def geometry_of(s: Settings) -> kinematics.Geometry:
-    return kinematics.Geometry(s.wheel_diameter, s.gear_ratio, s.wheel_separation,
-                               s.wheel_separation_multiplier, s.mm_per_count)
-
-
 class MCtrlNode:
     """Binds the link, the keepalive writer and the state publishers to ROS."""
 
@@ -58,7 +39,7 @@ class MCtrlNode:
                  capture: Optional[CaptureWriter] = None) -> None:
         self.settings = s = settings
         self.log = logging.getLogger("rosout.mctrl")
-        self.drive = make_drive(s)
+        self.drive = intake.make_drive(s)
         self.capture = capture
         self.link = SerialLink(s.port, s.baud, on_frame=self._on_frame,
                                on_connection=self._on_connection,
@@ -76,6 +57,7 @@ class MCtrlNode:
         # Frames (stops until a command comes) go out now, not after the dozen master
         # round trips of the publishers below: the chassis hears from us ~50 ms sooner.
         self.writer.start()
+        self.intake = intake.Intake(self.drive, self.writer)
         from .diagnostics import Diagnostics    # after the first frame: the message
         from .state import StatePublisher       # modules take tens of ms to import
         self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
@@ -96,7 +78,8 @@ class MCtrlNode:
         self.master_watch = MasterWatch()
 
     def start(self) -> None:
-        warn_about_settings(self.settings)
+        for text in intake.settings_warnings(self.settings):
+            rospy.logwarn(text)
         rospy.on_shutdown(self.shutdown)
         self.link.start()
         self._subs = [
@@ -111,51 +94,17 @@ class MCtrlNode:
         ]
         self.diagnostics.start()
         self.master_watch.start()
-        s = self.settings
-        rospy.loginfo("MCtrlNode: %s at %d baud, directions left %+d right %+d, "
-                      "keepalive %.1f Hz, command timeout %.2f s; Python %s", s.port, s.baud,
-                      s.left_dir, s.right_dir, s.rate, s.cmd_timeout, platform.python_version())
+        rospy.loginfo(intake.started_line(self.settings, platform.python_version()))
 
     # --- ROS -> wire -------------------------------------------------------------------
     def _on_cmd(self, msg: DriverVelocity) -> None:
-        now = time.monotonic()
-        req = ctrlcmd.read_entries((d.add, d.VRPM) for d in msg.driver)
-        if req.unknown:
-            rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd: ignoring address(es) {} (100/102 = "
-                                   "left side, 101/103 = right side)".format(
-                                       list(req.unknown[:5])))
-        if req.mismatched:
-            rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd: back wheel(s) {} differ from their "
-                                   "side's front (100/101): the controller drives whole "
-                                   "sides, the front value is used".format(list(req.mismatched)))
-        if not req.is_command:
-            return
-        limit = self.drive.max_rpm
-        if any(rpm is not None and abs(rpm) > limit for rpm in (req.left, req.right)):
-            rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd: VRPM beyond +-{} clamped".format(limit))
-        if self.drive.set_wheel_rpm(req.left, req.right, now):
-            self.writer.poke()
-        else:
-            rospy.logwarn_throttle(WARN_PERIOD, "CtrlCmd ignored: motors are disabled "
-                                   "(call ~set_motors_enabled true)")
+        warn(self.intake.ctrlcmd([(d.add, d.VRPM) for d in msg.driver], time.monotonic()))
 
     def _on_cmd_vel(self, msg: Twist) -> None:
-        now = time.monotonic()
-        v, w = msg.linear.x, msg.angular.z
-        if not (math.isfinite(v) and math.isfinite(w)):
-            rospy.logwarn_throttle(WARN_PERIOD, "cmd_vel: rejected a non-finite command "
-                                   "(linear.x={}, angular.z={})".format(v, w))
-            return
-        if self.drive.set_body_velocity(v, w, now):
-            self.writer.poke()
-        else:
-            rospy.logwarn_throttle(WARN_PERIOD, "cmd_vel ignored: motors are disabled "
-                                   "(call ~set_motors_enabled true)")
+        warn(self.intake.cmd_vel(msg.linear.x, msg.angular.z, time.monotonic()))
 
     def _on_set_enabled(self, req: Any) -> SetBoolResponse:
-        self.drive.set_enabled(bool(req.data), time.monotonic())
-        self.writer.poke()
-        text = "motors enabled" if req.data else "motors disabled: coasting, commands ignored"
+        text = self.intake.set_enabled(bool(req.data), time.monotonic())
         rospy.loginfo("~set_motors_enabled: %s", text)
         return SetBoolResponse(success=True, message=text)
 
@@ -195,7 +144,7 @@ class MCtrlNode:
         except rospy.ROSException:
             return  # shutting down
         self.diagnostics.on_frame()
-        warn_on_change(prev, fb)
+        warn(intake.feedback_warnings(prev, fb))
 
     def _encounters(self, fb: protocol.Feedback, stamp: rospy.Time) -> EncounterV:
         # One message, refilled per frame: publish() serializes it at once, and building
@@ -238,32 +187,13 @@ def open_capture(s: Settings) -> Optional[CaptureWriter]:
     return cap
 
 
-def warn_about_settings(s: Settings) -> None:
-    """Settings that are legal but rarely what a user wants."""
-    if s.cmd_timeout <= 0:
-        rospy.logwarn("~cmd_timeout is 0: the command timeout is OFF; the robot keeps "
-                      "the last command until told otherwise (the controller's own "
-                      "500 ms watchdog still needs our keepalive to stay quiet)")
-    if s.rate < 1.0 / chassis.CONTROLLER_WATCHDOG:
-        rospy.logwarn("~rate %.2f Hz is below %.0f Hz: the controller stops the chassis "
-                      "after %.0f ms without a frame", s.rate, 1.0 / chassis.CONTROLLER_WATCHDOG,
-                      chassis.CONTROLLER_WATCHDOG * 1000)
-    if s.max_rpm > protocol.RPM_MAX:
-        rospy.logwarn("~max_rpm %d is above the protocol limit; using %d",
-                      s.max_rpm, protocol.RPM_MAX)
+_THROTTLE = intake.Throttle()
 
 
-def warn_on_change(prev: Optional[protocol.Feedback], fb: protocol.Feedback) -> None:
-    """Warn (throttled) when the RC transmitter takes over or a motor driver is lost."""
-    if prev is not None and prev.comm1 == fb.comm1:
-        return
-    if fb.rc_active and (prev is None or not prev.rc_active):
-        rospy.logwarn_throttle(WARN_PERIOD, "the RC transmitter has taken control of the "
-                               "chassis: ROS commands are overridden")
-    lost = [name for name, down in zip(chassis.WHEELS, fb.driver_lost) if down]
-    if lost:
-        rospy.logwarn_throttle(WARN_PERIOD, "motor driver(s) {} lost communication"
-                               .format(", ".join(lost)))
+def warn(warnings: List[intake.Warning]) -> None:
+    """Log each warning, at most once per WARN_PERIOD for its kind."""
+    for text in _THROTTLE.due(warnings):
+        rospy.logwarn(text)
 
 
 def main(argv: Optional[List[str]] = None) -> int:

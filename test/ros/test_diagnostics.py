@@ -34,5 +34,6 @@ def test_the_diagnostics_thread_publishes_and_stops(rosclient, tmp_path) -> None
     finally:
         diag.stop()
         sub.unregister()
-    assert diag._thread is not None and not diag._thread.is_alive()
-    assert diag.level == 2
+    thread = diag.schedule._thread
+    assert thread is not None and not thread.is_alive()
+    assert diag.schedule.level == 2

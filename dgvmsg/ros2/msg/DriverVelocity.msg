@@ -1,0 +1,2 @@
+# Per-side motor speed command (CtrlCmd).
+DriverNode[] driver

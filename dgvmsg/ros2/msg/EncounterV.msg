@@ -1,0 +1,2 @@
+# The four wheel encoders of one feedback frame (DriverEncounterS).
+Encounter[] cnt

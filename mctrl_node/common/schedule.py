@@ -1,0 +1,74 @@
+"""When /diagnostics is published: every period, and at once when the link's level
+changes. ROS-free; each node hands it the function that publishes.
+
+The thread sleeps until the next period or the moment the feedback would go stale,
+whichever is first, and is woken when the port opens or closes and by the first frame
+after an ERROR. A controller gone silent shows ERROR at ``~feedback_timeout``.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from typing import Callable, Optional
+
+from .status import OK, Tasks
+
+#: Past the stale moment, so the check that wakes for it finds the feedback stale, s.
+STALE_MARGIN = 0.005
+#: The shortest diagnostics period honoured, s.
+MIN_PERIOD = 0.1
+
+
+class Schedule:
+    """Calls ``publish()`` from a thread of its own, every ``period`` and on a change
+    of the link's level. ``start``, ``poke`` (the level may have changed), ``stop``."""
+
+    def __init__(self, tasks: Tasks, period: float, feedback_timeout: float,
+                 publish: Callable[[], None]) -> None:
+        self.tasks = tasks
+        self.period = max(MIN_PERIOD, period)
+        self.feedback_timeout = feedback_timeout
+        self._publish = publish
+        self.level: Optional[int] = None
+        self._stopping = False
+        self._wake = threading.Event()
+        self._thread: Optional[threading.Thread] = None
+
+    def start(self) -> None:
+        self._thread = threading.Thread(target=self._run, name="mctrl-diagnostics",
+                                        daemon=True)
+        self._thread.start()
+
+    def stop(self, timeout: float = 2.0) -> None:
+        self._stopping = True
+        self._wake.set()
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join(timeout)
+
+    def poke(self) -> None:
+        """The link's level may have changed (port opened or closed, feedback back)."""
+        self._wake.set()
+
+    def on_frame(self) -> None:
+        """Per feedback frame, from the reader: wake the thread if this ends an ERROR."""
+        if self.level != OK:
+            self._wake.set()
+
+    def _run(self) -> None:
+        next_update = time.monotonic()
+        while not self._stopping:
+            self._wake.clear()       # before looking: a poke from now on is not lost
+            now = time.monotonic()
+            level = self.tasks.link_level()[0]
+            if level != self.level or now >= next_update:
+                self.level = level
+                next_update = now + self.period
+                self._publish()
+            self._wake.wait(max(0.0, min(next_update, self._stale_at()) - time.monotonic()))
+
+    def _stale_at(self) -> float:
+        """When the link turns ERROR for silence if no frame comes (inf: it is not OK)."""
+        heard = self.tasks.heard_at()
+        if self.level != OK or heard is None:
+            return float("inf")
+        return heard + self.feedback_timeout + STALE_MARGIN

@@ -1,0 +1,242 @@
+"""What each diagnostic status of the driver says, for /diagnostics on either ROS.
+
+A ``Status`` holds a level, a summary and key/value pairs, as diagnostic_msgs/
+DiagnosticStatus does; ``Tasks`` fills one per concern from the link, the drive, the
+odometry and the latest feedback frame. The levels are DiagnosticStatus's.
+"""
+from __future__ import annotations
+
+import time
+from typing import Callable, List, Optional, Tuple
+
+from ..core import chassis, protocol
+from ..core.command import SOURCE_NONE, Drive
+from ..core.link import SerialLink
+from ..core.odometry import Odometry
+from ..core.settings import Settings
+
+OK, WARN, ERROR = 0, 1, 2
+#: The statuses, in the order they are published.
+NAMES = ("serial link", "motor drivers", "BMS and sensors", "battery", "RC override",
+         "bumpers", "commands")
+#: A keepalive below this fraction of ~rate is a WARN.
+KEEPALIVE_WARN_FRACTION = 0.8
+
+
+class Status:
+    """One diagnostic status: level, summary and values (diagnostic_updater's wrapper)."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.level = OK
+        self.message = ""
+        self.values: List[Tuple[str, str]] = []
+
+    def summary(self, level: int, message: str) -> None:
+        self.level = level
+        self.message = message
+
+    def merge_summary(self, level: int, message: str) -> None:
+        """diagnostic_updater's mergeSummary: a message of the same kind (OK or not) is
+        appended, a worse one replaces it; the level is the worse of the two."""
+        if (level > OK) == (self.level > OK):
+            self.message = "; ".join(m for m in (self.message, message) if m)
+        elif level > self.level:
+            self.message = message
+        self.level = max(self.level, level)
+
+    def add(self, key: str, value: object) -> None:
+        self.values.append((key, str(value)))
+
+
+class Rate:
+    """Events per second of a growing counter, between two readings."""
+
+    def __init__(self, counter: Callable[[], int]) -> None:
+        self._counter = counter
+        self._last: Optional[Tuple[float, int]] = None
+        self.value = 0.0
+
+    def read(self) -> float:
+        now, n = time.monotonic(), self._counter()
+        if self._last is not None and now > self._last[0]:
+            self.value = (n - self._last[1]) / (now - self._last[0])
+        self._last = (now, n)
+        return self.value
+
+
+class Tasks:
+    """What each diagnostic status says; ``feedback()`` returns the latest frame or
+    None, ``missed()`` the messages subscribers missed."""
+
+    def __init__(self, s: Settings, link: SerialLink, drive: Drive, odometry: Odometry,
+                 feedback: Callable[[], Optional[protocol.Feedback]],
+                 missed: Callable[[], int]) -> None:
+        self.s = s
+        self.link = link
+        self.drive = drive
+        self.odometry = odometry
+        self.feedback = feedback
+        self.missed = missed
+        self._fb_rate = Rate(lambda: link.parser.stats.frames)
+        self._cmd_rate = Rate(lambda: drive.commands)
+        self._tx_rate = Rate(lambda: link.stats.frames_written)
+
+    def by_name(self) -> List[Tuple[str, Callable[[Status], Status]]]:
+        """Each status's name and the method that fills it, in ``NAMES`` order."""
+        return list(zip(NAMES, (self.link_status, self.drivers, self.comm, self.battery,
+                                self.rc, self.bumpers, self.commands)))
+
+    def all(self) -> List[Status]:
+        """Every status, filled now."""
+        return [fill(Status(name)) for name, fill in self.by_name()]
+
+    def heard_at(self) -> Optional[float]:
+        """Since when silence counts: the last valid frame, else the port's opening."""
+        last = self.link.stats.last_frame_time
+        return self.link.connected_since if last is None else last
+
+    def link_level(self) -> Tuple[int, str]:
+        ln = self.link
+        heard = self.heard_at() if ln.connected else None
+        if heard is None:
+            return ERROR, "serial port {} not open".format(ln.port)
+        since = time.monotonic() - heard
+        if since > self.s.feedback_timeout:
+            return ERROR, "no valid feedback for {:.1f} s: the controller is silent".format(since)
+        return OK, "connected, feedback arriving"
+
+    def link_status(self, stat: Status) -> Status:
+        ln, ps = self.link, self.link.parser.stats
+        level, msg = self.link_level()
+        if level == OK and (ps.length_errors or self.odometry.dropped):
+            level = WARN
+            msg = "connected; frames rejected (see counts)"
+        stat.summary(level, msg)
+        last = ln.stats.last_frame_time
+        for key, value in (
+                ("connected", ln.connected), ("port", ln.port), ("baud", ln.baud),
+                ("feedback frames/s", "{:.1f}".format(self._fb_rate.read())),
+                ("commands/s", "{:.1f}".format(self._cmd_rate.read())),
+                ("control frames/s", "{:.1f}".format(self._tx_rate.read())),
+                ("keepalive target (Hz)", "{:.1f}".format(self.s.rate)),
+                ("time since last valid frame (s)",
+                 "never" if last is None else "{:.2f}".format(time.monotonic() - last)),
+                ("feedback frames", ps.frames), ("checksum errors", ps.checksum_errors),
+                ("resyncs", ps.resyncs), ("bytes skipped", ps.bytes_skipped),
+                ("rejected length bytes", ps.length_errors),
+                ("rejected length values", ", ".join(
+                    "0x{:02X} x{}".format(k, v) for k, v in sorted(ps.length_values.items()))
+                 or "none"),
+                ("odometry deltas dropped", self.odometry.dropped),
+                ("write failures", ln.stats.write_failures),
+                ("messages missed by subscribers not reading", self.missed()),
+                ("reconnects", max(ln.stats.connects - 1, 0))):
+            stat.add(key, value)
+        return stat
+
+    def _need_feedback(self, stat: Status) -> Optional[protocol.Feedback]:
+        fb = self.feedback()
+        if fb is None:
+            stat.summary(WARN, "no feedback yet")
+        return fb
+
+    def drivers(self, stat: Status) -> Status:
+        fb = self._need_feedback(stat)
+        if fb is None:
+            return stat
+        lost = [n for n, down in zip(chassis.WHEELS, fb.driver_lost) if down]
+        if lost:
+            stat.summary(ERROR, "communication lost: " + ", ".join(lost))
+        else:
+            stat.summary(OK, "all four drivers answer")
+        for n, down in zip(chassis.WHEELS, fb.driver_lost):
+            stat.add(n + " driver", "LOST" if down else "ok")
+        return stat
+
+    def comm(self, stat: Status) -> Status:
+        fb = self._need_feedback(stat)
+        if fb is None:
+            return stat
+        problems = []
+        if fb.bms_lost:
+            problems.append("BMS communication lost")
+        if fb.sensor_lost:
+            problems.append("temperature/humidity sensor lost")
+        stat.summary(WARN if problems else OK, "; ".join(problems) or "BMS and sensor answer")
+        stat.add("BMS", "LOST" if fb.bms_lost else "ok")
+        stat.add("temperature/humidity sensor", "LOST" if fb.sensor_lost else "ok")
+        if not fb.sensor_lost:
+            stat.add("temperature (degC)", fb.temperature)
+            stat.add("humidity (%)", fb.humidity)
+        return stat
+
+    def battery(self, stat: Status) -> Status:
+        fb = self._need_feedback(stat)
+        if fb is None:
+            return stat
+        if fb.bms_lost:
+            stat.summary(WARN, "battery state unknown: BMS communication lost")
+            return stat
+        s = self.s
+        if fb.soc < s.battery_error_percentage:
+            stat.summary(ERROR, "battery critical: {} %".format(fb.soc))
+        elif fb.soc < s.battery_warn_percentage:
+            stat.summary(WARN, "battery low: {} %".format(fb.soc))
+        else:
+            stat.summary(OK, "battery {} %".format(fb.soc))
+        stat.add("state of charge (%)", fb.soc)
+        stat.add("voltage (V)", "{:.1f}".format(fb.voltage))
+        stat.add("current (A)", "{:.2f}".format(fb.current))
+        stat.add("cycle count", fb.cycles)
+        return stat
+
+    def rc(self, stat: Status) -> Status:
+        fb = self._need_feedback(stat)
+        if fb is None:
+            return stat
+        if fb.rc_active:
+            stat.summary(WARN, "the RC transmitter has control: ROS commands are overridden")
+        else:
+            stat.summary(OK, "RC transmitter idle")
+        stat.add("RC active", fb.rc_active)
+        return stat
+
+    def bumpers(self, stat: Status) -> Status:
+        fb = self._need_feedback(stat)
+        if fb is None:
+            return stat
+        hit = [n for n, on in (("front", fb.front_bumper), ("rear", fb.rear_bumper)) if on]
+        stat.summary(WARN if hit else OK, ("triggered: " + ", ".join(hit)) if hit else "clear")
+        stat.add("front", fb.front_bumper)
+        stat.add("rear", fb.rear_bumper)
+        stat.add("front sensor enabled", self.s.front_bumper)
+        stat.add("rear sensor enabled", self.s.rear_bumper)
+        return stat
+
+    def commands(self, stat: Status) -> Status:
+        d, now = self.drive, time.monotonic()
+        holding = d.timed_out(now)
+        if not d.enabled:
+            stat.summary(WARN, "motors disabled (coasting): commands ignored")
+        elif holding:
+            stat.summary(OK, "command timeout holds the robot at 0 (last source {})"
+                         .format(d.source))
+        elif d.source == SOURCE_NONE:
+            stat.summary(OK, "no command yet")
+        else:
+            stat.summary(OK, "driven by " + d.source)
+        last = d.last_command_time()
+        stat.add("source", d.source)
+        stat.add("motors enabled", d.enabled)
+        stat.add("timeout holding", holding)
+        stat.add("command timeout (s)", d.cmd_timeout)
+        stat.add("time since last command (s)",
+                 "never" if last is None else "{:.2f}".format(now - last))
+        stat.add("commands received", d.commands)
+        stat.add("idle mode", self.s.idle_mode)
+        tx = self._tx_rate.value
+        if d.enabled and self.link.connected and 0 < tx < KEEPALIVE_WARN_FRACTION * self.s.rate:
+            stat.merge_summary(WARN, "keepalive {:.1f} Hz below target {:.1f} Hz".format(
+                tx, self.s.rate))
+        return stat

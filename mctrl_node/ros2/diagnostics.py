@@ -1,0 +1,40 @@
+"""/diagnostics on ROS 2: the statuses of ``common.status`` as a DiagnosticArray, on the
+schedule of ``common.schedule`` (diagnostic_updater has no wheel here, and its ROS 1
+form names each status ``node: status`` with a hardware id, as this does)."""
+from __future__ import annotations
+
+from typing import Callable
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
+
+from ..common.schedule import Schedule
+from ..common.status import Status, Tasks
+from . import qos
+
+
+def to_message(st: Status, node_name: str, hardware_id: str) -> DiagnosticStatus:
+    return DiagnosticStatus(level=bytes([st.level]), name="{}: {}".format(node_name, st.name),
+                            message=st.message, hardware_id=hardware_id,
+                            values=[KeyValue(key=k, value=v) for k, v in st.values])
+
+
+class Diagnostics:
+    """Publishes the tasks on /diagnostics from the schedule's thread."""
+
+    def __init__(self, node: Node, tasks: Tasks, period: float,
+                 now: Callable[[], object]) -> None:
+        self.tasks = tasks
+        self._name = node.get_name()
+        self._hardware_id = "F407 motion controller on {}".format(tasks.s.port)
+        self._now = now
+        self._pub = node.create_publisher(DiagnosticArray, "/diagnostics", qos.STATE)
+        self.schedule = Schedule(tasks, period, tasks.s.feedback_timeout, self._publish)
+        self.start, self.stop = self.schedule.start, self.schedule.stop
+        self.poke, self.on_frame = self.schedule.poke, self.schedule.on_frame
+
+    def _publish(self) -> None:
+        msg = DiagnosticArray(status=[to_message(st, self._name, self._hardware_id)
+                                      for st in self.tasks.all()])
+        msg.header.stamp = self._now()
+        self._pub.publish(msg)

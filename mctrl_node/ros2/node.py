@@ -1,0 +1,283 @@
+"""The MCtrlNode ROS 2 node: the vendor's driver on rclpy, on the core of ``ros``.
+
+``ros2 run MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]] [--ros-args ...]``.
+The same topics, services, parameters and safety as the ROS 1 node (docs/ros2.md):
+the core's keepalive thread writes the frames, the executor only brings commands in,
+and every way out writes a braked stop frame last.
+"""
+from __future__ import annotations
+
+import dataclasses
+import logging
+import platform
+import signal
+import sys
+import threading
+import time
+from typing import Any, List, Optional
+
+import rclpy
+import rclpy.parameter
+import serial
+from dgvmsg.msg import DriverVelocity
+from geometry_msgs.msg import Twist
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from std_srvs.srv import Empty, SetBool
+
+from ..common import intake
+from ..common.status import Tasks
+from ..core import protocol
+from ..core.capture import CaptureWriter
+from ..core.keepalive import KeepaliveWriter
+from ..core.link import LinkError, SerialLink, open_port
+from ..core.odometry import Odometry
+from ..core.settings import Settings, UsageError, make_settings, positional, unknown, usage
+from . import args as cli, params, qos
+from .diagnostics import Diagnostics
+from .state import StatePublisher
+
+USAGE = usage("ros2 run", "[--ros-args -p NAME:=VALUE ... --params-file FILE]")
+#: What ends the node: Ctrl-C, a kill, the terminal closing; SIGUSR1 is our own "stop".
+EXIT_SIGNALS = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGUSR1}
+
+
+class Driver:
+    """Binds the link, the keepalive writer and the state publishers to one rclpy node."""
+
+    def __init__(self, node: Node, s: Settings, opened: Optional[serial.Serial],
+                 capture: Optional[CaptureWriter]) -> None:
+        self.node = node
+        self.settings = s
+        self.log = node.get_logger()
+        self.drive = intake.make_drive(s)
+        self.capture = capture
+        self.link = SerialLink(s.port, s.baud, on_frame=self._on_frame,
+                               on_connection=self._on_connection,
+                               parser=protocol.FeedbackParser(s.feedback_length_bytes),
+                               tap=capture.record if capture is not None else None,
+                               logger=logging.getLogger("mctrl.link"))
+        if opened is not None:
+            if opened.port == s.port and opened.baudrate == s.baud:
+                self.link.adopt(opened)
+            else:
+                opened.close()
+        self.writer = KeepaliveWriter(self.drive, self.link.write,
+                                      lambda: self.link.connected_since, rate=s.rate,
+                                      min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
+        self.writer.start()   # stop frames from now on, until a command comes
+        self.intake = intake.Intake(self.drive, self.writer)
+        self.throttle = intake.Throttle()
+        self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
+                                 right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
+        self.feedback: Optional[protocol.Feedback] = None
+        self._shut = False
+        self._clock = node.get_clock()
+        self.state = StatePublisher(node, s, self.odometry)
+        self.diagnostics = Diagnostics(
+            node, Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
+                        lambda: 0),
+            float(node.get_parameter("diagnostic_period").value), self._now)
+        self.live = params.LiveParameters(node, lambda: self.settings, self._apply)
+
+    def start(self) -> None:
+        for text in intake.settings_warnings(self.settings):
+            self.log.warning(text)
+        self.link.start()
+        n = self.node
+        n.create_subscription(DriverVelocity, "CtrlCmd", self._on_cmd, qos.COMMAND)
+        n.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, qos.COMMAND)
+        n.create_service(SetBool, "~/set_motors_enabled", self._on_set_enabled)
+        n.create_service(Empty, "~/reset_odometry", self._on_reset_odometry)
+        self.diagnostics.start()
+        self.log.info(intake.started_line(self.settings, platform.python_version()))
+
+    def _now(self) -> Any:
+        return self._clock.now().to_msg()
+
+    def _warn(self, warnings: List[intake.Warning]) -> None:
+        for text in self.throttle.due(warnings):
+            self.log.warning(text)
+
+    # --- ROS -> wire -------------------------------------------------------------------
+    def _on_cmd(self, msg: DriverVelocity) -> None:
+        self._warn(self.intake.ctrlcmd([(d.add, d.vrpm) for d in msg.driver],
+                                       time.monotonic()))
+
+    def _on_cmd_vel(self, msg: Twist) -> None:
+        self._warn(self.intake.cmd_vel(msg.linear.x, msg.angular.z, time.monotonic()))
+
+    def _on_set_enabled(self, req: Any, resp: Any) -> Any:
+        resp.message = self.intake.set_enabled(bool(req.data), time.monotonic())
+        resp.success = True
+        self.log.info("~/set_motors_enabled: " + resp.message)
+        return resp
+
+    def _on_reset_odometry(self, _req: Any, resp: Any) -> Any:
+        self.state.reset_odometry()
+        self.log.info("~/reset_odometry: pose reset to zero")
+        return resp
+
+    def _apply(self, new: Settings) -> None:
+        """A live parameter changed (already checked)."""
+        self.settings = new
+        self.drive.set_limits(new.max_rpm, new.cmd_timeout, intake.limits_of(new))
+        self.writer.poke()
+        self.log.info("parameters changed: max_rpm {}, cmd_timeout {} s, cmd_vel limits "
+                      "{}".format(new.max_rpm, new.cmd_timeout, intake.limits_of(new)))
+
+    def _on_connection(self, up: bool) -> None:
+        if up:
+            self.writer.poke()   # first frame at once: a stop, until a fresh command
+        self.diagnostics.poke()
+
+    # --- wire -> ROS -------------------------------------------------------------------
+    def _on_frame(self, fb: protocol.Feedback, t: float) -> None:
+        prev = self.feedback
+        self.feedback = fb
+        self.state.on_frame(fb, t, self._now())
+        self.diagnostics.on_frame()
+        self._warn(intake.feedback_warnings(prev, fb))
+
+    # --- exit --------------------------------------------------------------------------
+    def shutdown(self) -> None:
+        """Write a stop frame and flush it; no thread writes after it."""
+        if self._shut:
+            return
+        self._shut = True
+        sent = self.link.close(final=self.drive.stop_frame())
+        self.writer.stop()
+        self.diagnostics.stop()
+        if self.capture is not None:
+            self.capture.close()
+        if sent:
+            self.log.info("stop frame sent, serial port closed")
+
+
+def claim_port(values: dict) -> Optional[serial.Serial]:
+    """Open the port before the node exists: when another driver holds it, fail now."""
+    try:
+        s = make_settings(values, {})
+    except UsageError:
+        return None   # reported with the declared parameters
+    try:
+        return open_port(s.port, s.baud)
+    except LinkError as err:
+        if err.busy:
+            raise
+        return None   # missing or not permitted: the link says why and retries
+
+
+def fail(text: str, status: int) -> int:
+    print("MCtrlNode: " + text, file=sys.stderr)
+    return status
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    for stream in (sys.stdout, sys.stderr):
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(line_buffering=True)
+    full = list(sys.argv if argv is None else argv)
+    user, ros = cli.split(full)
+    if user[:1] in (["-h"], ["--help"]):
+        print(USAGE)
+        return 0
+    try:
+        given = positional([full[0]] + user)
+        make_settings({}, given)          # the command line first, before any ROS
+        early = cli.overrides(ros)
+    except UsageError as err:
+        return fail("{}. {}".format(err, USAGE), 2)
+    # Signals go to the main thread's sigwait only (threads started from now on inherit
+    # the mask): rclpy's executor sleeps in C, where a Python handler would not run.
+    signal.pthread_sigmask(signal.SIG_BLOCK, EXIT_SIGNALS)
+    try:
+        opened = claim_port(dict(early, **given))
+    except LinkError as err:
+        return fail("{}; not starting a second driver on it.".format(err), 1)
+    rclpy.init(args=full, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        return run(given, early, opened)
+    finally:
+        if rclpy.ok():
+            rclpy.shutdown()
+
+
+def node_settings(node: Node, given: dict) -> Settings:
+    values = params.declare(node)
+    return make_settings(values, given)
+
+
+def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
+    """The node: declare and check the parameters, then spin until a signal."""
+    node = rclpy.create_node(cli.NODE_NAME, parameter_overrides=[
+        rclpy.parameter.Parameter(k, value=v) for k, v in typed(given).items()])
+    try:
+        settings = node_settings(node, given)
+    except UsageError as err:
+        node.get_logger().fatal(str(err))
+        if opened is not None:
+            opened.close()
+        return fail("{}. {}".format(err, USAGE), 2)
+    for name in unknown(early):
+        if name != params.DIAGNOSTIC_PERIOD[0]:
+            node.get_logger().warning("unknown parameter {} is ignored (a typo? see "
+                                      "config/mctrl.ros2.yaml)".format(name))
+    sys.setswitchinterval(0.001)   # the keepalive writer's turn at the GIL (see ros.node)
+    try:
+        capture = open_capture(settings)
+    except OSError as err:
+        return fail("cannot write the capture file {}: {} (check the capture parameter)"
+                    .format(settings.capture, err.strerror or err), 1)
+    driver = Driver(node, settings, opened, capture)
+    spinner = Spinner(node)
+    try:
+        driver.start()
+        spinner.start()
+        signal.sigwait(EXIT_SIGNALS)
+    finally:
+        driver.shutdown()
+        spinner.stop()
+        node.destroy_node()
+    return 0
+
+
+def typed(given: dict) -> dict:
+    """The positional arguments as parameter values of their declared types."""
+    s = make_settings({}, given)
+    return {k: getattr(s, k) for k in given}
+
+
+def open_capture(s: Settings) -> Optional[CaptureWriter]:
+    if not s.capture:
+        return None
+    return CaptureWriter(s.capture, port=s.port, baud=s.baud,
+                         max_bytes=int(s.capture_max_mb * 1024 * 1024))
+
+
+class Spinner:
+    """The executor on a thread of its own (owner: ``run``); when it ends by itself, it
+    ends the node too."""
+
+    def __init__(self, node: Node) -> None:
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(node)
+        self._stopping = False
+        self._thread = threading.Thread(target=self._run, name="mctrl-executor", daemon=True)
+
+    def start(self) -> None:
+        self._thread.start()
+
+    def _run(self) -> None:
+        try:
+            self.executor.spin()
+        finally:
+            if not self._stopping:
+                signal.pthread_kill(threading.main_thread().ident, signal.SIGUSR1)
+
+    def stop(self, timeout: float = 5.0) -> None:
+        self._stopping = True
+        self.executor.shutdown(timeout_sec=timeout)
+        if self._thread.is_alive():
+            self._thread.join(timeout)

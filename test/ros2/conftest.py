@@ -1,0 +1,84 @@
+"""Fixtures of the ROS 2 node's tests: a private DDS domain on loopback, an rclpy client
+spun on a thread of its own, and the node started as `ros2 run` starts it."""
+from __future__ import annotations
+
+import os
+import random
+import signal
+import threading
+from typing import Callable, Dict, Iterator, List, Optional
+
+import pytest
+
+from mctrl_node.sim import harness
+
+
+@pytest.fixture(scope="session", autouse=True)
+def ros2_domain() -> Iterator[str]:
+    """A domain of this run's own, discovery on this machine only."""
+    saved = dict(os.environ)
+    domain = str(random.SystemRandom().randint(1, 100))
+    os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    yield domain
+    os.environ.clear()
+    os.environ.update(saved)
+
+
+class Client:
+    """This test process as an rclpy node, its executor on a thread (stopped at the end)."""
+
+    def __init__(self) -> None:
+        import rclpy
+        from rclpy.executors import MultiThreadedExecutor
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node("mctrl_test", context=self.context)
+        self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
+        self.executor.add_node(self.node)
+        self._thread = threading.Thread(target=self.executor.spin, name="test-executor",
+                                        daemon=True)
+        self._thread.start()
+
+    def close(self) -> None:
+        self.executor.shutdown(timeout_sec=5.0)
+        self.node.destroy_node()
+        self.context.shutdown()
+        self._thread.join(5.0)
+
+
+@pytest.fixture(scope="session")
+def rcl(ros2_domain) -> Iterator[Client]:
+    client = Client()
+    yield client
+    client.close()
+
+
+class Node2Process:
+    """The node as `ros2 run MCtrlNode MCtrlNode ARGS` starts it (lib/MCtrlNode on PATH)."""
+
+    def __init__(self, proc, log: str) -> None:
+        self.proc = proc
+        self.log_path = log
+
+    def log(self) -> str:
+        with open(self.log_path, encoding="utf-8", errors="replace") as f:
+            return f.read()
+
+    def stop(self, sig: int = signal.SIGINT) -> Optional[int]:
+        return harness.stop_process(self.proc, sig, timeout=15.0)
+
+
+@pytest.fixture
+def start_node2(ros2_domain, tmp_path) -> Iterator[Callable[..., Node2Process]]:
+    started: List[Node2Process] = []
+
+    def start(*args: str, env: Optional[Dict[str, str]] = None) -> Node2Process:
+        log = str(tmp_path / "node{}.log".format(len(started)))
+        node = Node2Process(harness.spawn(["MCtrlNode"] + list(args), env or dict(os.environ),
+                                          log), log)
+        started.append(node)
+        return node
+
+    yield start
+    for node in started:
+        node.stop()

@@ -1,0 +1,68 @@
+"""Helpers of the ROS 2 node's tests: commanding it, recording its topics."""
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any, List
+
+from helpers import wait_until
+from mctrl_node.sim import emulator
+
+
+def cmd(pub, *pairs) -> None:
+    from dgvmsg.msg import DriverNode, DriverVelocity
+    pub.publish(DriverVelocity(driver=[DriverNode(add=a, vrpm=v) for a, v in pairs]))
+
+
+class Recorder:
+    """Every message of one topic, received by the test's client."""
+
+    def __init__(self, rcl, msg_type: type, topic: str, qos: Any = 10) -> None:
+        self.messages: List[Any] = []
+        self._lock = threading.Lock()
+        self._rcl = rcl
+        self.sub = rcl.node.create_subscription(msg_type, topic, self._cb, qos)
+
+    def _cb(self, msg: Any) -> None:
+        with self._lock:
+            self.messages.append(msg)
+
+    def snapshot(self) -> List[Any]:
+        with self._lock:
+            return list(self.messages)
+
+    def wait(self, count: int = 1, timeout: float = 10.0) -> List[Any]:
+        assert wait_until(lambda: len(self.messages) >= count, timeout), \
+            "{} of {} messages".format(len(self.messages), count)
+        return self.snapshot()
+
+    def close(self) -> None:
+        self._rcl.node.destroy_subscription(self.sub)
+
+
+def up(node, emu: emulator.Emulator, pub=None, timeout: float = 20.0) -> None:
+    """Wait until the node writes to the port and logs that it runs (and, given a
+    publisher, until the node's subscription has matched it)."""
+    assert emu.wait_for(lambda: len(emu.received) > 0, timeout), node.log()
+    assert wait_until(lambda: "keepalive" in node.log(), timeout), node.log()
+    if pub is not None:
+        assert wait_until(lambda: pub.get_subscription_count() > 0, timeout), node.log()
+
+
+def command_publisher(rcl, topic: str = "/CtrlCmd"):
+    from dgvmsg.msg import DriverVelocity
+    from mctrl_node.ros2 import qos
+    return rcl.node.create_publisher(DriverVelocity, topic, qos.COMMAND)
+
+
+def drive_until(emu: emulator.Emulator, pub, rpm: int, timeout: float = 10.0) -> float:
+    """Command (rpm, rpm) every 50 ms until the wire carries it; when it first did."""
+    t0 = time.monotonic()
+    end = t0 + timeout
+    while time.monotonic() < end:
+        cmd(pub, (100, rpm), (101, rpm))
+        hit = [r.time for r in emu.received if r.time >= t0 and r.command.left_rpm == rpm]
+        if hit:
+            return hit[0]
+        time.sleep(0.05)
+    raise AssertionError("the wire never carried {} RPM".format(rpm))

@@ -1,0 +1,171 @@
+"""The ROS 2 node against the emulator, started as `ros2 run MCtrlNode MCtrlNode` does."""
+from __future__ import annotations
+
+import signal
+import subprocess
+import time
+
+import pytest
+
+from helpers import frames_since, sides_since, wait_until
+from mctrl_node.core import protocol as p
+from ros2_helpers import Recorder, cmd, command_publisher, drive_until, up
+
+FORWARD_100 = "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"
+STOP = "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"
+
+
+def test_one_command_one_frame_at_once_then_the_timeout_stops(rcl, emu, start_node2) -> None:
+    pub = command_publisher(rcl)
+    node = start_node2(emu.path, "115200", "1", "1", "--ros-args", "-p", "rate:=1.0")
+    up(node, emu, pub)
+    assert set(frames_since(emu, 0)) == {STOP}         # stops until a command comes
+    t0 = time.monotonic()
+    cmd(pub, (100, 100), (101, 100))
+    assert emu.wait_for(lambda: FORWARD_100 in frames_since(emu, t0), 3.0)
+    t_cmd = next(r.time for r in emu.received if r.time >= t0 and r.command.left_rpm == 100)
+    assert t_cmd - t0 < 0.5        # on arrival, not at the 1 s keepalive tick
+    assert emu.wait_for(lambda: frames_since(emu, t_cmd)[-1] == STOP, 3.0)
+    t_stop = next(r.time for r in emu.received if r.time > t_cmd and r.command.is_stop)
+    assert 0.4 <= t_stop - t_cmd <= 1.0               # ~cmd_timeout 0.5 s
+
+
+def test_keepalive_at_10_hz_without_any_command(emu, start_node2) -> None:
+    node = start_node2(emu.path, "115200", "1", "1")
+    up(node, emu)
+    t0 = time.monotonic()
+    time.sleep(2.0)
+    got = sides_since(emu, t0)
+    assert 15 <= len(got) <= 25 and set(got) == {(0, 0)}
+    assert emu.firmware.watchdog_trips == 0
+
+
+@pytest.mark.parametrize("dirs,wire", [(("1", "1"), (300, -200)), (("-1", "1"), (-300, -200)),
+                                       (("1", "0"), (300, 200)), (("0", "-1"), (-300, 200))])
+def test_sides_and_direction_arguments(rcl, emu, start_node2, dirs, wire) -> None:
+    pub = command_publisher(rcl)
+    node = start_node2(emu.path, "115200", *dirs)
+    up(node, emu, pub)
+    t0 = time.monotonic()
+    end = t0 + 5.0
+    while wire not in sides_since(emu, t0) and time.monotonic() < end:
+        cmd(pub, (100, 300), (101, -200))
+        time.sleep(0.05)
+    assert wire in sides_since(emu, t0)
+
+
+def test_feedback_reaches_every_topic(rcl, emu, start_node2) -> None:
+    from dgvmsg.msg import EncounterV
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import BatteryState, JointState, RelativeHumidity, Temperature
+    from tf2_msgs.msg import TFMessage
+    topics = {"/DriverEncounterS": EncounterV, "/odom": Odometry,
+              "/joint_states": JointState, "/battery": BatteryState, "/tf": TFMessage,
+              "/temperature": Temperature, "/humidity": RelativeHumidity}
+    rec = {t: Recorder(rcl, cls, t) for t, cls in topics.items()}
+    pub = command_publisher(rcl)
+    node = start_node2(emu.path, "115200", "1", "1")
+    try:
+        up(node, emu, pub)
+        drive_until(emu, pub, 600)
+        for r in rec.values():
+            r.wait(2, 15.0)
+        enc = rec["/DriverEncounterS"].snapshot()[-1]
+        assert [e.devadd for e in enc.cnt] == [100, 101, 102, 103]
+        assert all(e.header.frame_id == "base_link" and e.driv_status == 0 for e in enc.cnt)
+        assert all(e.now == e.header.stamp for e in enc.cnt)
+        fw = emu.firmware.encoders
+        assert all(abs(p.encoder_delta(fw[i], e.encounter)) < 200 for i, e in enumerate(enc.cnt))
+        odom = rec["/odom"].snapshot()[-1]
+        assert odom.header.frame_id == "odom" and odom.child_frame_id == "base_link"
+        assert odom.pose.covariance[0] == 0.001
+        assert wait_until(lambda: rec["/odom"].snapshot()[-1].pose.pose.position.x > 0.01, 5.0)
+        joints = rec["/joint_states"].snapshot()[-1]
+        assert list(joints.name) == ["front_left_wheel_joint", "front_right_wheel_joint",
+                                     "rear_left_wheel_joint", "rear_right_wheel_joint"]
+        tf = rec["/tf"].snapshot()[-1].transforms[0]
+        assert (tf.header.frame_id, tf.child_frame_id) == ("odom", "base_link")
+        bat = rec["/battery"].snapshot()[-1]
+        assert 0 < bat.percentage <= 1 and bat.present and bat.voltage > 0
+        assert bat.power_supply_technology == BatteryState.POWER_SUPPLY_TECHNOLOGY_LION
+        assert rec["/temperature"].snapshot()[-1].temperature == float(
+            emu.firmware.temperature)
+        assert 0 < rec["/humidity"].snapshot()[-1].relative_humidity <= 1
+    finally:
+        for r in rec.values():
+            r.close()
+
+
+def test_flags_are_transient_local_and_sensors_reach_best_effort(rcl, emu,
+                                                                start_node2) -> None:
+    from dgvmsg.msg import EncounterV
+    from rclpy.qos import qos_profile_sensor_data
+    from std_msgs.msg import Bool
+    node = start_node2(emu.path, "115200", "1", "1")
+    up(node, emu)
+    enc = Recorder(rcl, EncounterV, "/DriverEncounterS", qos_profile_sensor_data)
+    try:
+        enc.wait(3, 15.0)
+        time.sleep(0.5)                       # the flags went out with the first frames
+        late = {t: Recorder(rcl, Bool, t, _latched()) for t in
+                ("/bumper/front", "/bumper/rear", "/rc_override")}
+        for r in late.values():
+            assert r.wait(1, 10.0)[0].data is False     # a late subscriber gets the value
+            r.close()
+    finally:
+        enc.close()
+
+
+def _latched():
+    from mctrl_node.ros2 import qos
+    return qos.LATCHED
+
+
+def test_stop_frame_last_on_every_exit_signal(rcl, emu, start_node2) -> None:
+    pub = command_publisher(rcl)
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        node = start_node2(emu.path, "115200", "1", "1", "--ros-args", "-p",
+                           "cmd_timeout:=0.0")
+        up(node, emu, pub)
+        rpm = 100 + sig
+        t0 = drive_until(emu, pub, rpm)
+        status = node.stop(sig)
+        frames = sides_since(emu, t0)
+        last_drive = max(i for i, f in enumerate(frames) if f == (rpm, rpm))
+        assert status == 0, node.log()
+        assert frames[last_drive + 1:] and set(frames[last_drive + 1:]) == {(0, 0)}
+        assert emu.last_command().is_stop
+        n = len(emu.received)
+        time.sleep(0.3)
+        assert len(emu.received) == n            # nothing after the stop frame
+        assert "stop frame sent" in node.log()
+
+
+def test_bad_arguments_exit_2_with_one_line(emu) -> None:
+    for args in (["/dev/null", "fast"], [emu.path, "115200", "2"],
+                 [emu.path, "--ros-args", "-p", "rate:=-1.0"],
+                 [emu.path, "--ros-args", "-p", "rate:=fast"],
+                 [emu.path, "--ros-args", "-p", "idle_mode:=float"]):
+        out = subprocess.run(["MCtrlNode"] + args, capture_output=True, text=True, timeout=60)
+        assert out.returncode == 2, (args, out.stdout, out.stderr)
+        lines = [ln for ln in out.stderr.splitlines() if ln.startswith("MCtrlNode: ")]
+        assert len(lines) == 1 and "usage: ros2 run MCtrlNode MCtrlNode" in lines[0], out.stderr
+        assert "Traceback" not in out.stderr
+
+
+def test_help() -> None:
+    out = subprocess.run(["MCtrlNode", "--help"], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0 and out.stdout.startswith("usage: ros2 run MCtrlNode")
+
+
+def test_second_driver_on_the_same_port_exits_1_and_the_first_drives_on(rcl, emu,
+                                                                        start_node2) -> None:
+    pub = command_publisher(rcl)
+    first = start_node2(emu.path, "115200", "1", "1")
+    up(first, emu, pub)
+    second = subprocess.run(["MCtrlNode", emu.path, "115200", "1", "1"], capture_output=True,
+                            text=True, timeout=60)
+    assert second.returncode == 1
+    assert "in use by another program" in second.stderr
+    drive_until(emu, pub, 250)           # the first one still obeys
+    assert first.proc.poll() is None
