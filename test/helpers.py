@@ -3,6 +3,7 @@ emulated wire. Fixtures are in ``conftest.py``."""
 from __future__ import annotations
 
 import os
+import random
 import sys
 import time
 from typing import Callable, List, Tuple
@@ -49,6 +50,33 @@ def up(node, emu: emulator.Emulator, pub=None, timeout: float = 20.0) -> None:
         time.sleep(0.2)  # the connection's header exchange finishes after the count rises
 
 
+
+
+def node_rss_kib(pid: int) -> int:
+    with open("/proc/{}/status".format(pid)) as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    raise RuntimeError("no VmRSS")
+
+
+def seeded_stream(seed: int = 20261213, frames: int = 1000,
+                  size: int = 2 * 1024 * 1024) -> Tuple[bytes, List[p.Feedback]]:
+    """``size`` bytes of seeded random garbage with ``frames`` valid frames at random places."""
+    rng = random.Random(seed)
+    fbs = [p.make_feedback([rng.getrandbits(32) for _ in range(4)], soc=rng.randrange(101),
+                           comm1=rng.randrange(32), temperature=rng.randrange(-40, 80))
+           for _ in range(frames)]
+    garbage = size - frames * p.FEEDBACK_LEN
+    cuts = sorted(rng.randrange(garbage + 1) for _ in range(frames))
+    noise = rng.randbytes(garbage) if hasattr(rng, "randbytes") else \
+        bytes(rng.getrandbits(8) for _ in range(garbage))
+    parts, last = [], 0
+    for cut, fb in zip(cuts, fbs):
+        parts += [noise[last:cut], p.encode_feedback(fb)]
+        last = cut
+    parts.append(noise[last:])
+    return b"".join(parts), fbs
 
 
 class StalledSubscriber:

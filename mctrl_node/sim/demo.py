@@ -16,7 +16,7 @@ import sys
 import tempfile
 import threading
 import time
-from typing import List, Optional, TextIO, Tuple
+from typing import Any, Callable, List, Optional, TextIO, Tuple
 
 from ..core import chassis, protocol
 from . import emulator, harness
@@ -64,25 +64,21 @@ class Table:
 
 
 class Monitor:
-    """Subscribes /DriverEncounterS and /odom; keeps the latest counts, pose, frame rate."""
+    """The latest counts, pose and frame rate, from DriverEncounterS and odom messages
+    (``on_encounters``, ``on_odom``: the fields are the same on ROS 1 and ROS 2)."""
 
     def __init__(self) -> None:
-        import rospy
-        from dgvmsg.msg import EncounterV
-        from nav_msgs.msg import Odometry
         self.encoders: Tuple[int, ...] = (0, 0, 0, 0)
         self.pose: Tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._times: List[float] = []
         self._lock = threading.Lock()
         self.messages = 0
-        rospy.Subscriber("/DriverEncounterS", EncounterV, self._cb, queue_size=50)
-        rospy.Subscriber("/odom", Odometry, self._odom, queue_size=5)
 
-    def _odom(self, msg) -> None:
+    def on_odom(self, msg) -> None:
         p, q = msg.pose.pose.position, msg.pose.pose.orientation
         self.pose = (p.x, p.y, 2.0 * math.atan2(q.z, q.w))
 
-    def _cb(self, msg) -> None:
+    def on_encounters(self, msg) -> None:
         now = time.monotonic()
         with self._lock:
             self.encoders = tuple(e.encounter for e in msg.cnt)
@@ -138,32 +134,83 @@ def _interrupt(signum: int, _frame: object) -> None:
     raise KeyboardInterrupt
 
 
-def run(hold: bool) -> int:
+class Ros1:
+    """The demo's ROS 1 side: a private roscore, rosrun, a rospy client."""
+
+    name = "demo"
+
+    def __init__(self, workdir: str) -> None:
+        self.core = harness.RosCore(log_dir=workdir)
+        self.pub = None
+
+    def start(self) -> None:
+        print("demo: starting roscore on {}".format(self.core.uri), flush=True)
+        self.core.start()
+        os.environ.update(self.core.env())
+        load_config(self.core)
+
+    def node_command(self, tty: str) -> List[str]:
+        return ["rosrun", "MCtrlNode", "MCtrlNode", tty, "115200", "1", "1"]
+
+    def env(self) -> dict:
+        return self.core.env()
+
+    def client(self) -> "Monitor":
+        import rospy
+        rospy.init_node("mctrl_demo", anonymous=True, disable_signals=True)
+        from dgvmsg.msg import DriverVelocity
+        from dgvmsg.msg import EncounterV
+        from nav_msgs.msg import Odometry
+        self.pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
+        mon = Monitor()
+        rospy.Subscriber("/DriverEncounterS", EncounterV, mon.on_encounters, queue_size=50)
+        rospy.Subscriber("/odom", Odometry, mon.on_odom, queue_size=5)
+        return mon
+
+    def connected(self) -> bool:
+        return self.pub is not None and self.pub.get_num_connections() > 0
+
+    def send(self, left: int, right: int) -> None:
+        command(self.pub, left, right)
+
+    def hold_hint(self) -> str:
+        return ("  export ROS_MASTER_URI={} ROS_IP=127.0.0.1\n"
+                "  {}\n"
+                "  rostopic echo /DriverEncounterS\n"
+                "  rostopic pub -r 10 /CtrlCmd dgvmsg/DriverVelocity \"driver:\n"
+                "  - add: 100\n    VRPM: 100\n  - add: 101\n    VRPM: 100\n  \"\n").format(
+                    self.core.uri, environment_hint())
+
+    def stop(self) -> None:
+        self.core.stop()
+
+
+def run(hold: bool, side_of: Callable[[str], Any] = Ros1) -> int:
+    """The demo on one ROS generation (``side_of(workdir)``: Ros1, or ros2.demo's)."""
     # Ctrl-C, SIGTERM and a closed terminal all end in the same clean-up below, even when
     # a non-interactive shell started us with SIGINT ignored.
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, _interrupt)
     workdir = tempfile.mkdtemp(prefix="mctrl-demo-")
-    core = harness.RosCore(log_dir=workdir)
+    side = side_of(workdir)
     emu: Optional[emulator.Emulator] = None
     node = None
     status = 1
     try:
-        print("demo: starting roscore on {}".format(core.uri), flush=True)
-        core.start()
-        os.environ.update(core.env())
-        load_config(core)
+        side.start()
         emu = emulator.Emulator(link_path=os.path.join(workdir, "ttyMCTRL")).start()
-        node_cmd = ["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"]
-        print("demo: emulated controller on {} -> {}".format(emu.path, emu.slave_name))
-        print("demo: " + " ".join(node_cmd), flush=True)
-        node = harness.spawn(node_cmd, core.env(), os.path.join(workdir, "node.log"))
-        drive(emu, node, workdir, hold, core)
+        node_cmd = side.node_command(emu.path)
+        print("{}: emulated controller on {} -> {}".format(side.name, emu.path, emu.slave_name))
+        print("{}: {}".format(side.name, " ".join(node_cmd)), flush=True)
+        node = harness.spawn(node_cmd, side.env(), os.path.join(workdir, "node.log"))
+        drive(emu, node, workdir, side)
+        if hold:
+            hold_until_interrupt(side, emu, Table(), side.monitor)
         status = 0
     except KeyboardInterrupt:
         status = 0 if hold else 130
     except RuntimeError as err:
-        print("demo: " + str(err), file=sys.stderr)
+        print("{}: {}".format(side.name, err), file=sys.stderr)
     finally:
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             signal.signal(sig, signal.SIG_IGN)   # a second Ctrl-C must not cut the clean-up
@@ -171,28 +218,25 @@ def run(hold: bool) -> int:
             harness.stop_process(node, signal.SIGINT)
         last = emu.last_command() if emu is not None else None
         if last is not None:
-            print("demo: node stopped; last frame on the wire: {} ({})".format(
-                protocol.hexdump(last.encode()), "stop" if last.is_stop else "NOT A STOP"))
+            print("{}: node stopped; last frame on the wire: {} ({})".format(
+                side.name, protocol.hexdump(last.encode()),
+                "stop" if last.is_stop else "NOT A STOP"))
             if not last.is_stop:
                 status = 1
         if emu is not None:
             emu.stop()
-        core.stop()
+        side.stop()
     return status
 
 
-def drive(emu: emulator.Emulator, node: "subprocess.Popen[bytes]", workdir: str, hold: bool,
-          core: harness.RosCore) -> None:
-    """The scripted drive over /CtrlCmd with the live table; then, with hold, wait."""
-    import rospy
-    rospy.init_node("mctrl_demo", anonymous=True, disable_signals=True)
-    from dgvmsg.msg import DriverVelocity
-    pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
-    mon = Monitor()
+def drive(emu: emulator.Emulator, node: "subprocess.Popen[bytes]", workdir: str,
+          side: Any) -> None:
+    """The scripted drive over CtrlCmd with the live table, then the summary."""
+    mon = side.monitor = side.client()
     if not emu.wait_for(lambda: bool(emu.received), 20.0):
         raise RuntimeError("the node sent nothing to the controller; see " + workdir)
     end = time.monotonic() + 10.0
-    while pub.get_num_connections() == 0 or mon.messages == 0:
+    while not side.connected() or mon.messages == 0:
         if time.monotonic() > end or node.poll() is not None:
             raise RuntimeError("the node did not come up; see {}/node.log".format(workdir))
         time.sleep(0.05)
@@ -200,33 +244,24 @@ def drive(emu: emulator.Emulator, node: "subprocess.Popen[bytes]", workdir: str,
     for seconds, left, right, phase in SCRIPT:
         t_end = time.monotonic() + seconds
         while time.monotonic() < t_end:
-            command(pub, left, right)   # 10 Hz, like `rostopic pub -r 10`
+            side.send(left, right)   # 10 Hz, like `rostopic pub -r 10`
             table.row(phase, left, right, mon)
             time.sleep(0.1)
     table.end()
-    print("demo: wheels travelled LF {} RF {} LB {} RB {} mm; {} control frames received, "
-          "{} feedback frames sent".format(*(protocol.encoder_delta(e, 0) for e in emu.firmware.encoders),
-                                           len(emu.received), emu.frames_sent))
+    print("{}: wheels travelled LF {} RF {} LB {} RB {} mm; {} control frames received, "
+          "{} feedback frames sent".format(
+              side.name, *(protocol.encoder_delta(e, 0) for e in emu.firmware.encoders),
+              len(emu.received), emu.frames_sent))
     x, y, yaw = mon.pose
     truth = emu.firmware.pose
-    print("demo: odometry x {:.3f} m y {:.3f} m yaw {:.1f} deg; the emulator's true pose "
+    print("{}: odometry x {:.3f} m y {:.3f} m yaw {:.1f} deg; the emulator's true pose "
           "x {:.3f} m y {:.3f} m yaw {:.1f} deg".format(
-              x, y, math.degrees(yaw), truth.x, truth.y,
+              side.name, x, y, math.degrees(yaw), truth.x, truth.y,
               math.degrees(math.atan2(math.sin(truth.theta), math.cos(truth.theta)))))
-    if hold:
-        hold_until_interrupt(core, emu, table, mon)
 
 
-def hold_until_interrupt(core: harness.RosCore, emu: emulator.Emulator, table: Table,
-                         mon: Monitor) -> None:
-    print("\nsim: running until Ctrl-C. In another shell:\n"
-          "  export ROS_MASTER_URI={} ROS_IP=127.0.0.1\n"
-          "  {}\n"
-          "  rostopic echo /DriverEncounterS\n"
-          "  rostopic pub -r 10 /CtrlCmd dgvmsg/DriverVelocity \"driver:\n"
-          "  - add: 100\n    VRPM: 100\n  - add: 101\n    VRPM: 100\n  \"\n".format(
-              core.uri, environment_hint()),
-          flush=True)
+def hold_until_interrupt(side: Any, emu: emulator.Emulator, table: Table, mon: Any) -> None:
+    print("\nsim: running until Ctrl-C. In another shell:\n" + side.hold_hint(), flush=True)
     while True:
         cmd = emu.firmware.command
         table.row("sim (Ctrl-C ends)", cmd.left_rpm if cmd else 0, cmd.right_rpm if cmd else 0,

@@ -19,18 +19,10 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from helpers import wait_until
 from mctrl_node.core import protocol as p
 from mctrl_node.sim import emulator, harness
-from helpers import cmd, sides_since, up
+from helpers import cmd, node_rss_kib, seeded_stream, sides_since, up
 
 SOAK = os.environ.get("MCTRL_SOAK") == "1"
 RUNS = 100 if SOAK else 20
-
-
-def node_rss_kib(pid: int) -> int:
-    with open("/proc/{}/status".format(pid)) as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1])
-    raise RuntimeError("no VmRSS")
 
 
 def node_pid(node) -> int:
@@ -39,25 +31,6 @@ def node_pid(node) -> int:
 
 
 # --- 1..4: streams ------------------------------------------------------------------------------
-def seeded_stream(seed: int = 20261213, frames: int = 1000,
-                  size: int = 2 * 1024 * 1024) -> Tuple[bytes, List[p.Feedback]]:
-    """``size`` bytes of seeded random garbage with ``frames`` valid frames at random places."""
-    rng = random.Random(seed)
-    fbs = [p.make_feedback([rng.getrandbits(32) for _ in range(4)], soc=rng.randrange(101),
-                           comm1=rng.randrange(32), temperature=rng.randrange(-40, 80))
-           for _ in range(frames)]
-    garbage = size - frames * p.FEEDBACK_LEN
-    cuts = sorted(rng.randrange(garbage + 1) for _ in range(frames))
-    noise = rng.randbytes(garbage) if hasattr(rng, "randbytes") else \
-        bytes(rng.getrandbits(8) for _ in range(garbage))
-    parts, last = [], 0
-    for cut, fb in zip(cuts, fbs):
-        parts += [noise[last:cut], p.encode_feedback(fb)]
-        last = cut
-    parts.append(noise[last:])
-    return b"".join(parts), fbs
-
-
 STREAM, STREAM_FRAMES = seeded_stream()
 
 
