@@ -1,0 +1,175 @@
+"""Bag regression on ROS 2: the regression bags as rosbag2 (sqlite3 and mcap, written and
+read by rosbags) replayed through the node, and a run recorded to rosbag2 and plotted."""
+from __future__ import annotations
+
+import difflib
+import subprocess
+import threading
+import time
+from pathlib import Path
+from typing import List, Tuple
+
+import pytest
+
+from helpers import ROOT, wait_until
+from mctrl_node.core import protocol as p
+from ros2_helpers import command_publisher, drive_until, up
+
+from bags2 import STORAGES, convert, store  # noqa: E402  (after helpers: sys.path)
+
+
+def read2(path: Path) -> List[Tuple[str, bytes]]:
+    from rosbags.highlevel import AnyReader
+    with AnyReader([path], default_typestore=store(True)) as r:
+        return [(c.topic, bytes(raw)) for c, _, raw in r.messages()]
+
+
+def diff(expected: List[str], actual: List[str]) -> str:
+    return "\n".join(difflib.unified_diff(expected, actual, "expected", "node", lineterm=""))
+
+
+@pytest.mark.parametrize("storage", sorted(STORAGES))
+@pytest.mark.parametrize("bag,dirs", [("ctrlcmd.bag", ("1", "1")),
+                                      ("ctrlcmd_inverted.bag", ("-1", "1"))])
+def test_ctrlcmd_bag_produces_its_wire_frames(rcl, emu, start_node2, tmp_path, storage, bag,
+                                              dirs) -> None:
+    from std_msgs.msg import String
+    from rclpy.serialization import deserialize_message
+    items = read2(convert(bag, tmp_path / "in", storage))
+    pub = command_publisher(rcl)
+    node = start_node2(emu.path, "115200", *dirs, "--ros-args", "-p", "cmd_timeout:=0.0")
+    up(node, emu, pub)
+    expected: List[str] = []
+    actual: List[str] = []
+    current = p.hexdump(p.stop_frame())
+    for (_, raw_cmd), (_, raw_exp) in zip(items[0::2], items[1::2]):
+        want = deserialize_message(raw_exp, String).data
+        want = current if want == "unchanged" else want
+        t0 = time.monotonic()
+        pub.publish(raw_cmd)                 # the bag's CDR bytes as they are
+        emu.wait_for(lambda: _last(emu, t0) == want, 3.0)
+        time.sleep(0.15)
+        seen: List[str] = []
+        for c in emu.commands_since(t0):
+            h = p.hexdump(c.encode())
+            if not seen or seen[-1] != h:
+                seen.append(h)
+        if seen and seen[0] == current and want != current:
+            seen = seen[1:]
+        expected.append(want)
+        actual.append(" | ".join(seen) or "(nothing)")
+        current = want
+    rcl.node.destroy_publisher(pub)
+    assert actual == expected, "\n" + diff(expected, actual)
+
+
+def _last(emu, t0: float) -> str:
+    cmds = emu.commands_since(t0)
+    return p.hexdump(cmds[-1].encode()) if cmds else ""
+
+
+@pytest.mark.parametrize("storage", sorted(STORAGES))
+def test_feedback_bag_produces_its_messages(rcl, emu, start_node2, tmp_path, storage) -> None:
+    from dgvmsg.msg import EncounterV
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import String
+    items = read2(convert("feedback.bag", tmp_path / "in", storage))
+    chunks = [bytes.fromhex(deserialize_message(raw, String).data)
+              for topic, raw in items if topic == "/wire/feedback"]
+    want = [deserialize_message(raw, EncounterV) for topic, raw in items
+            if topic == "/DriverEncounterS"]
+    got: List[EncounterV] = []
+    lock = threading.Lock()
+
+    def on_msg(m) -> None:
+        with lock:
+            got.append(m)
+    emu.faults.silent = True
+    sub = rcl.node.create_subscription(EncounterV, "/DriverEncounterS", on_msg, 100)
+    try:
+        node = start_node2(emu.path, "115200", "1", "1")
+        up(node, emu)
+        assert wait_until(lambda: sub.get_publisher_count() > 0, 10.0)
+        time.sleep(0.5)
+        for chunk in chunks:
+            emu.inject(chunk)
+            time.sleep(0.02)
+        wait_until(lambda: len(got) >= len(want), 5.0)
+        time.sleep(0.3)
+    finally:
+        rcl.node.destroy_subscription(sub)
+
+    def lines(msgs) -> List[str]:
+        return [" ".join("{}={}/{}/{}".format(e.devadd, e.encounter, e.driv_status,
+                                              e.header.frame_id) for e in m.cnt) for m in msgs]
+    with lock:
+        assert lines(got) == lines(want), "\n" + diff(lines(want), lines(got))
+
+
+class BagRecorder:
+    """What `ros2 bag record` does for a few topics: the CDR bytes into rosbag2 (written
+    on this thread at the end: sqlite3 objects stay on the thread that made them)."""
+
+    def __init__(self, rcl, path: Path, storage: str, topics) -> None:
+        from rosbags.rosbag2 import Writer
+        self._lock = threading.Lock()
+        self._got: List[Tuple[object, int, bytes]] = []
+        self.writer = Writer(path, version=9, storage_plugin=STORAGES[storage])
+        self.writer.open()
+        ts = store(True)
+        self._subs = []
+        for topic, cls, msgtype in topics:
+            conn = self.writer.add_connection(topic, msgtype, typestore=ts)
+            self._subs.append(rcl.node.create_subscription(
+                cls, topic, lambda raw, c=conn: self._write(c, raw), 50, raw=True))
+        self._rcl = rcl
+
+    def _write(self, conn, raw: bytes) -> None:
+        with self._lock:
+            self._got.append((conn, time.time_ns(), raw))
+
+    @property
+    def count(self) -> int:
+        return len(self._got)
+
+    def close(self) -> None:
+        for s in self._subs:
+            self._rcl.node.destroy_subscription(s)
+        with self._lock:
+            for conn, t, raw in self._got:
+                self.writer.write(conn, t, raw)
+            self.writer.close()
+
+
+@pytest.mark.parametrize("storage", sorted(STORAGES))
+def test_a_recorded_ros2_bag_reads_back_and_plots(rcl, emu, start_node2, tmp_path,
+                                                  storage) -> None:
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import BatteryState, JointState
+    topics = [("/odom", Odometry, "nav_msgs/msg/Odometry"),
+              ("/joint_states", JointState, "sensor_msgs/msg/JointState"),
+              ("/battery", BatteryState, "sensor_msgs/msg/BatteryState")]
+    bag = tmp_path / "run"
+    rec = BagRecorder(rcl, bag, storage, topics)
+    pub = command_publisher(rcl)
+    node = start_node2(emu.path, "115200", "1", "1")
+    try:
+        up(node, emu, pub)
+        drive_until(emu, pub, 800)
+        end = time.monotonic() + 1.5
+        while time.monotonic() < end:
+            drive_until(emu, pub, 800)
+            time.sleep(0.1)
+        assert wait_until(lambda: rec.count > 30, 10.0)
+    finally:
+        rec.close()
+    from rosbags.highlevel import AnyReader
+    with AnyReader([bag], default_typestore=store(True)) as r:
+        odom = [r.deserialize(raw, c.msgtype) for c, _, raw in r.messages()
+                if c.topic == "/odom"]
+    assert odom and odom[-1].pose.pose.position.x > 0.05
+    png = tmp_path / "run.png"
+    out = subprocess.run(["mctrl-tool", "plot", str(bag), "-o", str(png)], capture_output=True,
+                         text=True, timeout=120, cwd=ROOT)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert png.stat().st_size > 10000
