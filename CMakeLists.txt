@@ -3,7 +3,9 @@ project(MCtrlNode)
 
 # One package for both ROS generations (REP 149): ROS 2's environment sets ROS_VERSION=2,
 # and colcon builds this package with ament_cmake (package.xml's build_type).
+#catkin_lint: ignore_once env_var
 if("$ENV{ROS_VERSION}" STREQUAL "2")
+  #catkin_lint: skip
   include(cmake/ros2.cmake)
   return()
 endif()

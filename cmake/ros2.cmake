@@ -5,11 +5,12 @@ find_package(ament_cmake REQUIRED)
 find_package(ament_cmake_python REQUIRED)
 find_package(dgvmsg QUIET)
 if(NOT dgvmsg_FOUND)
+  get_filename_component(_parent "${CMAKE_CURRENT_SOURCE_DIR}" DIRECTORY)
   message(FATAL_ERROR
     "\n${PROJECT_NAME}: the message package 'dgvmsg' was not found.\n"
     "It lives inside this repository and colcon does not look inside a package, so link\n"
     "it into the workspace beside ${PROJECT_NAME}, then build again:\n"
-    "    ln -s ${CMAKE_CURRENT_SOURCE_DIR}/dgvmsg ${CMAKE_SOURCE_DIR}/..\n"
+    "    ln -s ${CMAKE_CURRENT_SOURCE_DIR}/dgvmsg ${_parent}/dgvmsg\n"
     "    colcon build\n")
 endif()
 

@@ -62,7 +62,12 @@ if [ ! -f "$stamp" ] || [ "${BASH_SOURCE[0]}" -nt "$stamp" ]; then
     /usr/bin/python3 -m venv "$venv" >"$top/venv.log" 2>&1 || { cat "$top/venv.log" >&2;
       die "cannot create the venv with /usr/bin/python3"; }; }
   wheels=""
-  for w in $ROS_WHEELS; do wheels="$wheels ros-$distro-$w"; done
+  for w in $ROS_WHEELS; do
+    case "$distro:$w" in   # Kilted has these only under their plain ros-* names
+      kilted:python-cmake-module|kilted:fastrtps-cmake-module) wheels="$wheels ros-$w" ;;
+      *) wheels="$wheels ros-$distro-$w" ;;
+    esac
+  done
   say "installing the ROS 2 $distro wheels and the test tools (a few minutes, once)"
   # shellcheck disable=SC2086
   "$venv/bin/python" -m pip install -q --disable-pip-version-check $wheels $OTHER_WHEELS \

@@ -2,7 +2,9 @@ cmake_minimum_required(VERSION 3.5)
 project(dgvmsg)
 
 # One package for both ROS generations (REP 149): ROS 2's environment sets ROS_VERSION=2.
+#catkin_lint: ignore_once env_var
 if("$ENV{ROS_VERSION}" STREQUAL "2")
+  #catkin_lint: skip
   # rosidl takes lower-case field names only: ros2/msg holds the same messages with
   # vrpm, vspeed and driv_status; mapping_rules.yaml pairs them for ros1_bridge.
   find_package(ament_cmake REQUIRED)

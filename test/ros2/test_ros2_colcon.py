@@ -1,0 +1,63 @@
+"""A ROS 2 workspace that clones this repository into src/ builds with colcon, as
+docs/ros2.md tells a user; without the dgvmsg link, CMake says which link to make."""
+from __future__ import annotations
+
+import os
+import subprocess
+
+from helpers import ROOT
+
+
+def clean_env() -> dict:
+    """This shell's ROS 2 environment without the project's own workspace."""
+    env = dict(os.environ)
+    venv = env["VIRTUAL_ENV"]
+    env.update(AMENT_PREFIX_PATH=venv, CMAKE_PREFIX_PATH=venv)
+    for var in ("PYTHONPATH", "COLCON_PREFIX_PATH", "LD_LIBRARY_PATH"):
+        env.pop(var, None)
+    env["PATH"] = ":".join(p for p in env["PATH"].split(":") if "/ws/install/" not in p)
+    return env
+
+
+def colcon(ws, env) -> subprocess.CompletedProcess:
+    return subprocess.run(["colcon", "build", "--event-handlers", "console_direct-"],
+                          cwd=str(ws), env=env, capture_output=True, text=True, timeout=600)
+
+
+def test_a_clone_in_src_builds_and_runs(tmp_path) -> None:
+    src = tmp_path / "ws" / "src"
+    src.mkdir(parents=True)
+    subprocess.run(["git", "clone", "-q", ROOT, str(src / "MCtrlNode")], check=True,
+                   timeout=120)
+    os.symlink(str(src / "MCtrlNode" / "dgvmsg"), str(src / "dgvmsg"))
+    env = clean_env()
+    out = colcon(tmp_path / "ws", env)
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    install = tmp_path / "ws" / "install"
+    for name in ("MCtrlNode", "mctrl-sim", "mctrl-tool"):
+        assert os.access(str(install / "MCtrlNode" / "lib" / "MCtrlNode" / name), os.X_OK)
+    share = install / "MCtrlNode" / "share" / "MCtrlNode"
+    for rel in ("config/mctrl.ros2.yaml", "launch/mctrl.launch.xml", "launch/sim.launch.xml",
+                "package.xml"):
+        assert (share / rel).is_file(), rel
+    assert (install / "dgvmsg" / "share" / "dgvmsg" / "mapping_rules.yaml").is_file()
+    script = ("source install/setup.bash && cd / && python3 -c "
+              "'import mctrl_node, dgvmsg.msg; print(mctrl_node.__file__)' && "
+              "{}/MCtrlNode --help".format(install / "MCtrlNode" / "lib" / "MCtrlNode"))
+    run = subprocess.run(["bash", "-c", script], cwd=str(tmp_path / "ws"), env=env,
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert str(install) in run.stdout            # the install space's copy, not the clone's
+    assert "usage: ros2 run MCtrlNode MCtrlNode" in run.stdout
+
+
+def test_without_the_dgvmsg_link_cmake_names_it(tmp_path) -> None:
+    src = tmp_path / "ws" / "src"
+    src.mkdir(parents=True)
+    subprocess.run(["git", "clone", "-q", ROOT, str(src / "MCtrlNode")], check=True,
+                   timeout=120)
+    out = colcon(tmp_path / "ws", clean_env())
+    text = out.stdout + out.stderr
+    assert out.returncode != 0
+    assert "the message package 'dgvmsg' was not found" in text, text[-3000:]
+    assert "ln -s {}/dgvmsg".format(src / "MCtrlNode") in text
