@@ -31,9 +31,10 @@ test-build-tools: setup
 clean:
 	rm -rf build .venv .pytest_cache .hypothesis
 
-bench: setup
+bench: setup setup-ros2
 	@bash dev/bench_setup.sh
 	@$(RUN) .venv/bin/python bench/bench.py
+	@$(RUN2) python3 bench/bench2.py --ros1 bench-results/latest.json
 
 soak: setup
 	@MCTRL_SOAK=1 $(RUN) $(PYTEST) test/ros/test_faults.py test/core/test_fuzz.py

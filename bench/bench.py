@@ -27,7 +27,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
-from drivers import Driver, build_twin, thread_shares  # noqa: E402
+from drivers import Driver, build_twin, ros1_command, thread_shares  # noqa: E402
 from mctrl_node.core import chassis, protocol as p  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table  # noqa: E402
@@ -233,7 +233,7 @@ def thread_names(pid: int) -> Dict[str, str]:
 def run_side(core: harness.RosCore, workdir: str, rospy, args: argparse.Namespace,
              twin: Optional[str]) -> Dict:
     names = ["node", "floor"] + (["twin"] if twin else [])
-    drivers = [Driver(n, core, workdir, twin) for n in names]
+    drivers = [Driver(n, ros1_command(n, twin), core.env(), workdir) for n in names]
     side = Side(rospy, drivers)
     try:
         if not side.up():
@@ -257,8 +257,8 @@ def run_side(core: harness.RosCore, workdir: str, rospy, args: argparse.Namespac
 
 
 # --- the node alone: keepalive under load, start-up --------------------------------------
-def bench_keepalive(core: harness.RosCore, workdir: str, seconds: float,
-                    hog: bool) -> Dict[str, object]:
+def bench_keepalive(node_cmd: Callable[[str], List[str]], env: Dict[str, str], workdir: str,
+                    seconds: float, hog: bool) -> Dict[str, object]:
     """Gaps between control frames with no command at all, timed by bench/meter.py in a
     process of its own (so the benchmark's threads cannot inflate them)."""
     name = "hog" if hog else "idle"
@@ -267,8 +267,8 @@ def bench_keepalive(core: harness.RosCore, workdir: str, seconds: float,
     meter = subprocess.Popen([sys.executable, os.path.join(ROOT, "bench", "meter.py"),
                               str(seconds + settle), out], stdout=subprocess.PIPE)
     path = meter.stdout.readline().decode().strip()
-    node = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", path, "115200", "1", "1"],
-                         core.env(), os.path.join(workdir, "keepalive-{}.log".format(name)))
+    node = harness.spawn(node_cmd(path), env,
+                         os.path.join(workdir, "keepalive-{}.log".format(name)))
     hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"])
             for _ in range(2 if hog else 0)]
     try:
@@ -361,7 +361,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         print("bench: keepalive, {0:g} s idle and {0:g} s beside two CPU hogs ...".format(
             args.keepalive_seconds), flush=True)
         for key, hog in (("keepalive_idle", False), ("keepalive_cpu_hog", True)):
-            results[key] = bench_keepalive(core, workdir, args.keepalive_seconds, hog=hog)
+            results[key] = bench_keepalive(
+                lambda tty: ["rosrun", "MCtrlNode", "MCtrlNode", tty, "115200", "1", "1"],
+                core.env(), workdir, args.keepalive_seconds, hog=hog)
         print("bench: start-up ...", flush=True)
         results["startup"] = bench_startup(core, workdir, args.startup_runs)
     finally:

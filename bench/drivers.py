@@ -1,9 +1,10 @@
 """The three drivers the benchmark runs side by side, and what it reads off their processes.
 
 ``node`` is MCtrlNode with every feature on; ``floor`` is bench/floor.py, the lean rospy
-driver; ``twin`` is bench/twin.cpp, the same in roscpp. Each has its own emulated port
-and namespace; all three subscribe to the one global /CtrlCmd, so a single publish
-reaches every driver in the same instant (paired samples).
+driver; ``twin`` is bench/twin.cpp, the same in roscpp; on ROS 2, the rclpy node and
+bench/floor2.py. Each has its own emulated port and namespace; all subscribe to the one
+global /CtrlCmd, so a single publish reaches every driver in the same instant (paired
+samples).
 """
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import os
 import shutil
 import subprocess
 import sys
-from typing import Dict, List, Optional, Tuple
+from typing import Callable, Dict, List, Optional, Tuple
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
@@ -50,23 +51,40 @@ def build_twin(out_dir: str) -> Tuple[Optional[str], str]:
     return binary, ""
 
 
-class Driver:
-    """One driver process on its own emulated port, in namespace ``/<name>``."""
+def ros1_command(name: str, twin: Optional[str] = None) -> Callable[[str], List[str]]:
+    """The ROS 1 drivers, each in namespace ``/<name>`` on the one global /CtrlCmd."""
+    remap = ["__ns:=/" + name, "CtrlCmd:=/CtrlCmd"]
 
-    def __init__(self, name: str, core: harness.RosCore, workdir: str,
-                 twin: Optional[str] = None) -> None:
+    def command(tty: str) -> List[str]:
+        if name == "node":
+            return ["rosrun", "MCtrlNode", "MCtrlNode", tty, "115200", "1", "1"] + remap
+        if name == "floor":
+            return [sys.executable, os.path.join(ROOT, "bench", "floor.py"), tty] + remap
+        assert twin is not None
+        return [twin, tty] + remap
+    return command
+
+
+def ros2_command(name: str) -> Callable[[str], List[str]]:
+    """The ROS 2 node (``MCtrlNode`` on PATH, as ros2 run starts it) or the rclpy floor."""
+    remap = ["--ros-args", "-r", "__ns:=/" + name, "-r", "CtrlCmd:=/CtrlCmd"]
+
+    def command(tty: str) -> List[str]:
+        if name == "node":
+            return ["MCtrlNode", tty, "115200", "1", "1"] + remap
+        return [sys.executable, os.path.join(ROOT, "bench", "floor2.py"), tty] + remap
+    return command
+
+
+class Driver:
+    """One driver process on its own emulated port, started with ``command(tty)``."""
+
+    def __init__(self, name: str, command: Callable[[str], List[str]], env: Dict[str, str],
+                 workdir: str) -> None:
         self.name = name
         self.emu = emulator.Emulator(history=400000).start()
         self.emu.faults.silent = True           # the benchmark writes the feedback itself
-        remap = ["__ns:=/" + name, "CtrlCmd:=/CtrlCmd"]
-        if name == "node":
-            cmd = ["rosrun", "MCtrlNode", "MCtrlNode", self.emu.path, "115200", "1", "1"]
-        elif name == "floor":
-            cmd = [sys.executable, os.path.join(ROOT, "bench", "floor.py"), self.emu.path]
-        else:
-            assert twin is not None
-            cmd = [twin, self.emu.path]
-        self.proc = harness.spawn(cmd + remap, core.env(),
+        self.proc = harness.spawn(command(self.emu.path), env,
                                   os.path.join(workdir, name + ".log"))
 
     @property

@@ -96,11 +96,7 @@ def table(r: Dict) -> List[str]:
         "rosrun trivial tool p50 {:.2f} s; import rospy+msgs p50 {:.2f} s".format(
             start["rosrun_trivial"]["p50"], start["import_rospy"]["p50"]),
         "p50 <= 0.6 s", start["node"]["p50"] <= 0.6))
-    out = ["{:<32} {:<44} {:<64} {:<26} {}".format("figure", "measured", "same run",
-                                                   "target", "")]
-    for name, meas, ref, target, ok in rows:
-        verdict = "" if ok is None else ("meets" if ok else "MISSES")
-        out.append("{:<32} {:<44} {:<64} {:<26} {}".format(name, meas, ref, target, verdict))
+    out = render(rows)
     out.append("twin: " + str(r["twin"]))
     for key in ("cpu_10hz_cmd_50hz_fb", "cpu_line_rate_fb", "cpu_10hz_cmd_50hz_fb_no_odom"):
         for who in ("node", "floor"):
@@ -108,6 +104,68 @@ def table(r: Dict) -> List[str]:
                 names = side.get("{}_thread_names".format(who), {})
                 out.append(key + ": " + threads_line(side[key], who, names))
     lat = side["latency"]
+    out.append("lost (commands / feedback): " + "; ".join(
+        "{} {} / {}".format(k, v["lost_commands"], v["lost_feedback"]) for k, v in lat.items()))
+    return out
+
+
+def render(rows: List[Row]) -> List[str]:
+    """The rows as aligned text lines, with a header and a verdict column."""
+    out = ["{:<32} {:<44} {:<64} {:<26} {}".format("figure", "measured", "same run",
+                                                   "target", "")]
+    for name, meas, ref, target, ok in rows:
+        verdict = "" if ok is None else ("meets" if ok else "MISSES")
+        out.append("{:<32} {:<44} {:<64} {:<26} {}".format(name, meas, ref, target, verdict))
+    return out
+
+
+def table2(r: Dict, ros1: Optional[Dict]) -> List[str]:
+    """The ROS 2 node against the rclpy floor (targets of the ROS 2 port), and against
+    the ROS 1 node of bench.py's run where it is given."""
+    s = r["ros2"]
+    lat, cpu = s["latency"], s["cpu_10hz_cmd_50hz_fb"]
+    node_cpu, floor_cpu = cpu["node"]["cpu_percent"], cpu["floor"]["cpu_percent"]
+    p99, floor_p99 = lat["node"]["command"]["p99"], lat["floor"]["command"]["p99"]
+    rss, floor_rss = cpu["node"]["rss_kib"] / 1024, cpu["floor"]["rss_kib"] / 1024
+    hog = s["keepalive_cpu_hog"]
+    rows: List[Row] = [
+        ("command latency", "node " + ms(lat["node"]["command"]),
+         "floor " + ms(lat["floor"]["command"]),
+         "p99 <= 1.1x floor ({:.2f}x)".format(ratio(p99, floor_p99)), p99 <= 1.1 * floor_p99),
+        ("feedback latency", "node " + ms(lat["node"]["feedback"]),
+         "floor " + ms(lat["floor"]["feedback"]), "", None),
+        ("CPU, 10 Hz cmd + 50 Hz fb", "node {:.2f} %".format(node_cpu),
+         "floor {:.2f} %".format(floor_cpu), "<= 1.2x floor ({:.2f}x)".format(
+             ratio(node_cpu, floor_cpu)), node_cpu <= 1.2 * floor_cpu),
+        cpu_rows("10/50 Hz, odom unsubscribed", s["cpu_10hz_cmd_50hz_fb_no_odom"])[0][:3] +
+        ("<= 1.2x floor ({:.2f}x)".format(ratio(
+            s["cpu_10hz_cmd_50hz_fb_no_odom"]["node"]["cpu_percent"],
+            s["cpu_10hz_cmd_50hz_fb_no_odom"]["floor"]["cpu_percent"])), None),
+        odom_row(cpu, s["cpu_10hz_cmd_50hz_fb_no_odom"]),
+        ("wakeups/s, 10/50", "node {:.0f}".format(cpu["node"]["wakeups_per_s"]),
+         "floor {:.0f}".format(cpu["floor"]["wakeups_per_s"]), "", None),
+        ("RSS after the run", "node {:.1f} MiB".format(rss), "floor {:.1f} MiB".format(floor_rss),
+         "<= floor + 10 MiB", rss <= floor_rss + 10),
+        ("keepalive gap, idle", ms(s["keepalive_idle"]), "", "", None),
+        ("keepalive gap, beside 2 CPU hogs", ms(hog), "", "max <= 110 ms", hog["max"] <= 0.110),
+        ("start-up, command -> 1st frame", "p50 {:.2f} s / max {:.2f} s".format(
+            s["startup"]["node"]["p50"], s["startup"]["node"]["max"]), "", "", None),
+    ]
+    if ros1 is not None:
+        one = ros1["side"]
+        c1 = one["cpu_10hz_cmd_50hz_fb"]["node"]["cpu_percent"]
+        p1 = one["latency"]["node"]["command"]["p99"]
+        r1 = one["cpu_10hz_cmd_50hz_fb"]["node"]["rss_kib"] / 1024
+        rows += [("vs ROS 1 node: CPU 10/50", "ROS 2 {:.2f} %".format(node_cpu),
+                  "ROS 1 {:.2f} % ({:.2f}x)".format(c1, ratio(node_cpu, c1)), "", None),
+                 ("vs ROS 1 node: command p99", "ROS 2 {:.2f} ms".format(p99 * 1e3),
+                  "ROS 1 {:.2f} ms ({:.2f}x)".format(p1 * 1e3, ratio(p99, p1)), "", None),
+                 ("vs ROS 1 node: RSS", "ROS 2 {:.1f} MiB".format(rss),
+                  "ROS 1 {:.1f} MiB".format(r1), "", None)]
+    out = render(rows)
+    for who in ("node", "floor"):
+        names = s.get("{}_thread_names".format(who), {})
+        out.append("cpu_10hz_cmd_50hz_fb: " + threads_line(cpu, who, names))
     out.append("lost (commands / feedback): " + "; ".join(
         "{} {} / {}".format(k, v["lost_commands"], v["lost_feedback"]) for k, v in lat.items()))
     return out

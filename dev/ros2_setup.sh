@@ -62,7 +62,9 @@ if [ ! -f "$stamp" ] || [ "${BASH_SOURCE[0]}" -nt "$stamp" ]; then
     /usr/bin/python3 -m venv "$venv" >"$top/venv.log" 2>&1 || { cat "$top/venv.log" >&2;
       die "cannot create the venv with /usr/bin/python3"; }; }
   wheels=""
-  for w in $ROS_WHEELS; do
+  extra=""
+  [ "$distro" = kilted ] && extra="ament-cmake-ros-core"   # split out of ament-cmake-ros
+  for w in $ROS_WHEELS $extra; do
     case "$distro:$w" in   # Kilted has these only under their plain ros-* names
       kilted:python-cmake-module|kilted:fastrtps-cmake-module) wheels="$wheels ros-$w" ;;
       *) wheels="$wheels ros-$distro-$w" ;;

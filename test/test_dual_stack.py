@@ -148,3 +148,11 @@ def test_ros2_launch_files_name_what_exists(name: str) -> None:
     assert "install(DIRECTORY config docs launch udev DESTINATION share/${PROJECT_NAME})" in cmake
     assert all(x in cmake for x in ("scripts/${PROJECT_NAME}", "scripts/mctrl-sim",
                                     "scripts/mctrl-tool"))
+
+
+def test_ros2_parameter_table_lists_every_parameter_and_says_which_are_live() -> None:
+    text = open(os.path.join(ROOT, "docs", "ros2.md"), encoding="utf-8").read()
+    for name in settings.PARAM_NAMES + ("diagnostic_period",):
+        row = re.search(r"^\| `{}` \|.*\| (live|restart) \|".format(name), text, re.M)
+        assert row, name
+        assert (row.group(1) == "live") == (name in settings.LIVE), name

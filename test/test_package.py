@@ -104,9 +104,9 @@ def test_config_yaml_lists_every_parameter_with_its_default() -> None:
             assert lines[i - 1].startswith("# "), line
 
 
-def test_readme_parameter_table_lists_every_parameter() -> None:
+def test_ros1_parameter_table_lists_every_parameter() -> None:
     from mctrl_node.core import settings
-    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+    with open(os.path.join(ROOT, "docs", "ros1.md"), encoding="utf-8") as f:
         readme = f.read()
     missing = [n for n in settings.PARAM_NAMES if "`~{}`".format(n) not in readme]
     assert not missing, missing

@@ -1,7 +1,7 @@
 """The node's parameters: one table of names, defaults, units and checks.
 
-No ROS here. ``config/mctrl.yaml`` and the README list the same names (a test keeps
-them in step). Positional arguments (the vendor's command line) win over parameters.
+No ROS here. ``config/mctrl.yaml``, ``config/mctrl.ros2.yaml`` and the parameter tables
+of docs/ros1.md and docs/ros2.md list the same names (tests keep them in step). Positional arguments (the vendor's command line) win over parameters.
 """
 from __future__ import annotations
 
@@ -10,7 +10,6 @@ from dataclasses import dataclass, field, fields
 from typing import Any, Callable, Dict, List, Sequence, Tuple
 
 from . import chassis, protocol
-
 
 
 def usage(launcher: str, more: str = "") -> str:
@@ -22,6 +21,9 @@ def usage(launcher: str, more: str = "") -> str:
 
 USAGE = usage("rosrun")
 POSITIONAL = ("port", "baud", "left_dir", "right_dir")
+#: Safe to change while the node runs (ROS 2: ``ros2 param set``); the rest need a restart.
+LIVE = ("max_rpm", "cmd_timeout", "max_linear_velocity", "max_angular_velocity",
+        "max_linear_acceleration", "max_angular_acceleration")
 #: Private parameters read by libraries we use, not unknown to us.
 FOREIGN_PARAMS = frozenset({"diagnostic_period"})
 BATTERY_CHEMISTRIES = ("Li-ion", "LiPo", "LiFe", "LiMn", "NiMH", "NiCd", "unknown")

@@ -28,7 +28,8 @@ class Diagnostics:
         self._name = node.get_name()
         self._hardware_id = "F407 motion controller on {}".format(tasks.s.port)
         self._now = now
-        self._pub = node.create_publisher(DiagnosticArray, "/diagnostics", qos.STATE)
+        self._pub = node.create_publisher(DiagnosticArray, "/diagnostics", qos.STATE,
+                                          event_callbacks=qos.NO_EVENTS)
         self.schedule = Schedule(tasks, period, tasks.s.feedback_timeout, self._publish)
         self.start, self.stop = self.schedule.start, self.schedule.stop
         self.poke, self.on_frame = self.schedule.poke, self.schedule.on_frame

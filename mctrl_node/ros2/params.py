@@ -13,11 +13,8 @@ from rclpy.exceptions import InvalidParameterTypeException, ParameterException
 from rclpy.node import Node
 
 from ..core import protocol, settings
-from ..core.settings import Settings, UsageError
+from ..core.settings import LIVE, Settings, UsageError
 
-#: Changeable with ``ros2 param set`` while the node runs; the rest are read-only.
-LIVE = ("max_rpm", "cmd_timeout", "max_linear_velocity", "max_angular_velocity",
-        "max_linear_acceleration", "max_angular_acceleration")
 #: Not in the table: the diagnostics period (on ROS 1, diagnostic_updater's parameter).
 DIAGNOSTIC_PERIOD = ("diagnostic_period", 1.0, "s", "period of /diagnostics")
 BIG = sys.float_info.max

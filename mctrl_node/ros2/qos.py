@@ -7,6 +7,7 @@ transient local. Commands keep the newest only, as ``queue_size=1`` on ROS 1.
 """
 from __future__ import annotations
 
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 SENSOR_DEPTH = 10
@@ -23,3 +24,9 @@ LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
 COMMAND = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.VOLATILE)
+
+#: Publishers without rclpy's default event handler (a warning when a subscriber asks for
+#: an incompatible QoS; the subscriber's side warns too). Each handler joins the
+#: executor's wait set at every wakeup: with the node's 14 publishers, 494 -> 306 us of
+#: CPU per command (bench: the executor thread's share per command).
+NO_EVENTS = PublisherEventCallbacks(use_default_callbacks=False)

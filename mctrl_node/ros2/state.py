@@ -27,7 +27,8 @@ class StatePublisher:
     def __init__(self, node: Node, s: Settings, odometry: EncoderOdometry) -> None:
         self.s = s
         self.odometry = odometry
-        pub = node.create_publisher
+        def pub(cls: type, name: str, profile):
+            return node.create_publisher(cls, name, profile, event_callbacks=qos.NO_EVENTS)
         self._encounters = pub(EncounterV, "DriverEncounterS", qos.STATE)
         self._odom = pub(Odometry, "odom", qos.STATE)
         self._joints = pub(JointState, "joint_states", qos.STATE)

@@ -13,7 +13,9 @@ def clean_env() -> dict:
     env = dict(os.environ)
     venv = env["VIRTUAL_ENV"]
     env.update(AMENT_PREFIX_PATH=venv, CMAKE_PREFIX_PATH=venv)
-    for var in ("PYTHONPATH", "COLCON_PREFIX_PATH", "LD_LIBRARY_PATH"):
+    # the wheels re-exec python once with their LD_LIBRARY_PATH, unless this says done
+    for var in ("PYTHONPATH", "COLCON_PREFIX_PATH", "LD_LIBRARY_PATH",
+                "_ROS_WHEELS_BOOTSTRAP_COMPLETE"):
         env.pop(var, None)
     env["PATH"] = ":".join(p for p in env["PATH"].split(":") if "/ws/install/" not in p)
     return env
@@ -41,9 +43,11 @@ def test_a_clone_in_src_builds_and_runs(tmp_path) -> None:
                 "package.xml"):
         assert (share / rel).is_file(), rel
     assert (install / "dgvmsg" / "share" / "dgvmsg" / "mapping_rules.yaml").is_file()
-    script = ("source install/setup.bash && cd / && python3 -c "
+    standin = os.path.join(os.environ["VIRTUAL_ENV"], "..", "ws", "install", "tf2_msgs",
+                           "share", "tf2_msgs", "package.bash")   # as a system's tf2_msgs
+    script = ("source {} && source install/setup.bash && cd / && python3 -c "
               "'import mctrl_node, dgvmsg.msg; print(mctrl_node.__file__)' && "
-              "{}/MCtrlNode --help".format(install / "MCtrlNode" / "lib" / "MCtrlNode"))
+              "{}/MCtrlNode --help".format(standin, install / "MCtrlNode" / "lib" / "MCtrlNode"))
     run = subprocess.run(["bash", "-c", script], cwd=str(tmp_path / "ws"), env=env,
                          capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stdout + run.stderr

@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""``make bench``, ROS 2 part: the rclpy node beside the lean rclpy floor, in one run.
+
+Runs in the ROS 2 environment (``bash dev/ros2env python3 bench/bench2.py``), with the
+methods of bench/bench.py: one CtrlCmd publish that both drivers receive in the same
+instant, feedback frames written to both ports in the same instant (paired samples),
+CPU from schedstat. ``--ros1 FILE`` (bench.py's latest.json) adds the ROS 1 node beside.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import threading
+import time
+from typing import Dict, List, Optional
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+
+from bench import (bench_cpu, bench_keepalive, bench_latency, machine, summary,  # noqa: E402
+                   thread_names, wait)
+from drivers import Driver, ros2_command  # noqa: E402
+from mctrl_node.core import chassis  # noqa: E402
+from mctrl_node.sim import emulator, harness  # noqa: E402
+from report import table2  # noqa: E402
+
+
+class Side2:
+    """The two drivers, this process's CtrlCmd publisher and feedback subscribers (rclpy),
+    spun on a thread of its own."""
+
+    def __init__(self, drivers: List[Driver]) -> None:
+        import rclpy
+        from dgvmsg.msg import DriverVelocity, EncounterV
+        from nav_msgs.msg import Odometry
+        from rclpy.executors import SingleThreadedExecutor
+        from mctrl_node.ros2 import qos
+        rclpy.init()
+        self.node = rclpy.create_node("mctrl_bench")
+        self.drivers = drivers
+        self.pub = self.node.create_publisher(DriverVelocity, "/CtrlCmd", qos.COMMAND)
+        self.recv: Dict[str, Dict[int, float]] = {d.name: {} for d in drivers}
+        self._lock = threading.Lock()
+        self.subs = [self.node.create_subscription(
+            EncounterV, "/{}/DriverEncounterS".format(d.name),
+            lambda m, n=d.name: self._on_fb(m, n), 500) for d in drivers]
+        self.subs.append(self.node.create_subscription(Odometry, "/node/odom",
+                                                       lambda _m: None, 10))
+        self._executor = SingleThreadedExecutor()
+        self._executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._executor.spin, daemon=True)
+        self._thread.start()
+
+    def _on_fb(self, msg, name: str) -> None:
+        t = time.monotonic()
+        with self._lock:
+            self.recv[name][msg.cnt[0].encounter] = t
+
+    def up(self, timeout: float = 40.0) -> bool:
+        return wait(lambda: all(d.emu.received for d in self.drivers) and
+                    self.pub.get_subscription_count() >= len(self.drivers) and
+                    all(s.get_publisher_count() > 0 for s in self.subs), timeout)
+
+    def command(self, rpm: int) -> float:
+        from dgvmsg.msg import DriverNode, DriverVelocity
+        msg = DriverVelocity(driver=[DriverNode(add=chassis.ADDR_LEFT, vrpm=rpm),
+                                     DriverNode(add=chassis.ADDR_RIGHT, vrpm=rpm)])
+        t = time.monotonic()
+        self.pub.publish(msg)
+        return t
+
+    def close(self) -> None:
+        import rclpy
+        self._executor.shutdown(timeout_sec=5.0)
+        self._thread.join(5.0)
+        self.node.destroy_node()
+        rclpy.shutdown()
+
+
+def bench_startup2(workdir: str, runs: int) -> Dict[str, Dict]:
+    """The node's command line -> first control frame."""
+    out = []
+    for i in range(runs):
+        emu = emulator.Emulator().start()
+        emu.faults.silent = True
+        t0 = time.monotonic()
+        proc = harness.spawn(ros2_command("node")(emu.path), dict(os.environ),
+                             os.path.join(workdir, "startup2-{}.log".format(i)))
+        if emu.wait_for(lambda: len(emu.received) > 0, 30.0):
+            out.append(emu.received[0].time - t0)
+        harness.stop_process(proc, timeout=15)
+        emu.stop()
+    return {"node": summary(out)}
+
+
+def run(args: argparse.Namespace, workdir: str) -> Dict:
+    drivers = [Driver(n, ros2_command(n), dict(os.environ), workdir) for n in ("node", "floor")]
+    side = Side2(drivers)
+    out: Dict = {}
+    try:
+        if not side.up():
+            raise RuntimeError("the ROS 2 drivers did not come up; see " + workdir)
+        time.sleep(1.0)
+        out["rss_start_kib"] = {d.name: d.rss_kib() for d in drivers}
+        out["latency"] = bench_latency(side, args.commands, args.rate)
+        out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
+        # what the odometry topic costs: the same load with nobody on /node/odom
+        side.node.destroy_subscription(side.subs.pop())
+        time.sleep(1.0)
+        out["cpu_10hz_cmd_50hz_fb_no_odom"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
+        out["node_thread_names"] = thread_names(drivers[0].pid)
+        out["floor_thread_names"] = thread_names(drivers[1].pid)
+    finally:
+        side.close()
+        for d in drivers:
+            d.stop()
+    for key, hog in (("keepalive_idle", False), ("keepalive_cpu_hog", True)):
+        out[key] = bench_keepalive(lambda tty: ros2_command("node")(tty)[:5],
+                                   dict(os.environ), workdir, args.keepalive_seconds, hog)
+    out["startup"] = bench_startup2(workdir, args.startup_runs)
+    return out
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--commands", type=int, default=2000, help="latency samples (2000)")
+    ap.add_argument("--rate", type=float, default=50.0, help="command/feedback rate (50 Hz)")
+    ap.add_argument("--cpu-seconds", type=float, default=30.0, help="each CPU window (30 s)")
+    ap.add_argument("--keepalive-seconds", type=float, default=60.0,
+                    help="each keepalive window (60 s)")
+    ap.add_argument("--startup-runs", type=int, default=5, help="start-up samples (5)")
+    ap.add_argument("--ros1", help="bench.py's JSON, to print the ROS 1 node beside")
+    ap.add_argument("--out", default=os.path.join(ROOT, "bench-results"))
+    args = ap.parse_args(argv)
+    workdir = os.path.join(args.out, "logs2")
+    os.makedirs(workdir, exist_ok=True)
+    t_start = time.monotonic()
+    print("bench2: ROS 2 {} node and rclpy floor side by side ({} paired commands at {:g} "
+          "Hz, two {:g} s CPU runs, keepalive {:g} s idle and beside two CPU hogs) ...".format(
+              os.environ.get("ROS_DISTRO", "?"), args.commands, args.rate, args.cpu_seconds,
+              args.keepalive_seconds), flush=True)
+    results: Dict = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S"),
+                     "distro": os.environ.get("ROS_DISTRO", "?")}
+    results["ros2"] = run(args, workdir)
+    results["seconds"] = time.monotonic() - t_start
+    ros1 = None
+    if args.ros1 and os.path.exists(args.ros1):
+        with open(args.ros1) as f:
+            ros1 = json.load(f)
+    print("\nMCtrlNode ROS 2 benchmark on {} ({:.0f} s)".format(results["machine"],
+                                                              results["seconds"]))
+    print("\n".join(table2(results, ros1)))
+    for name in ("bench2-{}.json".format(time.strftime("%Y%m%d-%H%M%S")), "latest2.json"):
+        with open(os.path.join(args.out, name), "w") as f:
+            json.dump(results, f, indent=2)
+    print("\nwritten to {}".format(os.path.join(args.out, "latest2.json")))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,39 @@
+"""`make bench`'s ROS 2 part in miniature: the rclpy node beside the rclpy floor, every
+figure reported, the ROS 1 node beside it when its results are given. No timing is
+asserted here."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+from helpers import ROOT
+
+ROWS = ("command latency", "feedback latency", "CPU, 10 Hz cmd + 50 Hz fb",
+        "CPU, 10/50 Hz, odom unsubscribed", "odom topic, one subscriber", "RSS after the run",
+        "keepalive gap, idle", "keepalive gap, beside 2 CPU hogs",
+        "start-up, command -> 1st frame", "node threads", "floor threads",
+        "vs ROS 1 node: CPU 10/50")
+
+
+def test_a_short_ros2_bench_reports_every_figure(tmp_path) -> None:
+    ros1 = tmp_path / "ros1.json"
+    side = {"cpu_10hz_cmd_50hz_fb": {"node": {"cpu_percent": 1.8, "rss_kib": 36000}},
+            "latency": {"node": {"command": {"p99": 0.002}}}}
+    ros1.write_text(json.dumps({"side": side}))
+    res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "bench2.py"),
+                          "--commands", "100", "--cpu-seconds", "2", "--keepalive-seconds", "2",
+                          "--startup-runs", "1", "--ros1", str(ros1), "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    for row in ROWS:
+        assert row in res.stdout, row
+    with open(str(tmp_path / "latest2.json")) as f:
+        r = json.load(f)["ros2"]
+    for window in ("cpu_10hz_cmd_50hz_fb", "cpu_10hz_cmd_50hz_fb_no_odom"):
+        assert set(r[window]) == {"node", "floor"}
+        assert all(r[window][d]["cpu_percent"] > 0 for d in ("node", "floor"))
+    for d in ("node", "floor"):
+        assert r["latency"][d]["command"]["n"] > 50 and r["latency"][d]["feedback"]["n"] > 50
+    assert r["startup"]["node"]["n"] == 1 and r["keepalive_cpu_hog"]["n"] > 0
