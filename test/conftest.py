@@ -18,7 +18,8 @@ from mctrl_node.sim import emulator, harness
 #: One ROS generation per run: `make test` (ROS 1) leaves test/ros2 to `make test-ros2`,
 #: which runs test/ros2 and the ROS-free folders in the ROS 2 venv (dev/ros2env).
 ROS2 = os.environ.get("ROS_VERSION") == "2"
-collect_ignore = ["ros", "bench", "test_package.py"] if ROS2 else ["ros2"]
+collect_ignore = ["ros", "bench", "sim/test_demo.py", "test_package.py", "test_conftest.py"] \
+    if ROS2 else ["ros2"]
 
 
 def pytest_configure(config: pytest.Config) -> None:

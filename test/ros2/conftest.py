@@ -35,11 +35,22 @@ class Client:
         self.node = rclpy.create_node("mctrl_test", context=self.context)
         self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
         self.executor.add_node(self.node)
-        self._thread = threading.Thread(target=self.executor.spin, name="test-executor",
-                                        daemon=True)
+        self._stopping = False
+        self._thread = threading.Thread(target=self._spin, name="test-executor", daemon=True)
         self._thread.start()
 
+    def _spin(self) -> None:
+        from rclpy.impl.implementation_singleton import rclpy_implementation as impl
+        while not self._stopping and self.context.ok():
+            try:
+                self.executor.spin_once(timeout_sec=0.2)
+            except impl.InvalidHandle:
+                # a test destroyed a subscription while the wait set was being built (an
+                # rclpy race of destroying from another thread): the next turn goes on
+                continue
+
     def close(self) -> None:
+        self._stopping = True
         self.executor.shutdown(timeout_sec=5.0)
         self.node.destroy_node()
         self.context.shutdown()

@@ -108,7 +108,7 @@ def test_set_motors_enabled_and_reset_odometry(rcl, emu, start_node2) -> None:
     try:
         drive_until(emu, pub, 600)
         assert wait_until(lambda: odom.snapshot() and
-                          odom.snapshot()[-1].pose.pose.position.x > 0.05, 10.0)
+                          odom.snapshot()[-1].pose.pose.position.x > 0.2, 10.0)
         off = call(rcl, SetBool, "/MCtrlNode/set_motors_enabled", SetBool.Request(data=False))
         assert off.success and "disabled" in off.message
         t0 = time.monotonic()
@@ -122,7 +122,7 @@ def test_set_motors_enabled_and_reset_odometry(rcl, emu, start_node2) -> None:
         call(rcl, Empty, "/MCtrlNode/reset_odometry", Empty.Request())
         n = len(odom.snapshot())
         odom.wait(n + 3)
-        assert abs(odom.snapshot()[-1].pose.pose.position.x) < 0.005
+        assert abs(odom.snapshot()[-1].pose.pose.position.x) < 0.02   # a few counts late
         assert "reset_odometry" in node.log()
     finally:
         odom.close()
