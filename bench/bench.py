@@ -82,23 +82,14 @@ def bench_parser(seconds: float = 2.0) -> Dict[str, float]:
 
 
 # --- the three drivers, side by side ---------------------------------------------------
-class Side:
-    """The drivers, this process's /CtrlCmd publisher and its feedback subscribers."""
+class SideBase:
+    """The drivers, and when this process received each feedback frame from them; a
+    generation's side adds its CtrlCmd publisher (``pub``) and subscribers."""
 
-    def __init__(self, rospy, drivers: List[Driver]) -> None:
-        from dgvmsg.msg import DriverVelocity, EncounterV
-        from nav_msgs.msg import Odometry
-        self.rospy = rospy
+    def __init__(self, drivers: List[Driver]) -> None:
         self.drivers = drivers
-        self.pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
         self.recv: Dict[str, Dict[int, float]] = {d.name: {} for d in drivers}
         self._lock = threading.Lock()
-        self.subs = [rospy.Subscriber("/{}/DriverEncounterS".format(d.name), EncounterV,
-                                      self._on_fb, callback_args=d.name, queue_size=500,
-                                      tcp_nodelay=True) for d in drivers]
-        # every feature on: one subscriber on the node's odometry
-        self.subs.append(rospy.Subscriber("/node/odom", Odometry, lambda _m: None,
-                                          queue_size=10))
 
     def _on_fb(self, msg, name: str) -> None:
         t = time.monotonic()
@@ -106,17 +97,45 @@ class Side:
             self.recv[name][msg.cnt[0].encounter] = t
 
     def up(self, timeout: float = 40.0) -> bool:
-        return wait(lambda: all(d.emu.received for d in self.drivers) and
-                    self.pub.get_num_connections() >= len(self.drivers) and
-                    all(s.get_num_connections() > 0 for s in self.subs), timeout)
+        return wait(lambda: all(d.emu.received for d in self.drivers) and self.matched(),
+                    timeout)
 
     def command(self, rpm: int) -> float:
-        from dgvmsg.msg import DriverNode, DriverVelocity
-        msg = DriverVelocity(driver=[DriverNode(add=chassis.ADDR_LEFT, VRPM=rpm),
-                                     DriverNode(add=chassis.ADDR_RIGHT, VRPM=rpm)])
+        """Publish (rpm, rpm) once; when."""
+        msg = self.message(rpm)
         t = time.monotonic()
         self.pub.publish(msg)
         return t
+
+    #: The RPM field of dgvmsg/DriverNode in this generation (VRPM, vrpm).
+    RPM_FIELD = "VRPM"
+
+    def matched(self) -> bool:
+        """Every driver subscribes our CtrlCmd, and we receive from every driver."""
+        return (self.subscribers(self.pub) >= len(self.drivers) and
+                all(self.publishers(s) > 0 for s in self.subs))
+
+    def message(self, rpm: int):
+        from dgvmsg.msg import DriverNode, DriverVelocity
+        return DriverVelocity(driver=[DriverNode(**{"add": a, self.RPM_FIELD: rpm})
+                                      for a in (chassis.ADDR_LEFT, chassis.ADDR_RIGHT)])
+
+
+class Side(SideBase):
+    """ROS 1: this process's /CtrlCmd publisher and its feedback subscribers (rospy)."""
+
+    def __init__(self, rospy, drivers: List[Driver]) -> None:
+        from dgvmsg.msg import DriverVelocity, EncounterV
+        from nav_msgs.msg import Odometry
+        super().__init__(drivers)
+        self.pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
+        self.subs = [rospy.Subscriber("/{}/DriverEncounterS".format(d.name), EncounterV,
+                                      self._on_fb, callback_args=d.name, queue_size=500,
+                                      tcp_nodelay=True) for d in drivers]
+        # every feature on: one subscriber on the node's odometry
+        self.subs.append(rospy.Subscriber("/node/odom", Odometry, lambda _m: None,
+                                          queue_size=10))
+        self.subscribers = self.publishers = lambda e: e.get_num_connections()
 
     def close(self) -> None:
         for s in self.subs:
@@ -329,8 +348,9 @@ def machine() -> str:
                                                    platform.release(), platform.python_version())
 
 
-def main(argv: Optional[List[str]] = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def arguments(doc: str) -> argparse.ArgumentParser:
+    """The options of both benchmarks (bench.py, bench2.py)."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--commands", type=int, default=2000, help="latency samples (2000)")
     ap.add_argument("--rate", type=float, default=50.0, help="command/feedback rate (50 Hz)")
     ap.add_argument("--cpu-seconds", type=float, default=30.0, help="each CPU window (30 s)")
@@ -338,7 +358,11 @@ def main(argv: Optional[List[str]] = None) -> int:
                     help="each keepalive window (60 s)")
     ap.add_argument("--startup-runs", type=int, default=5, help="start-up samples (5)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench-results"))
-    args = ap.parse_args(argv)
+    return ap
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = arguments(__doc__).parse_args(argv)
     workdir = os.path.join(args.out, "logs")
     os.makedirs(workdir, exist_ok=True)
     t_start = time.monotonic()
@@ -369,14 +393,19 @@ def main(argv: Optional[List[str]] = None) -> int:
     finally:
         core.stop()
     results["seconds"] = time.monotonic() - t_start
-    print("\nMCtrlNode benchmark on {} ({:.0f} s)".format(results["machine"], results["seconds"]))
-    print("\n".join(table(results)))
-    stamp = time.strftime("%Y%m%d-%H%M%S")
-    for name in ("bench-{}.json".format(stamp), "latest.json"):
-        with open(os.path.join(args.out, name), "w") as f:
-            json.dump(results, f, indent=2)
-    print("\nwritten to {}".format(os.path.join(args.out, "latest.json")))
+    report("MCtrlNode benchmark", results, table(results), args.out, "bench", "latest.json")
     return 0
+
+
+def report(title: str, results: Dict, lines: List[str], out: str, prefix: str,
+           latest: str) -> None:
+    """Print the table and write the results as JSON, stamped and as ``latest``."""
+    print("\n{} on {} ({:.0f} s)".format(title, results["machine"], results["seconds"]))
+    print("\n".join(lines))
+    for name in ("{}-{}.json".format(prefix, time.strftime("%Y%m%d-%H%M%S")), latest):
+        with open(os.path.join(out, name), "w") as f:
+            json.dump(results, f, indent=2)
+    print("\nwritten to {}".format(os.path.join(out, latest)))
 
 
 if __name__ == "__main__":

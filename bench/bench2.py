@@ -20,17 +20,16 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
-from bench import (bench_cpu, bench_keepalive, bench_latency, machine, summary,  # noqa: E402
-                   thread_names, wait)
+from bench import (SideBase, arguments, bench_cpu, bench_keepalive,  # noqa: E402
+                   bench_latency, machine, report, summary, thread_names)
 from drivers import Driver, ros2_command  # noqa: E402
-from mctrl_node.core import chassis  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table2  # noqa: E402
 
 
-class Side2:
-    """The two drivers, this process's CtrlCmd publisher and feedback subscribers (rclpy),
-    spun on a thread of its own."""
+class Side2(SideBase):
+    """ROS 2: this process's CtrlCmd publisher and feedback subscribers (rclpy), spun on
+    a thread of its own."""
 
     def __init__(self, drivers: List[Driver]) -> None:
         import rclpy
@@ -38,12 +37,10 @@ class Side2:
         from nav_msgs.msg import Odometry
         from rclpy.executors import SingleThreadedExecutor
         from mctrl_node.ros2 import qos
+        super().__init__(drivers)
         rclpy.init()
         self.node = rclpy.create_node("mctrl_bench")
-        self.drivers = drivers
         self.pub = self.node.create_publisher(DriverVelocity, "/CtrlCmd", qos.COMMAND)
-        self.recv: Dict[str, Dict[int, float]] = {d.name: {} for d in drivers}
-        self._lock = threading.Lock()
         self.subs = [self.node.create_subscription(
             EncounterV, "/{}/DriverEncounterS".format(d.name),
             lambda m, n=d.name: self._on_fb(m, n), 500) for d in drivers]
@@ -54,23 +51,15 @@ class Side2:
         self._thread = threading.Thread(target=self._executor.spin, daemon=True)
         self._thread.start()
 
-    def _on_fb(self, msg, name: str) -> None:
-        t = time.monotonic()
-        with self._lock:
-            self.recv[name][msg.cnt[0].encounter] = t
+    RPM_FIELD = "vrpm"
 
-    def up(self, timeout: float = 40.0) -> bool:
-        return wait(lambda: all(d.emu.received for d in self.drivers) and
-                    self.pub.get_subscription_count() >= len(self.drivers) and
-                    all(s.get_publisher_count() > 0 for s in self.subs), timeout)
+    @staticmethod
+    def subscribers(pub) -> int:
+        return pub.get_subscription_count()
 
-    def command(self, rpm: int) -> float:
-        from dgvmsg.msg import DriverNode, DriverVelocity
-        msg = DriverVelocity(driver=[DriverNode(add=chassis.ADDR_LEFT, vrpm=rpm),
-                                     DriverNode(add=chassis.ADDR_RIGHT, vrpm=rpm)])
-        t = time.monotonic()
-        self.pub.publish(msg)
-        return t
+    @staticmethod
+    def publishers(sub) -> int:
+        return sub.get_publisher_count()
 
     def close(self) -> None:
         import rclpy
@@ -125,15 +114,8 @@ def run(args: argparse.Namespace, workdir: str) -> Dict:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--commands", type=int, default=2000, help="latency samples (2000)")
-    ap.add_argument("--rate", type=float, default=50.0, help="command/feedback rate (50 Hz)")
-    ap.add_argument("--cpu-seconds", type=float, default=30.0, help="each CPU window (30 s)")
-    ap.add_argument("--keepalive-seconds", type=float, default=60.0,
-                    help="each keepalive window (60 s)")
-    ap.add_argument("--startup-runs", type=int, default=5, help="start-up samples (5)")
+    ap = arguments(__doc__)
     ap.add_argument("--ros1", help="bench.py's JSON, to print the ROS 1 node beside")
-    ap.add_argument("--out", default=os.path.join(ROOT, "bench-results"))
     args = ap.parse_args(argv)
     workdir = os.path.join(args.out, "logs2")
     os.makedirs(workdir, exist_ok=True)
@@ -150,13 +132,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     if args.ros1 and os.path.exists(args.ros1):
         with open(args.ros1) as f:
             ros1 = json.load(f)
-    print("\nMCtrlNode ROS 2 benchmark on {} ({:.0f} s)".format(results["machine"],
-                                                              results["seconds"]))
-    print("\n".join(table2(results, ros1)))
-    for name in ("bench2-{}.json".format(time.strftime("%Y%m%d-%H%M%S")), "latest2.json"):
-        with open(os.path.join(args.out, name), "w") as f:
-            json.dump(results, f, indent=2)
-    print("\nwritten to {}".format(os.path.join(args.out, "latest2.json")))
+    report("MCtrlNode ROS 2 benchmark", results, table2(results, ros1), args.out, "bench2",
+           "latest2.json")
     return 0
 
 

@@ -13,20 +13,17 @@
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+say_as="ros2 setup"
+# shellcheck source=dev/lib.sh
+. "$repo/dev/lib.sh"
 distro="${MCTRL_ROS2_DISTRO:-jazzy}"
-top="$repo/build/ros2/$distro"
-venv="$top/venv"
-ws="$top/ws"
-export PATH="/usr/bin:/bin:$PATH"
-mkdir -p "$top"
-
-say() { echo "ros2 setup: $*" >&2; }
-die() { echo "ros2 setup: $*" >&2; exit 1; }
-
 case "$distro" in
   jazzy|kilted) ;;
   *) die "MCTRL_ROS2_DISTRO must be jazzy or kilted, not '$distro'" ;;
 esac
+top="$repo/build/ros2/$distro" && venv="$top/venv" && ws="$top/ws"
+export PATH="/usr/bin:/bin:$PATH"
+mkdir -p "$top"
 # What the node, the build and the tests need, by the wheels' names without ros-DISTRO-.
 ROS_WHEELS="rclpy rmw-fastrtps-cpp rmw-implementation std-msgs geometry-msgs nav-msgs
   sensor-msgs diagnostic-msgs std-srvs builtin-interfaces rcl-interfaces ament-package
@@ -45,12 +42,10 @@ OTHER_WHEELS="catkin_pkg numpy colcon-common-extensions pyserial pyyaml pytest h
 APT_PKGS="python3-dev python3-venv cmake g++ make tmux"
 
 # --- 0. the system's tools ---------------------------------------------------------------
-installed() { [ "$(dpkg-query -W -f='${Status}' "$1" 2>/dev/null)" = "install ok installed" ]; }
 need=""
 for p in $APT_PKGS; do installed "$p" || need="$need $p"; done
 if [ -n "$need" ]; then
   say "installing$need"
-  as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
   { as_root apt-get update -qq && DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq $need; } \
     >"$top/apt.log" 2>&1 || { tail -20 "$top/apt.log" >&2; die "apt-get failed (log: $top/apt.log)"; }
 fi
@@ -85,8 +80,6 @@ if [ ! -f "$stamp" ] || [ "${BASH_SOURCE[0]}" -nt "$stamp" ]; then
 fi
 
 # --- 2. the workspace ------------------------------------------------------------------------
-# shellcheck source=dev/lib.sh
-. "$repo/dev/lib.sh"
 link_package "$repo" "$ws"
 standin="$ws/src/tf2_msgs_standin"
 if [ ! -f "$standin/msg/TFMessage.msg" ]; then

@@ -22,15 +22,8 @@ req="${MCTRL_REQUIREMENTS:-$repo/test/requirements.txt}"
 # ROS tools must run on the system Python (a pyenv/conda python3 cannot see rospy).
 export PATH="/usr/bin:/bin:$PATH"
 mkdir -p "$build"
-
-say() { echo "setup: $*" >&2; }
-die() { echo "setup: $*" >&2; exit 1; }
-
-as_root() {
-  if [ "$(id -u)" -eq 0 ]; then "$@"
-  elif command -v sudo >/dev/null; then sudo "$@"
-  else die "need root to run: $* (no sudo here)"; fi
-}
+# shellcheck source=dev/lib.sh
+. "$repo/dev/lib.sh"
 
 # --- 1. ROS ------------------------------------------------------------------------------
 ROS_SETUPS="/opt/ros/noetic/setup.bash /opt/ros/one/setup.bash"
@@ -46,8 +39,6 @@ OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosbash catkin mess
   diagnostic-updater tf2-msgs"
 OPT_SYSTEM_PKGS="python3-serial python3-venv python3-pip tmux"
 
-# (no `cmd | grep -q` here: with pipefail, grep leaving early fails the pipeline)
-installed() { [ "$(dpkg-query -W -f='${Status}' "$1" 2>/dev/null)" = "install ok installed" ]; }
 missing_pkgs() { local p; for p in "$@"; do installed "$p" || echo "$p"; done; }
 installable() {
   local policy
@@ -113,8 +104,6 @@ if [ ! -f "$venv/.atheris.stamp" ]; then
 fi
 
 # --- 3. private catkin workspace -----------------------------------------------------------
-# shellcheck source=dev/lib.sh
-. "$repo/dev/lib.sh"
 link_package "$repo" "$ws"
 if ! (cd "$ws" && catkin_make -DPYTHON_EXECUTABLE="$python" -DCMAKE_BUILD_TYPE=Release) \
     >"$build/catkin.log" 2>&1; then

@@ -6,13 +6,12 @@ from __future__ import annotations
 
 import os
 import signal
-import subprocess
 import xmlrpc.client
 from typing import Callable, Dict, Iterator, List, Optional
 
 import pytest
 
-from helpers import ROOT  # noqa: F401  (puts the repository on sys.path)
+from helpers import ROOT, NodeProcess  # noqa: F401  (ROOT: the repository on sys.path)
 from mctrl_node.sim import emulator, harness
 
 #: One ROS generation per run: `make test` (ROS 1) leaves test/ros2 to `make test-ros2`,
@@ -59,21 +58,6 @@ def emu(tmp_path) -> Iterator[emulator.Emulator]:
     e.start()
     yield e
     e.stop()
-
-
-class NodeProcess:
-    """The node started as the vendor does: ``rosrun MCtrlNode MCtrlNode ARGS``."""
-
-    def __init__(self, proc: "subprocess.Popen[bytes]", log: str) -> None:
-        self.proc = proc
-        self.log_path = log
-
-    def log(self) -> str:
-        with open(self.log_path, encoding="utf-8", errors="replace") as f:
-            return f.read()
-
-    def stop(self, sig: int = signal.SIGINT) -> Optional[int]:
-        return harness.stop_process(self.proc, sig, timeout=15.0)
 
 
 @pytest.fixture

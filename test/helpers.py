@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import os
 import random
+import re
+import signal
 import sys
+import threading
 import time
-from typing import Callable, List, Tuple
+from typing import Callable, List, Optional, Tuple
 
 #: The repository (through the links of a workspace's package folder, as run_tests sees it).
 ROOT = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
@@ -25,6 +28,127 @@ def wait_until(predicate: Callable[[], bool], timeout: float = 5.0, step: float 
             return True
         time.sleep(step)
     return predicate()
+
+
+class NodeProcess:
+    """A node started by a test (rosrun or ros2 run): its log and a clean stop."""
+
+    def __init__(self, proc, log: str) -> None:
+        self.proc = proc
+        self.log_path = log
+
+    def log(self) -> str:
+        with open(self.log_path, encoding="utf-8", errors="replace") as f:
+            return f.read()
+
+    def stop(self, sig: int = signal.SIGINT):
+        from mctrl_node.sim import harness
+        return harness.stop_process(self.proc, sig, timeout=15.0)
+
+
+class Repeater:
+    """Calls ``send()`` every ``period`` s from a thread of its own until the ``with``
+    block ends: a commander that keeps sending, as `rostopic pub -r 10` does."""
+
+    def __init__(self, send: Callable[[], None], period: float = 0.1) -> None:
+        self._send = send
+        self._period = period
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="test-repeater")
+
+    def _run(self) -> None:
+        while not self._stop.is_set():
+            self._send()
+            self._stop.wait(self._period)
+
+    def __enter__(self) -> "Repeater":
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join()
+
+
+def inject_all(emu: emulator.Emulator, chunks: List[bytes], done: Callable[[], bool]) -> None:
+    """Write ``chunks`` on the line 20 ms apart, then wait until ``done()`` (or 5 s) and
+    a little more, so that a message too many would show up too."""
+    for chunk in chunks:
+        emu.inject(chunk)
+        time.sleep(0.02)
+    wait_until(done, 5.0)
+    time.sleep(0.3)
+
+
+def encounter_lines(msgs, status_field: str) -> List[str]:
+    """EncounterV messages as text lines (``status_field``: DrivStatus or driv_status)."""
+    return [" ".join("{}={}/{}/{}".format(e.devadd, e.encounter, getattr(e, status_field),
+                                          e.header.frame_id) for e in m.cnt) for m in msgs]
+
+
+def diff(expected: List[str], actual: List[str]) -> str:
+    import difflib
+    return "\n".join(difflib.unified_diff(expected, actual, "expected", "node", lineterm=""))
+
+
+def unplug_while_driving(emu: emulator.Emulator, send: Callable[[], None]) -> float:
+    """The safety table's unplug: a commander drives at 600 RPM, the adapter goes for
+    1.5 s while it keeps sending, then it stops and the adapter comes back. Checks that
+    the node resumes within 2 s and holds both sides at 0 (the commands it had are stale
+    now); returns when the adapter came back."""
+    with Repeater(send):
+        assert emu.wait_for(lambda: emu.firmware.rpm[0] >= 600, 3.0)
+        emu.unplug()
+        time.sleep(1.5)
+    emu.replug()
+    t_back = time.monotonic()
+    assert emu.wait_for(lambda: len(emu.commands_since(t_back)) > 0, 5.0)
+    first = min(r.time for r in emu.received if r.time >= t_back)
+    assert first - t_back < 2.0                          # resumed within 2 s
+    time.sleep(0.5)
+    assert set(sides_since(emu, t_back)) == {(0, 0)}     # until a fresh command
+    return t_back
+
+
+def run_demo(module: str) -> str:
+    """``python -m MODULE`` (make demo / demo-ros2) to its end; checks that it drove
+    every phase of its script and ended on a stop frame, and returns what it printed."""
+    import subprocess
+    out = subprocess.run([sys.executable, "-m", module], cwd=ROOT, capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stdout + out.stderr
+    text = out.stdout
+    assert all(phase in text for phase in ("forward", "turn left on the spot", "reverse",
+                                           "stop")), text
+    assert "(stop)" in text and "NOT A STOP" not in text
+    travelled = [int(v) for v in re.search(r"travelled LF (-?\d+) RF (-?\d+)", text).groups()]
+    assert travelled[0] != 0 and travelled[1] != 0
+    return text
+
+
+class HeldDemo:
+    """``python -m MODULE --hold`` (make sim / sim-ros2) until it says it runs; leaving
+    the ``with`` block sends SIGTERM and keeps the exit status in ``status``."""
+
+    def __init__(self, module: str, log: str) -> None:
+        self.module = module
+        self.log_path = log
+        self.status: Optional[int] = None
+
+    def read(self) -> str:
+        with open(self.log_path, encoding="utf-8", errors="replace") as f:
+            return f.read()
+
+    def __enter__(self) -> "HeldDemo":
+        from mctrl_node.sim import harness
+        self.proc = harness.spawn([sys.executable, "-m", self.module, "--hold"],
+                                  dict(os.environ), self.log_path)
+        assert wait_until(lambda: "sim: running until Ctrl-C" in self.read(), 90.0), self.read()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        os.killpg(self.proc.pid, signal.SIGTERM)
+        self.status = self.proc.wait(30)
 
 
 def cmd(pub, *pairs) -> None:

@@ -9,9 +9,10 @@ from __future__ import annotations
 import math
 import threading
 import time
-from typing import Dict, Iterable, List, Tuple
+from typing import Callable, Dict, Iterable, List, Tuple
 
 from ..core import chassis, ctrlcmd, kinematics, protocol
+from ..core.capture import CaptureWriter
 from ..core.command import Drive
 from ..core.keepalive import KeepaliveWriter
 from ..core.settings import Settings
@@ -104,6 +105,18 @@ class Throttle:
                     self._last[key] = now
                     out.append(text)
         return out
+
+
+def capture_tap(cap: CaptureWriter, warn: Callable[[str], None]) -> Callable[[str, bytes], None]:
+    """The link's tap into a capture file, saying once when the file reaches its cap."""
+    def record(direction: str, data: bytes) -> None:
+        was_capped = cap.capped
+        cap.record(direction, data)
+        if cap.capped and not was_capped:
+            warn("capture {} reached its size cap (capture_max_mb, {:.0f} MiB): recording "
+                 "stopped".format(
+                cap.path, cap.max_bytes / (1024 * 1024)))
+    return record
 
 
 def settings_warnings(s: Settings) -> List[str]:

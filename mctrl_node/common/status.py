@@ -7,6 +7,7 @@ odometry and the latest feedback frame. The levels are DiagnosticStatus's.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import Callable, List, Optional, Tuple
 
 from ..core import chassis, protocol
@@ -65,19 +66,36 @@ class Rate:
         return self.value
 
 
+FrameCheck = Callable[["Tasks", Status, protocol.Feedback], None]
+
+
+def from_feedback(check: FrameCheck) -> Callable[["Tasks", Status], Status]:
+    """A status made from the latest feedback frame: WARN "no feedback yet" without one."""
+    def fill(self: "Tasks", stat: Status) -> Status:
+        fb = self.feedback()
+        if fb is None:
+            stat.summary(WARN, "no feedback yet")
+        else:
+            check(self, stat, fb)
+        return stat
+    fill.__doc__ = check.__doc__
+    return fill
+
+
+@dataclass
 class Tasks:
     """What each diagnostic status says; ``feedback()`` returns the latest frame or
     None, ``missed()`` the messages subscribers missed."""
 
-    def __init__(self, s: Settings, link: SerialLink, drive: Drive, odometry: Odometry,
-                 feedback: Callable[[], Optional[protocol.Feedback]],
-                 missed: Callable[[], int]) -> None:
-        self.s = s
-        self.link = link
-        self.drive = drive
-        self.odometry = odometry
-        self.feedback = feedback
-        self.missed = missed
+    s: Settings
+    link: SerialLink
+    drive: Drive
+    odometry: Odometry
+    feedback: Callable[[], Optional[protocol.Feedback]]
+    missed: Callable[[], int]
+
+    def __post_init__(self) -> None:
+        link, drive = self.link, self.drive
         self._fb_rate = Rate(lambda: link.parser.stats.frames)
         self._cmd_rate = Rate(lambda: drive.commands)
         self._tx_rate = Rate(lambda: link.stats.frames_written)
@@ -135,16 +153,8 @@ class Tasks:
             stat.add(key, value)
         return stat
 
-    def _need_feedback(self, stat: Status) -> Optional[protocol.Feedback]:
-        fb = self.feedback()
-        if fb is None:
-            stat.summary(WARN, "no feedback yet")
-        return fb
-
-    def drivers(self, stat: Status) -> Status:
-        fb = self._need_feedback(stat)
-        if fb is None:
-            return stat
+    @from_feedback
+    def drivers(self, stat: Status, fb: protocol.Feedback) -> None:
         lost = [n for n, down in zip(chassis.WHEELS, fb.driver_lost) if down]
         if lost:
             stat.summary(ERROR, "communication lost: " + ", ".join(lost))
@@ -152,12 +162,9 @@ class Tasks:
             stat.summary(OK, "all four drivers answer")
         for n, down in zip(chassis.WHEELS, fb.driver_lost):
             stat.add(n + " driver", "LOST" if down else "ok")
-        return stat
 
-    def comm(self, stat: Status) -> Status:
-        fb = self._need_feedback(stat)
-        if fb is None:
-            return stat
+    @from_feedback
+    def comm(self, stat: Status, fb: protocol.Feedback) -> None:
         problems = []
         if fb.bms_lost:
             problems.append("BMS communication lost")
@@ -169,15 +176,12 @@ class Tasks:
         if not fb.sensor_lost:
             stat.add("temperature (degC)", fb.temperature)
             stat.add("humidity (%)", fb.humidity)
-        return stat
 
-    def battery(self, stat: Status) -> Status:
-        fb = self._need_feedback(stat)
-        if fb is None:
-            return stat
+    @from_feedback
+    def battery(self, stat: Status, fb: protocol.Feedback) -> None:
         if fb.bms_lost:
             stat.summary(WARN, "battery state unknown: BMS communication lost")
-            return stat
+            return
         s = self.s
         if fb.soc < s.battery_error_percentage:
             stat.summary(ERROR, "battery critical: {} %".format(fb.soc))
@@ -189,30 +193,23 @@ class Tasks:
         stat.add("voltage (V)", "{:.1f}".format(fb.voltage))
         stat.add("current (A)", "{:.2f}".format(fb.current))
         stat.add("cycle count", fb.cycles)
-        return stat
 
-    def rc(self, stat: Status) -> Status:
-        fb = self._need_feedback(stat)
-        if fb is None:
-            return stat
+    @from_feedback
+    def rc(self, stat: Status, fb: protocol.Feedback) -> None:
         if fb.rc_active:
             stat.summary(WARN, "the RC transmitter has control: ROS commands are overridden")
         else:
             stat.summary(OK, "RC transmitter idle")
         stat.add("RC active", fb.rc_active)
-        return stat
 
-    def bumpers(self, stat: Status) -> Status:
-        fb = self._need_feedback(stat)
-        if fb is None:
-            return stat
+    @from_feedback
+    def bumpers(self, stat: Status, fb: protocol.Feedback) -> None:
         hit = [n for n, on in (("front", fb.front_bumper), ("rear", fb.rear_bumper)) if on]
         stat.summary(WARN if hit else OK, ("triggered: " + ", ".join(hit)) if hit else "clear")
         stat.add("front", fb.front_bumper)
         stat.add("rear", fb.rear_bumper)
         stat.add("front sensor enabled", self.s.front_bumper)
         stat.add("rear sensor enabled", self.s.rear_bumper)
-        return stat
 
     def commands(self, stat: Status) -> Status:
         d, now = self.drive, time.monotonic()

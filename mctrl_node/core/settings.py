@@ -1,7 +1,8 @@
 """The node's parameters: one table of names, defaults, units and checks.
 
-No ROS here. ``config/mctrl.yaml``, ``config/mctrl.ros2.yaml`` and the parameter tables
-of docs/ros1.md and docs/ros2.md list the same names (tests keep them in step). Positional arguments (the vendor's command line) win over parameters.
+No ROS here. ``config/mctrl.yaml``, ``config/mctrl.ros2.yaml`` and the parameter
+tables of docs/ros1.md and docs/ros2.md list the same names (tests keep them in step).
+Positional arguments (the vendor's command line) win over parameters.
 """
 from __future__ import annotations
 

@@ -22,15 +22,15 @@ from geometry_msgs.msg import Twist
 from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse
 
 from ..common import intake
+from ..common.driver import DriverCore
 from ..core import chassis, protocol
 from ..core.capture import CaptureWriter
-from ..core.keepalive import KeepaliveWriter
-from ..core.link import LinkError, SerialLink
-from ..core.odometry import Odometry
+from ..core.link import LinkError
 from ..core.settings import USAGE, Settings, UsageError, make_settings, positional, unknown
 from .master_watch import MasterWatch
 from .publish import DirectPublisher
 from .startup import NODE_NAME, claim_port, read_private_params, wait_for_master
+
 
 class MCtrlNode:
     """Binds the link, the keepalive writer and the state publishers to ROS."""
@@ -39,29 +39,14 @@ class MCtrlNode:
                  capture: Optional[CaptureWriter] = None) -> None:
         self.settings = s = settings
         self.log = logging.getLogger("rosout.mctrl")
-        self.drive = intake.make_drive(s)
-        self.capture = capture
-        self.link = SerialLink(s.port, s.baud, on_frame=self._on_frame,
-                               on_connection=self._on_connection,
-                               parser=protocol.FeedbackParser(s.feedback_length_bytes),
-                               tap=self._record if capture is not None else None,
-                               logger=logging.getLogger("rosout.mctrl_link"))
-        if opened is not None:
-            if opened.port == s.port and opened.baudrate == s.baud:
-                self.link.adopt(opened)
-            else:
-                opened.close()
-        self.writer = KeepaliveWriter(self.drive, self.link.write,
-                                      lambda: self.link.connected_since, rate=s.rate,
-                                      min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
-        # Frames (stops until a command comes) go out now, not after the dozen master
-        # round trips of the publishers below: the chassis hears from us ~50 ms sooner.
-        self.writer.start()
-        self.intake = intake.Intake(self.drive, self.writer)
+        # Frames (stops until a command comes) go out from here on: the chassis hears
+        # from us before the publishers below are set up.
+        self.core = c = DriverCore(s, self._on_frame, self._on_connection, rospy.logwarn,
+                                   logging.getLogger("rosout.mctrl_link"), opened, capture)
+        self.drive, self.link, self.writer = c.drive, c.link, c.writer
+        self.intake, self.odometry = c.intake, c.odometry
         from .diagnostics import Diagnostics    # after the first frame: the message
         from .state import StatePublisher       # modules take tens of ms to import
-        self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
-                                 right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
         self.feedback: Optional[protocol.Feedback] = None
         self._seq = 0
         self._shut = False
@@ -122,15 +107,6 @@ class MCtrlNode:
         """Messages of the per-frame topics that subscribers not reading missed."""
         return self._pub.missed + self.state.missed()
 
-    def _record(self, direction: str, data: bytes) -> None:
-        cap = self.capture
-        assert cap is not None
-        was_capped = cap.capped
-        cap.record(direction, data)
-        if cap.capped and not was_capped:
-            rospy.logwarn("capture %s reached its size cap (~capture_max_mb %.0f MiB): "
-                          "recording stopped", cap.path, self.settings.capture_max_mb)
-
     # --- wire -> ROS -------------------------------------------------------------------
     def _on_frame(self, fb: protocol.Feedback, t: float) -> None:
         stamp = rospy.Time.now()
@@ -164,14 +140,11 @@ class MCtrlNode:
         if self._shut:
             return
         self._shut = True
-        sent = self.link.close(final=self.drive.stop_frame())
-        self.writer.stop()
+        sent = self.core.close()
         self.diagnostics.stop()
         self.master_watch.stop()
         for sub in self._subs:
             sub.unregister()
-        if self.capture is not None:
-            self.capture.close()
         if sent:
             self.log.info("stop frame sent, serial port closed")
 

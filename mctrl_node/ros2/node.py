@@ -7,7 +7,6 @@ and every way out writes a braked stop frame last.
 """
 from __future__ import annotations
 
-import dataclasses
 import logging
 import platform
 import signal
@@ -22,17 +21,17 @@ import serial
 from dgvmsg.msg import DriverVelocity
 from geometry_msgs.msg import Twist
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from std_srvs.srv import Empty, SetBool
 
 from ..common import intake
+from ..common.driver import DriverCore
 from ..common.status import Tasks
 from ..core import protocol
 from ..core.capture import CaptureWriter
-from ..core.keepalive import KeepaliveWriter
-from ..core.link import LinkError, SerialLink, open_port
-from ..core.odometry import Odometry
+from ..core.link import LinkError, open_port
 from ..core.settings import Settings, UsageError, make_settings, positional, unknown, usage
 from . import args as cli, params, qos
 from .diagnostics import Diagnostics
@@ -43,6 +42,34 @@ USAGE = usage("ros2 run", "[--ros-args -p NAME:=VALUE ... --params-file FILE]")
 EXIT_SIGNALS = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGUSR1}
 
 
+class ToRclpy(logging.Handler):
+    """The core's Python log records (the link's: port lost, open again) into the node's
+    rclpy logger, so they reach the console and /rosout as the node's own lines do."""
+
+    def __init__(self, logger: Any) -> None:
+        super().__init__()
+        self._logger = logger
+
+    def emit(self, record: logging.LogRecord) -> None:
+        text = record.getMessage()
+        if record.levelno >= logging.ERROR:
+            self._logger.error(text)
+        elif record.levelno >= logging.WARNING:
+            self._logger.warning(text)
+        elif record.levelno >= logging.INFO:
+            self._logger.info(text)
+        else:
+            self._logger.debug(text)
+
+
+def link_logger(node: Node) -> logging.Logger:
+    log = logging.getLogger("mctrl.link")
+    log.setLevel(logging.INFO)
+    log.propagate = False
+    log.handlers = [ToRclpy(node.get_logger())]
+    return log
+
+
 class Driver:
     """Binds the link, the keepalive writer and the state publishers to one rclpy node."""
 
@@ -51,26 +78,13 @@ class Driver:
         self.node = node
         self.settings = s
         self.log = node.get_logger()
-        self.drive = intake.make_drive(s)
-        self.capture = capture
-        self.link = SerialLink(s.port, s.baud, on_frame=self._on_frame,
-                               on_connection=self._on_connection,
-                               parser=protocol.FeedbackParser(s.feedback_length_bytes),
-                               tap=capture.record if capture is not None else None,
-                               logger=logging.getLogger("mctrl.link"))
-        if opened is not None:
-            if opened.port == s.port and opened.baudrate == s.baud:
-                self.link.adopt(opened)
-            else:
-                opened.close()
-        self.writer = KeepaliveWriter(self.drive, self.link.write,
-                                      lambda: self.link.connected_since, rate=s.rate,
-                                      min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
-        self.writer.start()   # stop frames from now on, until a command comes
-        self.intake = intake.Intake(self.drive, self.writer)
+        # Frames (stops until a command comes) go out from here on: the chassis hears
+        # from us before the publishers below are set up.
+        self.core = c = DriverCore(s, self._on_frame, self._on_connection, self.log.warning,
+                                   link_logger(node), opened, capture)
+        self.drive, self.link, self.writer = c.drive, c.link, c.writer
+        self.intake, self.odometry = c.intake, c.odometry
         self.throttle = intake.Throttle()
-        self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
-                                 right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
         self.feedback: Optional[protocol.Feedback] = None
         self._shut = False
         self._clock = node.get_clock()
@@ -146,11 +160,8 @@ class Driver:
         if self._shut:
             return
         self._shut = True
-        sent = self.link.close(final=self.drive.stop_frame())
-        self.writer.stop()
+        sent = self.core.close()
         self.diagnostics.stop()
-        if self.capture is not None:
-            self.capture.close()
         if sent:
             self.log.info("stop frame sent, serial port closed")
 
@@ -196,7 +207,13 @@ def main(argv: Optional[List[str]] = None) -> int:
         opened = claim_port(dict(early, **given))
     except LinkError as err:
         return fail("{}; not starting a second driver on it.".format(err), 1)
-    rclpy.init(args=full, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        rclpy.init(args=full, signal_handler_options=SignalHandlerOptions.NO)
+    except (_rclpy.RCLError, _rclpy.UnknownROSArgsError) as err:
+        if opened is not None:
+            opened.close()
+        reason = str(err).split(", at /")[0].rstrip(".")   # rcl's source line is no help
+        return fail("bad ROS arguments: {}. {}".format(reason, USAGE), 2)
     try:
         return run(given, early, opened)
     finally:

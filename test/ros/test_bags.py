@@ -5,7 +5,6 @@ a failure prints a diff of what the node should have done against what it did.
 """
 from __future__ import annotations
 
-import difflib
 import threading
 import time
 from pathlib import Path
@@ -16,7 +15,7 @@ import pytest
 pytest.importorskip("rosbags", reason="rosbags needs Python >= 3.10")
 from rosbags.rosbag1 import Reader  # noqa: E402
 
-from helpers import up, wait_until  # noqa: E402
+from helpers import diff, encounter_lines, inject_all, up, wait_until  # noqa: E402
 from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.sim import emulator  # noqa: E402
 
@@ -31,10 +30,6 @@ def read_bag(path: Path) -> List[Tuple[str, bytes]]:
             if c.topic in MD5:
                 assert c.digest == MD5[c.topic], (c.topic, c.digest)
         return [(c.topic, bytes(raw)) for c, _, raw in r.messages()]
-
-
-def diff(expected: List[str], actual: List[str]) -> str:
-    return "\n".join(difflib.unified_diff(expected, actual, "expected", "node", lineterm=""))
 
 
 def test_bags_match_their_generator(tmp_path) -> None:
@@ -116,16 +111,11 @@ def test_feedback_bag_produces_its_messages(rosclient, emu: emulator.Emulator,
         up(node, emu)
         assert wait_until(lambda: sub.get_num_connections() > 0, 10.0)
         time.sleep(0.3)
-        for chunk in chunks:
-            emu.inject(chunk)
-            time.sleep(0.02)
-        wait_until(lambda: len(got) >= len(want), 5.0)
-        time.sleep(0.3)
+        inject_all(emu, chunks, lambda: len(got) >= len(want))
     finally:
         sub.unregister()
 
-    def lines(msgs: List[EncounterV]) -> List[str]:
-        return [" ".join("{}={}/{}/{}".format(e.devadd, e.encounter, e.DrivStatus,
-                                              e.header.frame_id) for e in m.cnt) for m in msgs]
     with lock:
-        assert lines(got) == lines(want), "\n" + diff(lines(want), lines(got))
+        got_lines = encounter_lines(got, "DrivStatus")
+    want_lines = encounter_lines(want, "DrivStatus")
+    assert got_lines == want_lines, "\n" + diff(want_lines, got_lines)

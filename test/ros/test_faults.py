@@ -6,7 +6,6 @@ Bounds are generous: a busy 2-core machine must not make them flake.
 from __future__ import annotations
 
 import os
-import random
 import signal
 import subprocess
 import threading
@@ -19,7 +18,8 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from helpers import wait_until
 from mctrl_node.core import protocol as p
 from mctrl_node.sim import emulator, harness
-from helpers import cmd, node_rss_kib, seeded_stream, sides_since, up
+from helpers import (cmd, node_rss_kib, seeded_stream, sides_since, unplug_while_driving,
+                     up)
 
 SOAK = os.environ.get("MCTRL_SOAK") == "1"
 RUNS = 100 if SOAK else 20
@@ -254,35 +254,11 @@ def test_unplug_during_motion(roscore, emu, start_node, rosclient) -> None:
     try:
         node = start_node(emu.path, "115200", "1", "1")
         up(node, emu, ctrl)
-        stop_pub = threading.Event()
-
-        def keep_driving() -> None:      # a commander that keeps sending, as rostopic -r 10
-            while not stop_pub.is_set():
-                cmd(ctrl, (100, 600), (101, 600))
-                time.sleep(0.1)
-        t = threading.Thread(target=keep_driving)
-        t.start()
-        try:
-            assert emu.wait_for(lambda: emu.firmware.rpm[0] >= 600, 3.0)
-            emu.unplug()
-            time.sleep(1.5)
-            stop_pub.set()
-            t.join()
-            emu.replug()
-            t_back = time.monotonic()
-            assert emu.wait_for(lambda: len(emu.commands_since(t_back)) > 0, 5.0)
-            assert emu.commands_since(t_back)[0] is not None
-            first = min(r.time for r in emu.received if r.time >= t_back)
-            assert first - t_back < 2.0                          # resumed within 2 s
-            time.sleep(0.5)
-            assert set(sides_since(emu, t_back)) == {(0, 0)}     # until a fresh command
-            t1 = time.monotonic()
-            cmd(ctrl, (100, 300), (101, 300))
-            assert emu.wait_for(lambda: (300, 300) in sides_since(emu, t1), 3.0)
-            assert node.proc.poll() is None and "Traceback" not in node.log()
-        finally:
-            stop_pub.set()
-            t.join()
+        unplug_while_driving(emu, lambda: cmd(ctrl, (100, 600), (101, 600)))
+        t1 = time.monotonic()
+        cmd(ctrl, (100, 300), (101, 300))
+        assert emu.wait_for(lambda: (300, 300) in sides_since(emu, t1), 3.0)
+        assert node.proc.poll() is None and "Traceback" not in node.log()
     finally:
         ctrl.unregister()
 

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import os
 import random
-import signal
 import threading
 from typing import Callable, Dict, Iterator, List, Optional
 
 import pytest
 
+from helpers import NodeProcess
 from mctrl_node.sim import harness
 
 
@@ -64,28 +64,13 @@ def rcl(ros2_domain) -> Iterator[Client]:
     client.close()
 
 
-class Node2Process:
-    """The node as `ros2 run MCtrlNode MCtrlNode ARGS` starts it (lib/MCtrlNode on PATH)."""
-
-    def __init__(self, proc, log: str) -> None:
-        self.proc = proc
-        self.log_path = log
-
-    def log(self) -> str:
-        with open(self.log_path, encoding="utf-8", errors="replace") as f:
-            return f.read()
-
-    def stop(self, sig: int = signal.SIGINT) -> Optional[int]:
-        return harness.stop_process(self.proc, sig, timeout=15.0)
-
-
 @pytest.fixture
-def start_node2(ros2_domain, tmp_path) -> Iterator[Callable[..., Node2Process]]:
-    started: List[Node2Process] = []
+def start_node2(ros2_domain, tmp_path) -> Iterator[Callable[..., NodeProcess]]:
+    started: List[NodeProcess] = []
 
-    def start(*args: str, env: Optional[Dict[str, str]] = None) -> Node2Process:
+    def start(*args: str, env: Optional[Dict[str, str]] = None) -> NodeProcess:
         log = str(tmp_path / "node{}.log".format(len(started)))
-        node = Node2Process(harness.spawn(["MCtrlNode"] + list(args), env or dict(os.environ),
+        node = NodeProcess(harness.spawn(["MCtrlNode"] + list(args), env or dict(os.environ),
                                           log), log)
         started.append(node)
         return node

@@ -2,7 +2,6 @@
 read by rosbags) replayed through the node, and a run recorded to rosbag2 and plotted."""
 from __future__ import annotations
 
-import difflib
 import subprocess
 import threading
 import time
@@ -11,9 +10,9 @@ from typing import List, Tuple
 
 import pytest
 
-from helpers import ROOT, wait_until
+from helpers import ROOT, diff, encounter_lines, inject_all, wait_until
 from mctrl_node.core import protocol as p
-from ros2_helpers import command_publisher, drive_until, up
+from ros2_helpers import Recorder, command_publisher, drive_until, up
 
 from bags2 import STORAGES, convert, store  # noqa: E402  (after helpers: sys.path)
 
@@ -22,10 +21,6 @@ def read2(path: Path) -> List[Tuple[str, bytes]]:
     from rosbags.highlevel import AnyReader
     with AnyReader([path], default_typestore=store(True)) as r:
         return [(c.topic, bytes(raw)) for c, _, raw in r.messages()]
-
-
-def diff(expected: List[str], actual: List[str]) -> str:
-    return "\n".join(difflib.unified_diff(expected, actual, "expected", "node", lineterm=""))
 
 
 @pytest.mark.parametrize("storage", sorted(STORAGES))
@@ -78,32 +73,19 @@ def test_feedback_bag_produces_its_messages(rcl, emu, start_node2, tmp_path, sto
               for topic, raw in items if topic == "/wire/feedback"]
     want = [deserialize_message(raw, EncounterV) for topic, raw in items
             if topic == "/DriverEncounterS"]
-    got: List[EncounterV] = []
-    lock = threading.Lock()
-
-    def on_msg(m) -> None:
-        with lock:
-            got.append(m)
     emu.faults.silent = True
-    sub = rcl.node.create_subscription(EncounterV, "/DriverEncounterS", on_msg, 100)
+    rec = Recorder(rcl, EncounterV, "/DriverEncounterS", 100)
+    node = start_node2(emu.path, "115200", "1", "1")
     try:
-        node = start_node2(emu.path, "115200", "1", "1")
         up(node, emu)
-        assert wait_until(lambda: sub.get_publisher_count() > 0, 10.0)
+        assert wait_until(lambda: rec.sub.get_publisher_count() > 0, 10.0)
         time.sleep(0.5)
-        for chunk in chunks:
-            emu.inject(chunk)
-            time.sleep(0.02)
-        wait_until(lambda: len(got) >= len(want), 5.0)
-        time.sleep(0.3)
+        inject_all(emu, chunks, lambda: len(rec.snapshot()) >= len(want))
     finally:
-        rcl.node.destroy_subscription(sub)
-
-    def lines(msgs) -> List[str]:
-        return [" ".join("{}={}/{}/{}".format(e.devadd, e.encounter, e.driv_status,
-                                              e.header.frame_id) for e in m.cnt) for m in msgs]
-    with lock:
-        assert lines(got) == lines(want), "\n" + diff(lines(want), lines(got))
+        rec.close()
+    got_lines = encounter_lines(rec.snapshot(), "driv_status")
+    want_lines = encounter_lines(want, "driv_status")
+    assert got_lines == want_lines, "\n" + diff(want_lines, got_lines)
 
 
 class BagRecorder:

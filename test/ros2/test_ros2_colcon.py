@@ -65,3 +65,25 @@ def test_without_the_dgvmsg_link_cmake_names_it(tmp_path) -> None:
     assert out.returncode != 0
     assert "the message package 'dgvmsg' was not found" in text, text[-3000:]
     assert "ln -s {}/dgvmsg".format(src / "MCtrlNode") in text
+
+
+#: System keys of rosdep's base rules (python.yaml) the package uses; the rest must be
+#: ROS 2 packages.
+SYSTEM_KEYS = {"python3-serial", "python3-yaml", "python3-pytest", "python3-hypothesis"}
+
+
+def test_every_ros2_dependency_key_is_a_ros2_package_or_a_system_key() -> None:
+    """What `rosdep install` needs here: each key of the ROS 2 conditions names a package
+    in this distribution's index (the wheels', or the workspace's) or a system key."""
+    from ament_index_python.packages import get_packages_with_prefixes
+    from catkin_pkg.package import parse_package
+    known = set(get_packages_with_prefixes())
+    for where in ("package.xml", "dgvmsg/package.xml"):
+        pkg = parse_package(os.path.join(ROOT, where))
+        pkg.evaluate_conditions({"ROS_VERSION": "2"})
+        keys = {d.name for tag in ("buildtool_depends", "build_depends", "exec_depends",
+                                   "test_depends") for d in getattr(pkg, tag)
+                if d.evaluated_condition}
+        missing = sorted(k for k in keys if k not in known and k not in SYSTEM_KEYS)
+        assert not missing, (where, missing)
+        assert "rospy" not in keys and "catkin" not in keys

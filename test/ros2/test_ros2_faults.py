@@ -6,7 +6,7 @@ import threading
 import time
 from typing import List, Tuple
 
-from helpers import node_rss_kib, seeded_stream, sides_since, wait_until
+from helpers import node_rss_kib, seeded_stream, sides_since, unplug_while_driving, wait_until
 from mctrl_node.core import protocol as p
 from ros2_helpers import Recorder, cmd, command_publisher, drive_until, up
 
@@ -102,28 +102,11 @@ def test_unplug_during_motion_a_stale_command_never_restarts(rcl, emu, start_nod
     pub = command_publisher(rcl)
     node = start_node2(emu.path, "115200", "1", "1")
     up(node, emu, pub)
-    stop = threading.Event()
-
-    def keep_driving() -> None:
-        while not stop.is_set():
-            cmd(pub, (100, 600), (101, 600))
-            time.sleep(0.1)
-    t = threading.Thread(target=keep_driving)
-    t.start()
-    try:
-        assert emu.wait_for(lambda: emu.firmware.rpm[0] >= 600, 3.0)
-        emu.unplug()
-        time.sleep(1.5)
-    finally:
-        stop.set()
-        t.join()
-    emu.replug()
-    t_back = time.monotonic()
-    assert emu.wait_for(lambda: len(emu.commands_since(t_back)) > 0, 5.0)
-    time.sleep(0.5)
-    assert set(sides_since(emu, t_back)) == {(0, 0)}     # until a fresh command
+    unplug_while_driving(emu, lambda: cmd(pub, (100, 600), (101, 600)))
     drive_until(emu, pub, 300)
     assert node.proc.poll() is None and "Traceback" not in node.log()
+    log = node.log()
+    assert log.count(" lost (") == 1 and "open again" in log, log     # said once each
 
 
 def test_command_flood_and_a_busy_executor_leave_the_keepalive_alone(rcl, emu,

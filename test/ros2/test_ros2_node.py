@@ -145,7 +145,9 @@ def test_bad_arguments_exit_2_with_one_line(emu) -> None:
     for args in (["/dev/null", "fast"], [emu.path, "115200", "2"],
                  [emu.path, "--ros-args", "-p", "rate:=-1.0"],
                  [emu.path, "--ros-args", "-p", "rate:=fast"],
-                 [emu.path, "--ros-args", "-p", "idle_mode:=float"]):
+                 [emu.path, "--ros-args", "-p", "idle_mode:=float"],
+                 [emu.path, "--ros-args", "--bogus"], [emu.path, "--ros-args", "-r"],
+                 [emu.path, "--ros-args", "-p", "rate"]):
         out = subprocess.run(["MCtrlNode"] + args, capture_output=True, text=True, timeout=60)
         assert out.returncode == 2, (args, out.stdout, out.stderr)
         lines = [ln for ln in out.stderr.splitlines() if ln.startswith("MCtrlNode: ")]

@@ -1,0 +1,75 @@
+"""What both lean floors (floor.py on rospy, floor2.py on rclpy) do besides ROS: write a
+command's frame at once, repeat the latest at 10 Hz, read the port with one select and
+one ``os.read`` per burst and parse it. No timeout, no checks, no extras."""
+from __future__ import annotations
+
+import os
+import select
+import threading
+from typing import Any, Callable, Iterable, Tuple
+
+import serial
+
+from mctrl_node.core import chassis, protocol
+
+KEEPALIVE = 1.0 / chassis.KEEPALIVE_RATE
+
+
+def encounters(vec_cls: type, enc_cls: type, fb: protocol.Feedback, stamp: Any,
+               status_field: str) -> Any:
+    """A new EncounterV of ``fb`` (``status_field``: DrivStatus on ROS 1, driv_status)."""
+    out = vec_cls()
+    for addr, count, down in zip(chassis.WHEEL_ADDRS, fb.encoders, fb.driver_lost):
+        e = enc_cls()
+        e.header.stamp = e.now = stamp
+        e.devadd, e.encounter = addr, count
+        setattr(e, status_field, int(down))
+        out.cnt.append(e)
+    return out
+
+
+class Lean:
+    """The port and two threads, ``floor-keepalive`` and ``floor-reader``, which hand
+    each frame to ``publish``; ``stop()`` ends them."""
+
+    def __init__(self, port: str, publish: Callable[[protocol.Feedback], None]) -> None:
+        self.ser = serial.Serial(port, protocol.BAUD_DEFAULT, timeout=0, write_timeout=0.2)
+        self._publish = publish
+        self._lock = threading.Lock()
+        self._latest = protocol.stop_frame()
+        self._stop = threading.Event()
+
+    def send(self, frame: bytes) -> None:
+        with self._lock:
+            self._latest = frame
+            os.write(self.ser.fd, frame)
+
+    def command(self, entries: Iterable[Tuple[int, int]]) -> None:
+        """(address, RPM) pairs of one CtrlCmd: the frame for the two sides, at once."""
+        left = right = 0
+        for add, rpm in entries:
+            if add == chassis.ADDR_LEFT:
+                left = rpm
+            elif add == chassis.ADDR_RIGHT:
+                right = rpm
+        self.send(protocol.encode_command(left, right))
+
+    def start(self) -> None:
+        for name, target in (("floor-keepalive", self._keepalive), ("floor-reader", self._reader)):
+            threading.Thread(target=target, name=name, daemon=True).start()
+
+    def stop(self) -> None:
+        self._stop.set()
+
+    def _keepalive(self) -> None:
+        while not self._stop.wait(KEEPALIVE):
+            self.send(self._latest)
+
+    def _reader(self) -> None:
+        parser = protocol.FeedbackParser()
+        fd = self.ser.fd
+        while not self._stop.is_set():
+            ready, _, _ = select.select([fd], [], [], 0.5)
+            if ready:
+                for fb in parser.feed(os.read(fd, 4096)):
+                    self._publish(fb)

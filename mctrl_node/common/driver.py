@@ -1,0 +1,57 @@
+"""The driver core assembled for a node, the same on both ROS generations.
+
+From the settings: the command store, the serial link (adopting the port claimed before
+the node joined the graph), the keepalive writer (started at once, so the chassis hears
+stop frames before anything of ROS is up), the command intake and the odometry. The
+node hands in its callbacks and its ways of logging.
+"""
+from __future__ import annotations
+
+import logging
+from typing import Callable, Optional
+
+import serial
+
+from ..core import protocol
+from ..core.capture import CaptureWriter
+from ..core.keepalive import KeepaliveWriter
+from ..core.link import FrameCallback, SerialLink, StateCallback
+from ..core.odometry import Odometry
+from ..core.settings import Settings
+from . import intake
+
+
+class DriverCore:
+    """Drive, link, writer, intake and odometry; ``close()`` writes the stop frame."""
+
+    def __init__(self, s: Settings, on_frame: FrameCallback, on_connection: StateCallback,
+                 warn: Callable[[str], None], link_log: logging.Logger,
+                 opened: Optional[serial.Serial] = None,
+                 capture: Optional[CaptureWriter] = None) -> None:
+        self.drive = intake.make_drive(s)
+        self.capture = capture
+        self.link = SerialLink(s.port, s.baud, on_frame=on_frame, on_connection=on_connection,
+                               parser=protocol.FeedbackParser(s.feedback_length_bytes),
+                               tap=None if capture is None else intake.capture_tap(capture, warn),
+                               logger=link_log)
+        if opened is not None:
+            if opened.port == s.port and opened.baudrate == s.baud:
+                self.link.adopt(opened)
+            else:
+                opened.close()
+        self.writer = KeepaliveWriter(self.drive, self.link.write,
+                                      lambda: self.link.connected_since, rate=s.rate,
+                                      min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
+        self.writer.start()
+        self.intake = intake.Intake(self.drive, self.writer)
+        self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
+                                 right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
+
+    def close(self) -> bool:
+        """Write a braked stop frame and flush it, then stop the writer: nothing is
+        written after it. True when the frame reached the port."""
+        sent = self.link.close(final=self.drive.stop_frame())
+        self.writer.stop()
+        if self.capture is not None:
+            self.capture.close()
+        return sent

@@ -1,0 +1,52 @@
+"""Commands into the core and the warnings both nodes log, without ROS."""
+from __future__ import annotations
+
+import math
+from typing import List
+
+from mctrl_node.common import intake
+from mctrl_node.core.capture import CaptureWriter
+from mctrl_node.core.keepalive import KeepaliveWriter
+from mctrl_node.core.settings import make_settings
+
+
+def make(frames: List[bytes]) -> intake.Intake:
+    s = make_settings({}, {})
+    drive = intake.make_drive(s)
+    writer = KeepaliveWriter(drive, lambda f: frames.append(f) or True, lambda: 0.0)
+    return intake.Intake(drive, writer)
+
+
+def test_a_command_goes_out_at_once_and_warns_of_what_it_ignores() -> None:
+    frames: List[bytes] = []
+    it = make(frames)
+    warnings = it.ctrlcmd([(100, 5000), (101, 10), (104, 1)], now=1.0)
+    assert {k for k, _ in warnings} == {"address", "clamp"}
+    assert len(frames) == 1                                  # poked: written at once
+    assert it.drive.sides(1.0, 0.0) == (3500, 10)
+    assert it.cmd_vel(math.nan, 0.0, 1.1) and it.drive.sides(1.1, 0.0) == (3500, 10)
+    assert it.set_enabled(False, 1.2).startswith("motors disabled")
+    assert [k for k, _ in it.ctrlcmd([(100, 1), (101, 1)], 1.3)] == ["disabled"]
+
+
+def test_the_throttle_lets_each_kind_through_once_per_period() -> None:
+    t = intake.Throttle(period=60.0)
+    assert t.due([("a", "one"), ("b", "two")]) == ["one", "two"]
+    assert t.due([("a", "one again"), ("c", "three")]) == ["three"]
+
+
+def test_the_capture_tap_says_once_when_the_cap_is_reached(tmp_path) -> None:
+    said: List[str] = []
+    cap = CaptureWriter(str(tmp_path / "c.cap"), max_bytes=600)
+    tap = intake.capture_tap(cap, said.append)
+    for _ in range(50):
+        tap(">", b"\x66\xaa" * 8)
+    cap.close()
+    assert len(said) == 1 and "size cap" in said[0]
+
+
+def test_settings_warnings_name_what_is_unusual() -> None:
+    s = make_settings({"cmd_timeout": 0, "rate": 1.0}, {})
+    text = " ".join(intake.settings_warnings(s))
+    assert "timeout is OFF" in text and "below 2 Hz" in text
+    assert intake.settings_warnings(make_settings({}, {})) == []
