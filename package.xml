@@ -2,12 +2,12 @@
 <package format="3">
   <!-- The name is not lower case (catkin warns): kept, launch files say pkg="MCtrlNode". -->
   <name>MCtrlNode</name>
-  <version>1.1.0</version>
+  <version>1.2.0</version>
   <description>
     Driver for the FourDriver four-wheel skid-steer chassis (STM32F407 motion controller
-    on a serial port). A drop-in replacement for the vendor's MCtrlNode: /CtrlCmd in,
-    /DriverEncounterS out, same command line; cmd_vel, odometry, battery and diagnostics
-    beside them. Ships a controller emulator and field tools.
+    on a serial port), for ROS 1 and ROS 2. A drop-in replacement for the vendor's
+    MCtrlNode: /CtrlCmd in, /DriverEncounterS out, same command line; cmd_vel, odometry,
+    battery and diagnostics beside them. Ships a controller emulator and field tools.
   </description>
   <maintainer email="mctrlnode@example.com">MCtrlNode maintainers</maintainer>
   <license file="LICENSE">BSD-3-Clause</license>

@@ -171,3 +171,38 @@ def test_second_driver_on_the_same_port_exits_1_and_the_first_drives_on(rcl, emu
     assert "in use by another program" in second.stderr
     drive_until(emu, pub, 250)           # the first one still obeys
     assert first.proc.poll() is None
+
+
+def test_warns_when_rc_takes_over_or_a_driver_is_lost(emu, start_node2) -> None:
+    node = start_node2(emu.path, "115200", "1", "1")
+    up(node, emu)
+    emu.firmware.set_rc(True)
+    assert wait_until(lambda: "RC transmitter has taken control" in node.log(), 5.0)
+    emu.firmware.set_reported(comm1=0b1000)
+    assert wait_until(lambda: "RB lost communication" in node.log(), 5.0), node.log()
+
+
+def test_two_chassis_in_two_namespaces(rcl, tmp_path, start_node2) -> None:
+    """What mctrl.launch.xml's namespace:= and frame_prefix:= set, on the command line."""
+    from mctrl_node.sim import emulator
+    from nav_msgs.msg import Odometry
+    emus = [emulator.Emulator(link_path=str(tmp_path / "tty{}".format(i))).start()
+            for i in (1, 2)]
+    try:
+        for i, e in enumerate(emus, 1):
+            start_node2(e.path, "--ros-args", "-r", "__ns:=/robot{}".format(i),
+                        "-p", "odom_frame:=robot{}/odom".format(i),
+                        "-p", "base_frame:=robot{}/base_link".format(i))
+        pub = command_publisher(rcl, "/robot1/CtrlCmd")
+        odom2 = Recorder(rcl, Odometry, "/robot2/odom")
+        for e in emus:
+            assert e.wait_for(lambda: len(e.received) > 0, 30.0)
+        assert wait_until(lambda: pub.get_subscription_count() > 0, 15.0)
+        t0 = drive_until(emus[0], pub, 400)
+        assert all(c.left_rpm == 0 for c in emus[1].commands_since(t0))
+        o2 = odom2.wait(1, 10.0)[-1]
+        assert (o2.header.frame_id, o2.child_frame_id) == ("robot2/odom", "robot2/base_link")
+        odom2.close()
+    finally:
+        for e in emus:
+            e.stop()
