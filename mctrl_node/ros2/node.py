@@ -7,6 +7,7 @@ and every way out writes a braked stop frame last.
 """
 from __future__ import annotations
 
+import gc
 import logging
 import platform
 import signal
@@ -252,6 +253,9 @@ def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
     try:
         driver.start()
         spinner.start()
+        # A full collection walks the 34k objects of rclpy and the messages (5 ms warm,
+        # holding the GIL): idle keepalive gaps reached 115-126 ms; frozen, 101 ms at most.
+        gc.freeze()
         signal.sigwait(EXIT_SIGNALS)
     finally:
         driver.shutdown()
