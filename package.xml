@@ -44,6 +44,7 @@
   <test_depend condition="$ROS_VERSION != 2">rosparam</test_depend>
   <test_depend condition="$ROS_VERSION != 2">rosservice</test_depend>
   <test_depend condition="$ROS_VERSION != 2">rostopic</test_depend>
+  <test_depend condition="$ROS_VERSION != 2">rosunit</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 

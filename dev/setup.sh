@@ -29,13 +29,13 @@ mkdir -p "$build"
 ROS_SETUPS="/opt/ros/noetic/setup.bash /opt/ros/one/setup.bash"
 # What we use, by Debian's names; /opt/ros distributions name them ros-DISTRO-*.
 DEBIAN_PKGS="python3-rospy python3-rostopic python3-roslaunch python3-rosbag python3-rosmsg
-  python3-rosnode python3-rosmaster python3-rosparam python3-rosservice rosbash catkin
-  ros-message-generation ros-message-runtime python3-std-msgs ros-std-msgs libstd-msgs-dev
+  python3-rosnode python3-rosmaster python3-rosparam python3-rosservice python3-rosunit rosbash
+  catkin ros-message-generation ros-message-runtime python3-std-msgs ros-std-msgs libstd-msgs-dev
   python3-serial python3-venv python3-pip python3-geometry-msgs python3-nav-msgs
   python3-sensor-msgs python3-diagnostic-msgs python3-diagnostic-updater python3-tf2-msgs
   python3-std-srvs tmux"
-OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosbash catkin message-generation
-  message-runtime std-msgs geometry-msgs nav-msgs sensor-msgs std-srvs diagnostic-msgs
+OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosunit rosbash catkin
+  message-generation message-runtime std-msgs geometry-msgs nav-msgs sensor-msgs std-srvs diagnostic-msgs
   diagnostic-updater tf2-msgs"
 OPT_SYSTEM_PKGS="python3-serial python3-venv python3-pip tmux"
 
