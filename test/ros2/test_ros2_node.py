@@ -206,3 +206,14 @@ def test_two_chassis_in_two_namespaces(rcl, tmp_path, start_node2) -> None:
     finally:
         for e in emus:
             e.stop()
+
+
+def test_port_and_baud_as_parameters_and_claimed_before_the_node(rcl, emu, start_node2) -> None:
+    pub = command_publisher(rcl)
+    first = start_node2("--ros-args", "-p", "port:=" + emu.path, "-p", "baud:=115200")
+    up(first, emu, pub)
+    drive_until(emu, pub, 150)
+    second = subprocess.run(["MCtrlNode", "--ros-args", "-p", "port:=" + emu.path],
+                            capture_output=True, text=True, timeout=60)
+    assert second.returncode == 1 and "in use by another program" in second.stderr
+    assert first.proc.poll() is None
