@@ -49,6 +49,9 @@
   <test_depend>python3-hypothesis</test_depend>
 
   <export>
+    <!-- catkin first: catkin_make_isolated takes the first build_type, whatever its
+         condition -->
+    <build_type condition="$ROS_VERSION != 2">catkin</build_type>
     <build_type condition="$ROS_VERSION == 2">ament_cmake</build_type>
   </export>
 </package>

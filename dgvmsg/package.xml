@@ -25,6 +25,9 @@
   <depend>std_msgs</depend>
 
   <export>
+    <!-- catkin first: catkin_make_isolated takes the first build_type, whatever its
+         condition -->
+    <build_type condition="$ROS_VERSION != 2">catkin</build_type>
     <build_type condition="$ROS_VERSION == 2">ament_cmake</build_type>
     <ros1_bridge mapping_rules="mapping_rules.yaml"/>
   </export>
