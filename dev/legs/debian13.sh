@@ -13,6 +13,12 @@ SUITE=trixie
 
 fail() { echo "test-debian13: $*" >&2; exit 1; }
 [ "$(id -u)" -eq 0 ] || fail "needs root (debootstrap, chroot and mount do)"
+if ! command -v debootstrap >/dev/null && command -v apt-get >/dev/null; then
+  echo "test-debian13: installing debootstrap"
+  mkdir -p "$leg"
+  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq debootstrap; } \
+    >"$leg/apt.log" 2>&1 || { tail -20 "$leg/apt.log" >&2; fail "could not install debootstrap"; }
+fi
 command -v debootstrap >/dev/null || fail "debootstrap is missing: apt-get install debootstrap"
 [ -f "/usr/share/debootstrap/scripts/$SUITE" ] || \
   fail "this debootstrap does not know $SUITE: install a newer debootstrap"
