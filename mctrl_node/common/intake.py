@@ -95,8 +95,10 @@ class Throttle:
         self._last: Dict[str, float] = {}
         self._lock = threading.Lock()
 
-    def due(self, warnings: Iterable[Warning]) -> List[str]:
+    def due(self, warnings: List[Warning]) -> List[str]:
         """The texts of ``warnings`` whose kind has not been said for a period."""
+        if not warnings:
+            return []          # the command path, nearly always: no clock, no lock
         now = time.monotonic()
         out = []
         with self._lock:

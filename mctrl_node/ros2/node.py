@@ -239,9 +239,8 @@ def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
             opened.close()
         return fail("{}. {}".format(err, USAGE), 2)
     for name in unknown(early):
-        if name != params.DIAGNOSTIC_PERIOD[0]:
-            node.get_logger().warning("unknown parameter {} is ignored (a typo? see "
-                                      "config/mctrl.ros2.yaml)".format(name))
+        node.get_logger().warning("unknown parameter {} is ignored (a typo? see "
+                                  "config/mctrl.ros2.yaml)".format(name))
     sys.setswitchinterval(0.001)   # the keepalive writer's turn at the GIL (see ros.node)
     try:
         capture = open_capture(settings)
