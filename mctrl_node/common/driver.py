@@ -55,3 +55,15 @@ class DriverCore:
         if self.capture is not None:
             self.capture.close()
         return sent
+
+
+def open_capture(s: Settings, say: Callable[[str], None]) -> Optional[CaptureWriter]:
+    """The capture file the ``capture`` parameter names (None when it is off); ``say``
+    logs that it records. OSError when it cannot be written."""
+    if not s.capture:
+        return None
+    cap = CaptureWriter(s.capture, port=s.port, baud=s.baud,
+                        max_bytes=int(s.capture_max_mb * 1024 * 1024))
+    say("capturing the serial traffic to {} (cap {:.0f} MiB)".format(s.capture,
+                                                                     s.capture_max_mb))
+    return cap

@@ -22,7 +22,7 @@ from geometry_msgs.msg import Twist
 from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse
 
 from ..common import intake
-from ..common.driver import DriverCore
+from ..common.driver import DriverCore, open_capture
 from ..core import chassis, protocol
 from ..core.capture import CaptureWriter
 from ..core.link import LinkError
@@ -149,17 +149,6 @@ class MCtrlNode:
             self.log.info("stop frame sent, serial port closed")
 
 
-def open_capture(s: Settings) -> Optional[CaptureWriter]:
-    """The capture file ``~capture`` names, or None when it is off."""
-    if not s.capture:
-        return None
-    cap = CaptureWriter(s.capture, port=s.port, baud=s.baud,
-                        max_bytes=int(s.capture_max_mb * 1024 * 1024))
-    rospy.loginfo("capturing the serial traffic to %s (cap %.0f MiB)", s.capture,
-                  s.capture_max_mb)
-    return cap
-
-
 _THROTTLE = intake.Throttle()
 
 
@@ -218,7 +207,7 @@ def run(args: dict, opened: Optional[serial.Serial]) -> int:
     # behind another thread, beside two CPU hogs, left gaps of 120-148 ms (1 ms: <= 105 ms).
     sys.setswitchinterval(0.001)
     try:
-        capture = open_capture(settings)
+        capture = open_capture(settings, rospy.loginfo)
     except OSError as err:
         rospy.logfatal("cannot write the capture file %s: %s", settings.capture, err)
         print("MCtrlNode: cannot write the capture file {}: {} (check ~capture)".format(

@@ -28,7 +28,7 @@ from rclpy.signals import SignalHandlerOptions
 from std_srvs.srv import Empty, SetBool
 
 from ..common import intake
-from ..common.driver import DriverCore
+from ..common.driver import DriverCore, open_capture
 from ..common.status import Tasks
 from ..core import protocol
 from ..core.capture import CaptureWriter
@@ -243,7 +243,7 @@ def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
                                   "config/mctrl.ros2.yaml)".format(name))
     sys.setswitchinterval(0.001)   # the keepalive writer's turn at the GIL (see ros.node)
     try:
-        capture = open_capture(settings)
+        capture = open_capture(settings, node.get_logger().info)
     except OSError as err:
         return fail("cannot write the capture file {}: {} (check the capture parameter)"
                     .format(settings.capture, err.strerror or err), 1)
@@ -267,13 +267,6 @@ def typed(given: dict) -> dict:
     """The positional arguments as parameter values of their declared types."""
     s = make_settings({}, given)
     return {k: getattr(s, k) for k in given}
-
-
-def open_capture(s: Settings) -> Optional[CaptureWriter]:
-    if not s.capture:
-        return None
-    return CaptureWriter(s.capture, port=s.port, baud=s.baud,
-                         max_bytes=int(s.capture_max_mb * 1024 * 1024))
 
 
 class Spinner:

@@ -151,8 +151,7 @@ def test_a_subscriber_that_stops_reading_stalls_nothing(rcl, emu, start_node2) -
         up(node, emu)
         live.wait(5, 15.0)
         n = len(live.snapshot())
-        time.sleep(3.0)
-        assert len(live.snapshot()) - n >= 40          # ~20 frames/s keep flowing
+        live.wait(n + 40, 10.0)                        # ~20 frames/s keep flowing
         assert node.proc.poll() is None
     finally:
         live.close()

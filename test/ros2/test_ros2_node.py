@@ -105,8 +105,7 @@ def test_flags_are_transient_local_and_sensors_reach_best_effort(rcl, emu,
     up(node, emu)
     enc = Recorder(rcl, EncounterV, "/DriverEncounterS", qos_profile_sensor_data)
     try:
-        enc.wait(3, 15.0)
-        time.sleep(0.5)                       # the flags went out with the first frames
+        enc.wait(3, 15.0)                     # the flags went out with the first frame
         late = {t: Recorder(rcl, Bool, t, _latched()) for t in
                 ("/bumper/front", "/bumper/rear", "/rc_override")}
         for r in late.values():
