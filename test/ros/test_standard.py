@@ -15,7 +15,8 @@ import pytest
 from helpers import ROOT, wait_until
 from mctrl_node.core import kinematics, protocol as p
 from mctrl_node.sim import emulator
-from helpers import StalledSubscriber, sides_since, up
+from helpers import NodeProcess, StalledSubscriber, sides_since, up
+from mctrl_node.sim import harness
 
 GEO = kinematics.Geometry()
 
@@ -84,19 +85,25 @@ def square_run(rosclient, roscore, tmp_path_factory, cmd_vel):
     start = 2 ** 32 - 1500                       # the counts wrap after 1.5 m
     emu = emulator.Emulator(link_path=str(tmp / "tty"), encoders=(start,) * 4).start()
     xmlrpc_delete(roscore)
-    node = subprocess.Popen(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"],
-                            env=roscore.env(), stdout=open(str(tmp / "node.log"), "wb"),
-                            stderr=subprocess.STDOUT, start_new_session=True)
+    node = NodeProcess(harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200",
+                                      "1", "1"], roscore.env(), str(tmp / "node.log")),
+                       str(tmp / "node.log"))
+    rec = odom = None
     bag = str(tmp / "square.bag")
-    rec = subprocess.Popen(["rosbag", "record", "-O", bag, "/odom", "/joint_states", "/battery",
-                            "/tf"], env=roscore.env(), stdout=subprocess.DEVNULL,
-                           stderr=subprocess.DEVNULL, start_new_session=True)
-    odom = Latest(rosclient, "/odom", Odometry)
     try:
-        assert emu.wait_for(lambda: len(emu.received) > 0, 20.0)
-        assert wait_until(lambda: cmd_vel.get_num_connections() > 0 and odom.last is not None,
-                          20.0)
-        time.sleep(1.0)                           # rosbag subscribed too
+        # Everything subscribes once the node's publishers are registered: no subscriber
+        # meets the node half-way through its start.
+        up(node, emu, cmd_vel)
+        rec = subprocess.Popen(["rosbag", "record", "-O", bag] + list(RECORDED), env=roscore.env(),
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                               start_new_session=True)
+        odom = Latest(rosclient, "/odom", Odometry)
+        assert wait_until(lambda: odom.last is not None, 20.0), (
+            "no /odom in 20 s; the master's /odom publishers: {}; the node's log:\n{}".format(
+                graph(roscore, "/odom", PUBLISHERS), node.log()))
+        assert wait_until(lambda: all(any(n.startswith("/record") for n in
+                                          graph(roscore, t, SUBSCRIBERS)) for t in RECORDED),
+                          20.0), "rosbag record did not subscribe"
         for _ in range(4):
             drive_for(cmd_vel, 0.5, 0.0, 4.0)     # 2 m (ramps at 1 m/s^2 take a little)
             drive_for(cmd_vel, 0.0, 0.0, 0.6)
@@ -107,11 +114,24 @@ def square_run(rosclient, roscore, tmp_path_factory, cmd_vel):
         return {"pose": emu.firmware.pose, "encoders": emu.firmware.encoders, "odom": odom.last, "bag": bag,
                 "start": start, "tmp": tmp}
     finally:
-        odom.close()
-        for proc in (rec, node):                  # SIGINT closes the bag and stops the node
-            os.killpg(proc.pid, signal.SIGINT)
-            proc.wait(20)
+        if odom is not None:
+            odom.close()
+        if rec is not None:                       # SIGINT closes the bag
+            os.killpg(rec.pid, signal.SIGINT)
+            rec.wait(20)
+        node.stop()
         emu.stop()
+
+
+RECORDED = ("/odom", "/joint_states", "/battery", "/tf")
+PUBLISHERS, SUBSCRIBERS = 0, 1
+
+
+def graph(roscore, topic: str, kind: int) -> List[str]:
+    """The nodes the master lists as publishers or subscribers of ``topic``."""
+    import xmlrpc.client
+    state = xmlrpc.client.ServerProxy(roscore.uri).getSystemState("/mctrl_test")[2]
+    return [n for name, nodes in state[kind] if name == topic for n in nodes]
 
 
 def xmlrpc_delete(roscore) -> None:
