@@ -41,6 +41,18 @@ wheel_separation_multiplier: 1.0
 # wheel travel per encoder count [mm]
 mm_per_count: 1.0
 
+# --- the model's shape (robot_description; docs/description.md)
+# front axle to rear axle: MEASURE IT [m]
+wheelbase: 0.5
+# tyre width: MEASURE IT [m]
+wheel_width: 0.08
+# body length: MEASURE IT [m]
+body_length: 0.7
+# body width: MEASURE IT [m]
+body_width: 0.4
+# body height from the axles up: MEASURE IT [m]
+body_height: 0.2
+
 # --- cmd_vel limits, 0 = none; scaling keeps the commanded arc
 # cmd_vel linear limit [m/s]
 max_linear_velocity: 1.2

@@ -22,6 +22,13 @@ GEAR_RATIO = 16.0             # motor turns per wheel turn (16:1; 20:1 exists to
 WHEEL_SEPARATION = 0.5        # m; not in the manual: a placeholder to measure
 WHEEL_SEPARATION_MULTIPLIER = 1.0
 MM_PER_COUNT = 1.0            # wheel travel per encoder count
+# The manual's drawing of the dimensions is lost: these are placeholders to measure. The
+# body must hold the 220 x 155 x 80 mm battery the manual names.
+WHEELBASE = 0.5               # m, front axle to rear axle
+WHEEL_WIDTH = 0.08            # m
+BODY_LENGTH = 0.7             # m
+BODY_WIDTH = 0.4              # m, between the wheels
+BODY_HEIGHT = 0.2             # m, from the axles up
 
 #: The controller stops the chassis after this long without a valid control frame, s.
 CONTROLLER_WATCHDOG = 0.5

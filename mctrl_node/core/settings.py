@@ -195,6 +195,14 @@ class Settings:
         "skid-steer slip correction of the separation")
     mm_per_count: float = param(chassis.MM_PER_COUNT, positive, "mm",
                                 "wheel travel per encoder count")
+    # the model's shape (robot_description, docs/description.md); odometry needs none
+    wheelbase: float = param(chassis.WHEELBASE, positive, "m",
+                             "front axle to rear axle: MEASURE IT")
+    wheel_width: float = param(chassis.WHEEL_WIDTH, positive, "m", "tyre width: MEASURE IT")
+    body_length: float = param(chassis.BODY_LENGTH, positive, "m", "body length: MEASURE IT")
+    body_width: float = param(chassis.BODY_WIDTH, positive, "m", "body width: MEASURE IT")
+    body_height: float = param(chassis.BODY_HEIGHT, positive, "m",
+                               "body height from the axles up: MEASURE IT")
     # cmd_vel limits (0 = no limit); they keep the commanded arc
     max_linear_velocity: float = param(1.2, non_negative, "m/s", "cmd_vel linear limit")
     max_angular_velocity: float = param(2.5, non_negative, "rad/s", "cmd_vel angular limit")

@@ -3,7 +3,8 @@
 No ROS needed. ``monitor`` shows the decoded feedback live, ``drive`` sends a speed every
 100 ms and stops at the end or on Ctrl-C, ``stop`` sends one stop frame, ``decode``
 explains a frame field by field, ``encode`` prints a control frame, and ``plot`` draws
-a recorded bag (path, wheel speeds, battery) into one PNG.
+a recorded bag (path, wheel speeds, battery) into one PNG; ``urdf`` prints the chassis
+model from a parameter file (or checks a URDF against one).
 """
 from __future__ import annotations
 
@@ -233,6 +234,51 @@ def cmd_plot(args: argparse.Namespace, out: TextIO) -> int:
     return 0
 
 
+def cmd_urdf(args: argparse.Namespace, out: TextIO) -> int:
+    """The model from the parameters; with --check, where a URDF disagrees with them."""
+    from ..core import description
+    from ..core.settings import UsageError, make_settings
+    from .params_file import ParamsError, overrides, read_params
+    try:
+        params = read_params(args.config) if args.config else {}
+        params.update(overrides(args.set))
+        settings = make_settings(params, {})
+    except (ParamsError, UsageError) as err:
+        raise ToolError(str(err)) from None
+    if args.check is None:
+        text = description.urdf(settings, args.frame_prefix)
+        if args.output:
+            _write(args.output, text)
+        else:
+            out.write(text)
+        return 0
+    return _check_urdf(args.check, settings, out)
+
+
+def _check_urdf(path: str, settings, out: TextIO) -> int:
+    from ..core import description
+    try:
+        with open(path, encoding="utf-8") as f:
+            lines = description.disagreements(f.read(), settings)
+    except OSError as err:
+        raise ToolError("cannot read {}: {}".format(path, err.strerror or err)) from None
+    except description.ModelError as err:
+        raise ToolError("{}: {}".format(path, err)) from None
+    for line in lines:
+        print("{}: {}".format(path, line), file=out)
+    if not lines:
+        print("{}: its wheels agree with the parameters".format(path), file=out)
+    return 1 if lines else 0
+
+
+def _write(path: str, text: str) -> None:
+    try:
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+    except OSError as err:
+        raise ToolError("cannot write {}: {}".format(path, err.strerror or err)) from None
+
+
 def _rpm(text: str) -> int:
     try:
         return int(text)
@@ -288,6 +334,19 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--joints", default="/joint_states", help="joint states topic (%(default)s)")
     pl.add_argument("--battery", default="/battery", help="battery topic (%(default)s)")
     pl.set_defaults(fn=cmd_plot)
+    ur = sub.add_parser("urdf", help="print the chassis model (URDF) made from the parameters",
+                        description="Print the chassis model made from the node's parameters "
+                        "(docs/description.md), or check a URDF's wheels against them.")
+    ur.add_argument("set", nargs="*", metavar="NAME:=VALUE",
+                    help="a parameter over the file's, as the node's _NAME:=VALUE")
+    ur.add_argument("-c", "--config", metavar="FILE",
+                    help="the node's parameter file (config/mctrl.yaml or mctrl.ros2.yaml)")
+    ur.add_argument("--frame-prefix", default="", metavar="PREFIX",
+                    help="before every link name but base_frame's, e.g. robot1/")
+    ur.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
+    ur.add_argument("--check", metavar="URDF",
+                    help="say where this URDF's wheels differ from the parameters (exit 1)")
+    ur.set_defaults(fn=cmd_urdf)
     return ap
 
 

@@ -165,3 +165,49 @@ def test_capture_errors_are_one_line(tmp_path) -> None:
     assert out.returncode == 1 and "cannot read" in out.stderr and "Traceback" not in out.stderr
     out = run("decode")
     assert out.returncode == 1 and "--capture FILE" in out.stderr
+
+
+# --- urdf -------------------------------------------------------------------------------
+def test_urdf_is_the_same_model_from_either_parameter_file() -> None:
+    ros1 = run("urdf", "--config", os.path.join(ROOT, "config", "mctrl.yaml"))
+    ros2 = run("urdf", "-c", os.path.join(ROOT, "config", "mctrl.ros2.yaml"))
+    bare = run("urdf")
+    assert ros1.returncode == ros2.returncode == bare.returncode == 0, ros1.stderr + ros2.stderr
+    assert ros1.stdout == ros2.stdout == bare.stdout
+    assert '<robot name="fourdriver">' in bare.stdout
+
+
+def test_urdf_takes_the_nodes_parameters_and_a_frame_prefix(tmp_path) -> None:
+    conf = tmp_path / "mine.yaml"
+    conf.write_text("wheel_separation: 0.64\nwheel_diameter: 0.3\n")
+    out = run("urdf", "-c", str(conf), "_wheelbase:=0.6", "base_frame:=r1/base_link",
+              "--frame-prefix=r1/", "-o", str(tmp_path / "m.urdf"))
+    assert out.returncode == 0 and out.stdout == "", out.stderr
+    text = (tmp_path / "m.urdf").read_text()
+    assert '<origin xyz="0.3 0.32 0.15" rpy="0 0 0" />' in text
+    assert '<link name="r1/base_link">' in text and '<child link="r1/front_left_wheel" />' in text
+    check = run("urdf", "-c", str(conf), "--check", str(tmp_path / "m.urdf"))
+    assert check.returncode == 0 and "agree" in check.stdout
+    check = run("urdf", "--check", str(tmp_path / "m.urdf"))      # against the defaults
+    assert check.returncode == 1
+    assert "0.640 m from the other side, ~wheel_separation is 0.500 m" in check.stdout
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["wheel_separaton:=0.5"], "unknown parameter 'wheel_separaton' (a typo?)"),
+    (["wheel_diameter:=-1"], "~wheel_diameter must be > 0"),
+    (["wheel_diameter"], "expected NAME:=VALUE"),
+    (["-c", "/nonexistent.yaml"], "cannot read /nonexistent.yaml"),
+    (["--check", "/nonexistent.urdf"], "cannot read /nonexistent.urdf"),
+])
+def test_urdf_mistakes_are_one_line(args, needle) -> None:
+    out = run("urdf", *args)
+    assert out.returncode == 1 and out.stdout == ""
+    assert out.stderr.count("\n") == 1 and needle in out.stderr, out.stderr
+
+
+def test_urdf_refuses_a_file_with_a_typo(tmp_path) -> None:
+    conf = tmp_path / "typo.yaml"
+    conf.write_text("/**:\n  ros__parameters:\n    wheel_diamter: 0.3\n")
+    out = run("urdf", "-c", str(conf))
+    assert out.returncode == 1 and "unknown parameter wheel_diamter" in out.stderr
