@@ -30,10 +30,10 @@ catkin_python_setup()
 catkin_package(CATKIN_DEPENDS dgvmsg rospy std_msgs)
 
 catkin_install_python(
-  PROGRAMS scripts/${PROJECT_NAME} scripts/mctrl-sim scripts/mctrl-tool
+  PROGRAMS scripts/${PROJECT_NAME} scripts/mctrl-sim scripts/mctrl-tool scripts/mctrl-tour
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(DIRECTORY config docs launch udev DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config docs launch rviz udev urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)

@@ -3,7 +3,7 @@ SHELL := /bin/bash
 RUN := bash dev/rosenv
 PYTEST := .venv/bin/python -m pytest
 
-.PHONY: setup demo sim test test-debian13 test-py38 test-build-tools bench soak clean \
+.PHONY: setup demo sim view test test-debian13 test-py38 test-build-tools bench soak clean \
   setup-ros2 demo-ros2 sim-ros2 test-ros2
 
 setup:
@@ -14,6 +14,10 @@ demo: setup
 
 sim: setup
 	@$(RUN) python3 -m mctrl_node.sim.demo --hold
+
+# The emulated chassis driving in RViz (needs a display): view.launch on a private roscore.
+view: setup
+	@$(RUN) python3 -m mctrl_node.sim.view
 
 test: setup
 	@$(RUN) $(PYTEST) test

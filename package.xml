@@ -37,6 +37,8 @@
   <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>python3-serial</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- the launch files start it with the model (robot_state_publisher:=false does not) -->
+  <exec_depend>robot_state_publisher</exec_depend>
   <test_depend condition="$ROS_VERSION != 2">roslaunch</test_depend>
   <test_depend condition="$ROS_VERSION != 2">rosbag</test_depend>
   <test_depend condition="$ROS_VERSION != 2">rosbash</test_depend>
@@ -45,6 +47,10 @@
   <test_depend condition="$ROS_VERSION != 2">rosservice</test_depend>
   <test_depend condition="$ROS_VERSION != 2">rostopic</test_depend>
   <test_depend condition="$ROS_VERSION != 2">rosunit</test_depend>
+  <!-- view.launch's RViz, checked headless; a robot needs none of these -->
+  <test_depend condition="$ROS_VERSION != 2">rviz</test_depend>
+  <test_depend>liburdfdom-tools</test_depend>
+  <test_depend>xvfb</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 

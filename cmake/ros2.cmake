@@ -15,7 +15,7 @@ if(NOT dgvmsg_FOUND)
 endif()
 
 ament_python_install_package(mctrl_node PACKAGE_DIR "${PROJECT_SOURCE_DIR}/mctrl_node")
-install(PROGRAMS scripts/${PROJECT_NAME} scripts/mctrl-sim scripts/mctrl-tool
+install(PROGRAMS scripts/${PROJECT_NAME} scripts/mctrl-sim scripts/mctrl-tool scripts/mctrl-tour
   DESTINATION lib/${PROJECT_NAME})
-install(DIRECTORY config docs launch udev DESTINATION share/${PROJECT_NAME})
+install(DIRECTORY config docs launch rviz udev urdf DESTINATION share/${PROJECT_NAME})
 ament_package()

@@ -145,9 +145,9 @@ def test_ros2_launch_files_name_what_exists(name: str) -> None:
         assert os.path.basename(cmd[0]) in INSTALLED and os.path.isfile(cmd[0])
         mctrl_sim.build_parser().parse_args(cmd[1:])
     cmake = open(os.path.join(ROOT, "cmake", "ros2.cmake"), encoding="utf-8").read()
-    assert "install(DIRECTORY config docs launch udev DESTINATION share/${PROJECT_NAME})" in cmake
+    assert "install(DIRECTORY config docs launch rviz udev urdf DESTINATION share/${PROJECT_NAME})" in cmake
     assert all(x in cmake for x in ("scripts/${PROJECT_NAME}", "scripts/mctrl-sim",
-                                    "scripts/mctrl-tool"))
+                                    "scripts/mctrl-tool", "scripts/mctrl-tour"))
 
 
 def test_ros2_parameter_table_lists_every_parameter_and_says_which_are_live() -> None:

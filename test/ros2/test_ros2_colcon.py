@@ -69,7 +69,10 @@ def test_without_the_dgvmsg_link_cmake_names_it(tmp_path) -> None:
 
 #: System keys of rosdep's base rules (python.yaml) the package uses; the rest must be
 #: ROS 2 packages.
-SYSTEM_KEYS = {"python3-serial", "python3-yaml", "python3-pytest", "python3-hypothesis"}
+SYSTEM_KEYS = {"python3-serial", "python3-yaml", "python3-pytest", "python3-hypothesis",
+               "liburdfdom-tools", "xvfb"}
+#: ROS 2 packages of Jazzy and Kilted that PyPI has no wheel of, so no index here.
+NO_WHEEL = {"robot_state_publisher"}
 
 
 def test_every_ros2_dependency_key_is_a_ros2_package_or_a_system_key() -> None:
@@ -84,6 +87,6 @@ def test_every_ros2_dependency_key_is_a_ros2_package_or_a_system_key() -> None:
         keys = {d.name for tag in ("buildtool_depends", "build_depends", "exec_depends",
                                    "test_depends") for d in getattr(pkg, tag)
                 if d.evaluated_condition}
-        missing = sorted(k for k in keys if k not in known and k not in SYSTEM_KEYS)
+        missing = sorted(k for k in keys if k not in known | SYSTEM_KEYS | NO_WHEEL)
         assert not missing, (where, missing)
         assert "rospy" not in keys and "catkin" not in keys

@@ -1,0 +1,224 @@
+"""The model as a ROS integrator meets it: check_urdf, the launch files, robot_state_
+publisher's TF following the wheels, and RViz drawing the robot (headless, Xvfb)."""
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+import xml.etree.ElementTree as ET
+from typing import Dict, List, Tuple
+
+import pytest
+
+from helpers import ROOT, wait_until
+from mctrl_node.core import description
+from mctrl_node.core.settings import Settings
+from mctrl_node.sim import harness
+
+MODEL = os.path.join(ROOT, "urdf", "fourdriver.urdf")
+
+
+def launch(roscore, tmp_path, name: str, *args: str, env=None) -> "subprocess.Popen[bytes]":
+    return harness.spawn(["roslaunch", "MCtrlNode", name] + list(args),
+                         env or roscore.env(), str(tmp_path / (name + ".log")))
+
+
+def stop(proc, roscore) -> None:
+    assert harness.stop_process(proc, signal.SIGINT, timeout=30.0) is not None
+    import xmlrpc.client
+    master = xmlrpc.client.ServerProxy(roscore.uri)
+    for name in ("/robot_description", "/MCtrlNode"):       # the next test starts clean
+        master.deleteParam("/mctrl_test", name)
+
+
+@pytest.mark.parametrize("prefix", ["", "robot1/"])
+def test_check_urdf_accepts_the_model(tmp_path, prefix: str) -> None:
+    path = MODEL
+    if prefix:
+        path = str(tmp_path / "prefixed.urdf")
+        s = Settings(base_frame=prefix + "base_link")
+        with open(path, "w") as f:
+            f.write(description.urdf(s, prefix))
+    out = subprocess.run(["check_urdf", path], capture_output=True, text=True, timeout=30)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "root Link: {}base_link has 5 child(ren)".format(prefix) in out.stdout
+
+
+def test_the_launch_files_start_robot_state_publisher_unless_told_not_to(roscore) -> None:
+    def nodes(name: str, *args: str) -> List[str]:
+        out = subprocess.run(["roslaunch", "--nodes", "MCtrlNode", name] + list(args),
+                             env=roscore.env(), capture_output=True, text=True, timeout=60)
+        assert out.returncode == 0, out.stderr
+        return out.stdout.split()
+    assert "/robot_state_publisher" in nodes("mctrl.launch")
+    assert "/robot1/robot_state_publisher" in nodes("mctrl.launch", "ns:=robot1")
+    assert "/robot_state_publisher" in nodes("sim.launch")
+    assert not [n for n in nodes("mctrl.launch", "robot_state_publisher:=false")
+                + nodes("sim.launch", "robot_state_publisher:=false")
+                if "robot_state_publisher" in n]
+    assert {"/rviz", "/mctrl_tour", "/robot_state_publisher"} <= set(nodes("view.launch"))
+
+
+def test_a_prefixed_chassis_gets_a_model_whose_root_is_the_nodes_base_frame(roscore) -> None:
+    import yaml
+    out = subprocess.run(["roslaunch", "--dump-params", "MCtrlNode", "mctrl.launch",
+                          "ns:=robot1", "frame_prefix:=robot1/"], env=roscore.env(),
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    params = yaml.safe_load(out.stdout)
+    robot = ET.fromstring(params["/robot1/robot_description"])
+    base = params["/robot1/MCtrlNode/base_frame"]
+    assert base == "robot1/base_link"
+    assert [l.get("name") for l in robot.iter("link")][:2] == [base, "robot1/base_footprint"]
+    assert {j.get("name") for j in robot.iter("joint")} >= set(
+        params["/robot1/MCtrlNode/joint_names"])
+
+
+class Collect:
+    """/tf wheel transforms and /joint_states positions, by stamp."""
+
+    def __init__(self, rospy) -> None:
+        from sensor_msgs.msg import JointState
+        from tf2_msgs.msg import TFMessage
+        self.tf: Dict[int, Dict[str, object]] = {}
+        self.joints: Dict[int, Dict[str, float]] = {}
+        self._lock = threading.Lock()
+        self.subs = [rospy.Subscriber("/tf", TFMessage, self._on_tf, queue_size=200),
+                     rospy.Subscriber("/joint_states", JointState, self._on_joints,
+                                      queue_size=200)]
+
+    def _on_tf(self, msg) -> None:
+        with self._lock:
+            for t in msg.transforms:
+                if t.header.frame_id == "base_link":
+                    self.tf.setdefault(t.header.stamp.to_nsec(), {})[t.child_frame_id] = t
+
+    def _on_joints(self, msg) -> None:
+        with self._lock:
+            self.joints[msg.header.stamp.to_nsec()] = dict(zip(msg.name, msg.position))
+
+    def matched(self) -> List[Tuple[Dict[str, float], Dict[str, object]]]:
+        with self._lock:
+            return [(self.joints[k], self.tf[k]) for k in sorted(self.tf)
+                    if k in self.joints and len(self.tf[k]) == 4]
+
+    def close(self) -> None:
+        for s in self.subs:
+            s.unregister()
+
+
+def pitch(q) -> float:
+    """The angle of a rotation about y."""
+    assert abs(q.x) < 1e-9 and abs(q.z) < 1e-9
+    return 2.0 * math.atan2(q.y, q.w)
+
+
+def test_tf_has_the_wheels_at_the_models_offsets_turning_as_the_encoders_count(
+        roscore, rosclient, cmd_vel, tmp_path) -> None:
+    proc = launch(roscore, tmp_path, "sim.launch", "link:={}".format(tmp_path / "tty"))
+    seen = Collect(rosclient)
+    try:
+        assert wait_until(lambda: cmd_vel.get_num_connections() > 0 and seen.matched(), 60.0), \
+            open(str(tmp_path / "sim.launch.log")).read()[-3000:]
+        end = time.monotonic() + 2.5
+        while time.monotonic() < end:                       # forward, then a left turn
+            cmd_vel.publish(twist(0.4, 0.0 if time.monotonic() < end - 1.0 else 1.0))
+            time.sleep(0.05)
+        cmd_vel.publish(twist(0.0, 0.0))
+        time.sleep(0.5)
+    finally:
+        seen.close()
+        stop(proc, roscore)
+    pairs = seen.matched()
+    model = {w.link: w for w in description.wheels(Settings())}
+    assert len(pairs) > 20
+    for positions, transforms in pairs:
+        for link, t in transforms.items():
+            w = model[link]
+            tr = t.transform.translation
+            assert (tr.x, tr.y, tr.z) == pytest.approx(w.xyz, abs=1e-9)
+            turned = pitch(t.transform.rotation) - positions[w.joint]
+            assert abs(math.atan2(math.sin(turned), math.cos(turned))) < 1e-6
+    first, last = pairs[0][0], pairs[-1][0]
+    travel = {j: last[j] - first[j] for j in first}
+    assert all(v > 2.0 for v in travel.values()), travel      # > 2 rad: 0.26 m forward
+    assert travel["front_right_wheel_joint"] > travel["front_left_wheel_joint"] + 0.5  # left turn
+
+
+def twist(v: float, w: float):
+    from geometry_msgs.msg import Twist
+    t = Twist()
+    t.linear.x, t.angular.z = v, w
+    return t
+
+
+@pytest.fixture(scope="module")
+def cmd_vel(rosclient):
+    from geometry_msgs.msg import Twist
+    return rosclient.Publisher("/cmd_vel", Twist, queue_size=1, tcp_nodelay=True)
+
+
+# --- RViz, headless ------------------------------------------------------------------
+BODY_PIXELS = 1500       # the body is ~150 x 100 px in the shipped view at 1024 x 720
+
+
+def is_body(p: Tuple[int, int, int]) -> bool:
+    """The model's orange (lit or shaded); nothing else RViz draws here is orange."""
+    r, g, b = p
+    return r > 110 and r - g > 45 and g - b > 30
+
+
+def body(image) -> Tuple[int, float, float]:
+    """How many body pixels, and their centre (x, y)."""
+    n = sx = sy = 0
+    for y, row in enumerate(image.rows):
+        for x, p in enumerate(row):
+            if is_body(p):
+                n += 1
+                sx += x
+                sy += y
+    return n, (sx / n if n else 0.0), (sy / n if n else 0.0)
+
+
+def test_make_view_shows_the_chassis_driving_in_rviz_until_ctrl_c(tmp_path) -> None:
+    """What `make view` runs, on a headless display: the picture shows the model, it
+    moves, and Ctrl-C ends everything it started."""
+    from screen import Display
+    if shutil.which("rviz") is None or shutil.which("Xvfb") is None:
+        pytest.skip("RViz or Xvfb is not installed here (apt-get install rviz xvfb)")
+    with Display(str(tmp_path / "x")) as display:
+        env = dict(os.environ, DISPLAY=display.name, LIBGL_ALWAYS_SOFTWARE="1")
+        env.pop("ROS_MASTER_URI", None)                   # make view brings its own
+        log = str(tmp_path / "view.log")
+        proc = harness.spawn([sys.executable, "-m", "mctrl_node.sim.view"], env, log)
+        try:
+            shots = []
+
+            def drawn() -> bool:
+                shots.append(body(display.pixels()))
+                return shots[-1][0] > BODY_PIXELS
+            assert wait_until(drawn, 90.0, step=1.0), "no robot in RViz ({}):\n{}".format(
+                shots[-1:], open(log).read()[-3000:])
+            assert wait_until(lambda: moved(shots[-1], body(display.pixels())), 30.0,
+                              step=1.0), "the robot did not move in RViz"
+            image = display.pixels()
+        finally:
+            os.killpg(proc.pid, signal.SIGINT)                # Ctrl-C in its terminal
+            status = proc.wait(60)
+    assert status == 0, open(log).read()[-3000:]
+    assert "stop frame sent" in open(log).read()
+    with pytest.raises(ProcessLookupError):
+        os.killpg(proc.pid, 0)                                # nothing of it is left
+    image.png(str(tmp_path / "view.png"))
+    if os.environ.get("MCTRL_VIEW_SHOT"):        # refreshes docs/images/view.png
+        image.png(os.environ["MCTRL_VIEW_SHOT"])
+    print("rviz: body {} px at ({:.0f}, {:.0f}); {}".format(*body(image), tmp_path / "view.png"))
+
+
+def moved(a: Tuple[int, float, float], b: Tuple[int, float, float]) -> bool:
+    return b[0] > BODY_PIXELS and math.hypot(b[1] - a[1], b[2] - a[2]) > 20.0
