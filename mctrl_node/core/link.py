@@ -13,6 +13,7 @@ import errno
 import logging
 import os
 import select
+import termios
 import threading
 import time
 from typing import Callable, Optional
@@ -242,7 +243,8 @@ class SerialLink:
             self.stats.write_failures += 1
             self._log.warning("write to %s timed out: the line is saturated or stuck", self.port)
             return False
-        except (OSError, serial.SerialException) as err:
+        except (OSError, serial.SerialException, termios.error) as err:
+            # termios.error (not an OSError): the drain of a port that went away
             self.stats.write_failures += 1
             self._log.warning("write to %s failed (%s): reconnecting", self.port, err)
             self._broken()

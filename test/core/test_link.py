@@ -60,6 +60,38 @@ def test_close_writes_the_final_frame_then_nothing(emu: emulator.Emulator, rec: 
     assert [r.command for r in emu.received] == [p.decode_command(p.stop_frame())]
 
 
+class DrainFails:
+    """A port that takes the bytes, then fails to drain them: a pty whose other end just
+    went, or a USB adapter unplugged as the stop frame goes out."""
+
+    def __init__(self) -> None:
+        self.written = b""
+        self.closed = False
+
+    def write(self, data: bytes) -> int:
+        self.written += data
+        return len(data)
+
+    def flush(self) -> None:
+        import termios
+        raise termios.error(5, "Input/output error")
+
+    def cancel_read(self) -> None:
+        pass
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_a_port_that_fails_to_drain_the_stop_frame_is_a_failed_write(rec: Recorder) -> None:
+    ln = make("/dev/unused", rec)
+    port = DrainFails()
+    ln.adopt(port)
+    assert ln.close(final=p.stop_frame()) is False        # reported, not raised
+    assert port.written == p.stop_frame() and port.closed
+    assert ln.stats.write_failures == 1
+
+
 def test_close_is_prompt_while_the_reader_blocks(emu: emulator.Emulator, rec: Recorder) -> None:
     emu.faults.silent = True
     ln = make(emu.path, rec, read_timeout=5.0)   # only cancel_read() can end this read
