@@ -24,7 +24,11 @@ ROS2_FIELDS = {
                   ("uint16", "driv_status")],
     "EncounterV": [("Encounter[]", "cnt")],
 }
-INSTALLED = ("MCtrlNode", "mctrl-sim", "mctrl-tool")
+INSTALLED = ("MCtrlNode", "mctrl-sim", "mctrl-tool", "mctrl-tour")
+#: Other packages' nodes the ROS 2 launch files start, and the key that installs each
+#: (None: only view.launch.xml needs it, and a robot needs no RViz).
+FOREIGN = {("robot_state_publisher", "robot_state_publisher"): "robot_state_publisher",
+           ("rviz2", "rviz2"): None}
 
 
 def msg_fields(path: str) -> List[Tuple[str, str]]:
@@ -122,32 +126,107 @@ def substitute(text: str, args: Dict[str, str]) -> str:
     return text
 
 
-@pytest.mark.parametrize("name", ["mctrl.launch.xml", "sim.launch.xml"])
+COMMAND = re.compile(r"^\$\(command '(.*)'\)$")
+
+
+def run_command(value: str, args: Dict[str, str]) -> str:
+    """A ``$(command '...')`` value as launch runs it, with the clone's scripts."""
+    import subprocess
+    import sys
+    inner = COMMAND.match(value)
+    assert inner, value
+    cmd = shlex.split(substitute(inner.group(1), args))
+    assert os.path.isfile(cmd[0]), cmd[0]
+    out = subprocess.run([sys.executable] + cmd, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def check_node(node: ET.Element, args: Dict[str, str]) -> Dict[str, str]:
+    """What a <node> names exists; returns its parameters as given."""
+    given = {}
+    for p in node.iter("param"):
+        if p.get("from"):
+            assert os.path.isfile(substitute(p.get("from"), args)), p.get("from")
+        else:
+            given[p.get("name")] = p.get("value")
+    if node.get("pkg") == "MCtrlNode":
+        assert node.get("exec") in INSTALLED
+        if node.get("args"):
+            settings.positional(["MCtrlNode"] + shlex.split(substitute(node.get("args"), args)))
+        for name, value in given.items():
+            assert name in settings.PARAM_NAMES, name
+            settings.make_settings({name: substitute(value, args)}, {})
+        return given
+    assert (node.get("pkg"), node.get("exec")) in FOREIGN, node.attrib
+    if node.get("exec") == "rviz2":
+        flag, config = shlex.split(substitute(node.get("args"), args))
+        assert flag == "-d" and os.path.isfile(config), config
+    return given
+
+
+@pytest.mark.parametrize("name", ["mctrl.launch.xml", "sim.launch.xml", "view.launch.xml"])
 def test_ros2_launch_files_name_what_exists(name: str) -> None:
     """No launch package installs here: what the files name must exist."""
     from mctrl_node.sim import mctrl_sim
     root = launch(name)
-    args = {a.get("name"): a.get("default") for a in root.iter("arg")}
+    args = {a.get("name"): a.get("default") for a in root.findall("arg")}
     nodes = list(root.iter("node"))
     assert nodes
     for node in nodes:
-        assert node.get("pkg") == "MCtrlNode" and node.get("exec") in INSTALLED
-        if node.get("args"):
-            settings.positional(["MCtrlNode"] + shlex.split(substitute(node.get("args"), args)))
-        for p in node.iter("param"):
-            if p.get("from"):
-                assert os.path.isfile(substitute(p.get("from"), args)), p.get("from")
-            else:
-                assert p.get("name") in settings.PARAM_NAMES, p.get("name")
-                settings.make_settings({p.get("name"): substitute(p.get("value"), args)}, {})
+        if node.get("if"):
+            assert substitute(node.get("if"), args) in ("true", "false")
+        check_node(node, args)
     for ex in root.iter("executable"):
         cmd = shlex.split(substitute(ex.get("cmd"), args))
         assert os.path.basename(cmd[0]) in INSTALLED and os.path.isfile(cmd[0])
         mctrl_sim.build_parser().parse_args(cmd[1:])
+    for inc in root.iter("include"):
+        included = launch(os.path.basename(substitute(inc.get("file"), args)))
+        declared = {a.get("name") for a in included.iter("arg") if a.get("name")}
+        assert {a.get("name") for a in inc.iter("arg")} <= declared
     cmake = open(os.path.join(ROOT, "cmake", "ros2.cmake"), encoding="utf-8").read()
     assert "install(DIRECTORY config docs launch rviz udev urdf DESTINATION share/${PROJECT_NAME})" in cmake
     assert all(x in cmake for x in ("scripts/${PROJECT_NAME}", "scripts/mctrl-sim",
                                     "scripts/mctrl-tool", "scripts/mctrl-tour"))
+
+
+@pytest.mark.parametrize("name, extra", [("mctrl.launch.xml", {}), ("sim.launch.xml", {}),
+                                         ("mctrl.launch.xml", {"frame_prefix": "robot1/"})])
+def test_ros2_launch_gives_robot_state_publisher_the_nodes_model(name: str, extra) -> None:
+    """robot_description as a string (type="str": launch would read the XML as YAML
+    otherwise), made from the node's own file and frames."""
+    root = launch(name)
+    args = {a.get("name"): a.get("default") for a in root.findall("arg")}
+    args.update(extra)
+    nodes = {n.get("exec"): n for n in root.iter("node")}
+    rsp = nodes["robot_state_publisher"]
+    assert rsp.get("if") == "$(var robot_state_publisher)" and args["robot_state_publisher"] == "true"
+    assert rsp.get("namespace") == nodes["MCtrlNode"].get("namespace")
+    param = next(p for p in rsp.iter("param") if p.get("name") == "robot_description")
+    assert param.get("type") == "str"
+    robot = ET.fromstring(run_command(param.get("value"), args))
+    mine = check_node(nodes["MCtrlNode"], args)
+    base = substitute(mine.get("base_frame", settings.Settings().base_frame), args)
+    assert robot.find("link").get("name") == base
+    assert {"{}front_left_wheel".format(extra.get("frame_prefix", ""))} <= {
+        l.get("name") for l in robot.iter("link")}
+
+
+def test_ros2_rviz_config_shows_the_model_tf_and_odometry() -> None:
+    with open(os.path.join(ROOT, "rviz", "mctrl.ros2.rviz"), encoding="utf-8") as f:
+        config = yaml.safe_load(f)["Visualization Manager"]
+    displays = {d["Class"]: d for d in config["Displays"]}
+    assert set(displays) == {"rviz_default_plugins/" + k for k in
+                             ("Grid", "RobotModel", "TF", "Odometry")}
+    assert displays["rviz_default_plugins/RobotModel"]["Description Topic"] == {
+        "Depth": 5, "Durability Policy": "Transient Local", "History Policy": "Keep Last",
+        "Reliability Policy": "Reliable", "Value": "/robot_description"}
+    assert displays["rviz_default_plugins/Odometry"]["Topic"]["Value"] == "/" + "odom"
+    assert config["Global Options"]["Fixed Frame"] == settings.Settings().odom_frame
+    with open(os.path.join(ROOT, "rviz", "mctrl.rviz"), encoding="utf-8") as f:
+        ros1 = yaml.safe_load(f)["Visualization Manager"]
+    assert ros1["Views"]["Current"]["Focal Point"] == config["Views"]["Current"]["Focal Point"]
 
 
 def test_ros2_parameter_table_lists_every_parameter_and_says_which_are_live() -> None:

@@ -15,7 +15,7 @@ from helpers import ROOT
 
 #: Subpackages that must import and work without any ROS package.
 ROS_FREE = ("mctrl_node.core", "mctrl_node.common", "mctrl_node.sim", "mctrl_node.tools")
-EXECUTABLES = ["MCtrlNode", "mctrl-sim", "mctrl-tool"]
+EXECUTABLES = ["MCtrlNode", "mctrl-sim", "mctrl-tool", "mctrl-tour"]
 MAX_CLASS_LINES = 200
 
 BLOCK_ROS = r'''
