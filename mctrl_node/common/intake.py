@@ -9,9 +9,9 @@ from __future__ import annotations
 import math
 import threading
 import time
-from typing import Callable, Dict, Iterable, List, Tuple
+from typing import Callable, Dict, Iterable, List, Optional, Tuple
 
-from ..core import chassis, ctrlcmd, kinematics, protocol
+from ..core import chassis, ctrlcmd, description, kinematics, protocol
 from ..core.capture import CaptureWriter
 from ..core.command import Drive
 from ..core.keepalive import KeepaliveWriter
@@ -137,6 +137,20 @@ def settings_warnings(s: Settings) -> List[str]:
         out.append("~max_rpm {} is above the protocol limit; using {}".format(
             s.max_rpm, protocol.RPM_MAX))
     return out
+
+
+def description_warning(text: str, s: Settings) -> Optional[str]:
+    """A robot_description whose wheels differ from what the odometry uses (or that is
+    no URDF): one line that says so and what to do; None when it agrees."""
+    try:
+        lines = description.disagreements(text, s)
+    except description.ModelError as err:
+        lines = [str(err)]
+    if not lines:
+        return None
+    return ("robot_description disagrees with this node's parameters: {}. RViz and "
+            "odometry will not match: make the model with `mctrl-tool urdf` from the "
+            "node's parameter file (docs/description.md)".format("; ".join(lines)))
 
 
 def feedback_warnings(prev, fb: protocol.Feedback) -> List[Warning]:

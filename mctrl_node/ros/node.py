@@ -65,6 +65,7 @@ class MCtrlNode:
     def start(self) -> None:
         for text in intake.settings_warnings(self.settings):
             rospy.logwarn(text)
+        self._check_description()
         rospy.on_shutdown(self.shutdown)
         self.link.start()
         self._subs = [
@@ -80,6 +81,16 @@ class MCtrlNode:
         self.diagnostics.start()
         self.master_watch.start()
         rospy.loginfo(intake.started_line(self.settings, platform.python_version()))
+
+    def _check_description(self) -> None:
+        """The robot_description robot_state_publisher here uses (the nearest one, as it
+        looks it up) against the odometry's geometry."""
+        key = rospy.search_param("robot_description")
+        text = rospy.get_param(key, "") if key else ""
+        if text:
+            warning = intake.description_warning(str(text), self.settings)
+            if warning:
+                rospy.logwarn(warning)
 
     # --- ROS -> wire -------------------------------------------------------------------
     def _on_cmd(self, msg: DriverVelocity) -> None:

@@ -227,3 +227,26 @@ def test_make_view_shows_the_chassis_driving_in_rviz_until_ctrl_c(tmp_path) -> N
 
 def moved(a: Tuple[int, float, float], b: Tuple[int, float, float]) -> bool:
     return b[0] > BODY_PIXELS and math.hypot(b[1] - a[1], b[2] - a[2]) > 20.0
+
+
+# --- a model the node is given ----------------------------------------------------------
+@pytest.mark.parametrize("separation, warned", [(0.5, False), (0.62, True)])
+def test_the_node_says_when_robot_description_disagrees_with_its_odometry(
+        roscore, emu, start_node, separation: float, warned: bool) -> None:
+    import xmlrpc.client
+    from helpers import up
+    master = xmlrpc.client.ServerProxy(roscore.uri)
+    model = description.urdf(Settings(wheel_separation=separation))
+    master.setParam("/mctrl_test", "/robot_description", model)
+    try:
+        node = start_node(emu.path, "115200", "1", "1")
+        up(node, emu)
+    finally:
+        master.deleteParam("/mctrl_test", "/robot_description")
+    line = [ln for ln in node.log().splitlines() if "robot_description" in ln]
+    if warned:
+        assert len(line) == 1, node.log()
+        assert "0.620 m from the other side, ~wheel_separation is 0.500 m" in line[0]
+        assert "mctrl-tool urdf" in line[0]
+    else:
+        assert line == [], line
