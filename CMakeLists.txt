@@ -37,7 +37,8 @@ install(DIRECTORY config docs launch rviz udev urdf DESTINATION ${CATKIN_PACKAGE
 
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
-  roslaunch_add_file_check(launch)
+  # view.launch names rviz, a test dependency only (a robot needs no RViz)
+  roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
   # The pytest suite (test/), as `catkin_make run_tests` and `catkin test` run it, with
   # JUnit XML in the test results folder. The command runs in the devel space's own
   # setup: the build's cached environment was taken before the first build created the
