@@ -44,7 +44,8 @@ check_space() {
       *) fail "$setup finds the package outside the install space: $share" ;;
     esac
     for f in udev/99-mctrl.rules config/mctrl.yaml launch/sim.launch launch/mctrl.launch \
-             launch/Controller-test.launch docs/protocol.md; do
+             launch/Controller-test.launch launch/view.launch urdf/fourdriver.urdf \
+             rviz/mctrl.rviz docs/protocol.md; do
       [ -f "$share/$f" ] || fail "$share/$f is not installed"
     done
     # (output captured first: with pipefail, `cmd | grep -q` fails when grep leaves early)
@@ -64,6 +65,9 @@ check_space() {
     kill -INT -- "-$pid" 2>/dev/null || true
     wait "$pid" || true
     grep -q "keepalive" "$log" || { tail -20 "$log" >&2; fail "roslaunch MCtrlNode sim.launch"; }
+    # its robot_description came from the installed mctrl-tool (roslaunch ran it)
+    grep -q "process\[robot_state_publisher" "$log" \
+      || { tail -20 "$log" >&2; fail "sim.launch did not start robot_state_publisher"; }
     if [ "${2:-}" = demo ]; then
       python3 -m mctrl_node.sim.demo >"$log" 2>&1 || { tail -20 "$log" >&2; fail "the demo"; }
       grep -q "last frame on the wire: .* (stop)" "$log" || fail "the demo did not end on a stop"

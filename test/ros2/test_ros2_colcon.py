@@ -36,23 +36,29 @@ def test_a_clone_in_src_builds_and_runs(tmp_path) -> None:
     out = colcon(tmp_path / "ws", env)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     install = tmp_path / "ws" / "install"
-    for name in ("MCtrlNode", "mctrl-sim", "mctrl-tool"):
+    for name in ("MCtrlNode", "mctrl-sim", "mctrl-tool", "mctrl-tour"):
         assert os.access(str(install / "MCtrlNode" / "lib" / "MCtrlNode" / name), os.X_OK)
     share = install / "MCtrlNode" / "share" / "MCtrlNode"
     for rel in ("config/mctrl.ros2.yaml", "launch/mctrl.launch.xml", "launch/sim.launch.xml",
+                "launch/view.launch.xml", "urdf/fourdriver.urdf", "rviz/mctrl.ros2.rviz",
                 "package.xml"):
         assert (share / rel).is_file(), rel
     assert (install / "dgvmsg" / "share" / "dgvmsg" / "mapping_rules.yaml").is_file()
     standin = os.path.join(os.environ["VIRTUAL_ENV"], "..", "ws", "install", "tf2_msgs",
                            "share", "tf2_msgs", "package.bash")   # as a system's tf2_msgs
-    script = ("source {} && source install/setup.bash && cd / && python3 -c "
+    script = ("source {0} && source install/setup.bash && cd / && python3 -c "
               "'import mctrl_node, dgvmsg.msg; print(mctrl_node.__file__)' && "
-              "{}/MCtrlNode --help".format(standin, install / "MCtrlNode" / "lib" / "MCtrlNode"))
+              "{lib}/MCtrlNode --help && "
+              # what the launch files' $(command ...) runs for robot_state_publisher
+              "{lib}/mctrl-tool urdf --config {share}/config/mctrl.ros2.yaml".format(
+                  standin, lib=install / "MCtrlNode" / "lib" / "MCtrlNode", share=share))
     run = subprocess.run(["bash", "-c", script], cwd=str(tmp_path / "ws"), env=env,
                          capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stdout + run.stderr
     assert str(install) in run.stdout            # the install space's copy, not the clone's
     assert "usage: ros2 run MCtrlNode MCtrlNode" in run.stdout
+    with open(str(share / "urdf" / "fourdriver.urdf"), encoding="utf-8") as f:
+        assert run.stdout.endswith(f.read())      # the installed model, made again
 
 
 def test_without_the_dgvmsg_link_cmake_names_it(tmp_path) -> None:
