@@ -79,8 +79,12 @@ def test_silent_controller_unplug_and_diagnostic_levels(rcl, emu, start_node2) -
         node = start_node2(emu.path, "115200", "1", "1")
         up(node, emu)
         assert wait_until(lambda: diag.level("serial link") == 0, 5.0)
-        assert [diag.level(n) for n in ("motor drivers", "BMS and sensors", "battery",
-                                        "RC override", "bumpers", "commands")] == [0] * 6
+        # the link's OK goes out at once, maybe before the first feedback frame: the
+        # statuses that need one follow with the next array
+        others = ("motor drivers", "BMS and sensors", "battery", "RC override", "bumpers",
+                  "commands")
+        assert wait_until(lambda: [diag.level(n) for n in others] == [0] * 6, 5.0), \
+            [diag.level(n) for n in others]
         assert diag.status("serial link").hardware_id.endswith(emu.path)
         emu.faults.silent = True
         t0 = time.monotonic()
