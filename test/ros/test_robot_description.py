@@ -250,3 +250,11 @@ def test_the_node_says_when_robot_description_disagrees_with_its_odometry(
         assert "mctrl-tool urdf" in line[0]
     else:
         assert line == [], line
+
+
+def test_make_view_without_a_display_says_so_in_one_line() -> None:
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    out = subprocess.run([sys.executable, "-m", "mctrl_node.sim.view"], env=env,
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2 and out.stdout == ""
+    assert out.stderr.count("\n") == 1 and "no display (DISPLAY is not set)" in out.stderr
