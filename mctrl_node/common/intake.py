@@ -145,7 +145,7 @@ def description_warning(text: str, s: Settings) -> Optional[str]:
     try:
         lines = description.disagreements(text, s)
     except description.ModelError as err:
-        lines = [str(err)]
+        return "robot_description {}: RViz cannot show the chassis".format(err)
     if not lines:
         return None
     return ("robot_description disagrees with this node's parameters: {}. RViz and "

@@ -140,30 +140,40 @@ class ModelError(ValueError):
 
 
 def wheel_geometry(text: str, joint_names: Tuple[str, ...]) -> Dict[str, Tuple[
-        Tuple[float, float, float], Optional[float]]]:
+        Tuple[float, ...], Optional[float]]]:
     """For each named joint the model has: its origin and its child link's cylinder
     radius (None without one). Joints in other links' frames are not resolved."""
     try:
         robot = ET.fromstring(text)
     except ET.ParseError as err:
-        raise ModelError("robot_description is not XML: {}".format(err)) from err
+        raise ModelError("is not XML: {}".format(err)) from err
     if robot.tag != "robot":
-        raise ModelError("robot_description is not a URDF (its root is <{}>)".format(robot.tag))
+        raise ModelError("is not a URDF (its root is <{}>)".format(robot.tag))
     links = {link.get("name"): link for link in robot.iter("link")}
     out = {}
     for joint in robot.iter("joint"):
-        if joint.get("name") not in joint_names:
+        name = joint.get("name")
+        if name not in joint_names:
             continue
         origin = joint.find("origin")
-        xyz = tuple(float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None
-                                       else "0 0 0").split())
+        xyz = _numbers(origin.get("xyz", "0 0 0") if origin is not None else "0 0 0", name)
         child = joint.find("child")
         cyl = None
         if child is not None and child.get("link") in links:
             cyl = links[child.get("link")].find("visual/geometry/cylinder")
-        radius = float(cyl.get("radius")) if cyl is not None else None
-        out[joint.get("name")] = (xyz, radius)
+        radius = _numbers(cyl.get("radius", ""), name)[0] if cyl is not None else None
+        out[name] = (xyz, radius)
     return out
+
+
+def _numbers(text: str, joint: str) -> Tuple[float, ...]:
+    try:
+        values = tuple(float(v) for v in text.split())
+    except ValueError:
+        values = ()
+    if not values:
+        raise ModelError("has a number that is not one at joint {}: {!r}".format(joint, text))
+    return values
 
 
 def disagreements(text: str, s: Settings) -> List[str]:

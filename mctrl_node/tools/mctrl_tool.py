@@ -263,7 +263,7 @@ def _check_urdf(path: str, settings, out: TextIO) -> int:
     except OSError as err:
         raise ToolError("cannot read {}: {}".format(path, err.strerror or err)) from None
     except description.ModelError as err:
-        raise ToolError("{}: {}".format(path, err)) from None
+        raise ToolError("{} {}".format(path, err)) from None
     for line in lines:
         print("{}: {}".format(path, line), file=out)
     if not lines:

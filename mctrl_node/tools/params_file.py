@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any, Dict, List
 
-from ..core.settings import FOREIGN_PARAMS, unknown
+from ..core.settings import unknown
 
 ROS2_KEY = "ros__parameters"
 #: The node sections of a ROS 2 file that are the node's, the wildcard first.
@@ -32,7 +32,7 @@ def read_params(path: str) -> Dict[str, Any]:
     if not isinstance(data, dict):
         raise ParamsError("{} holds no parameters".format(path))
     params = _ros2_section(data) if _is_ros2(data) else dict(data)
-    bad = [n for n in unknown(params) if n not in FOREIGN_PARAMS]
+    bad = unknown(params)
     if bad:
         raise ParamsError("{}: unknown parameter {} (a typo?)".format(path, ", ".join(bad)))
     return params

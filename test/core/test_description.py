@@ -80,7 +80,12 @@ def test_the_wheel_mark_turns_with_the_wheel_and_no_number_is_negative_zero() ->
     assert float(visuals[0].find("origin").get("rpy").split()[0]) == pytest.approx(math.pi / 2)
 
 
-@pytest.mark.parametrize("text, why", [("not xml <", "not XML"), ("<sdf/>", "not a URDF")])
+@pytest.mark.parametrize("text, why", [
+    ("not xml <", "not XML"), ("<sdf/>", "not a URDF"),
+    ('<robot><joint name="rear_left_wheel_joint"><origin xyz="0 a 0"/></joint></robot>',
+     "not one at joint rear_left_wheel_joint"),
+    ('<robot><link name="w"><visual><geometry><cylinder/></geometry></visual></link>'
+     '<joint name="rear_left_wheel_joint"><child link="w"/></joint></robot>', "not one")])
 def test_a_description_that_is_not_a_urdf_is_refused(text: str, why: str) -> None:
     with pytest.raises(description.ModelError, match=why):
         description.disagreements(text, Settings())

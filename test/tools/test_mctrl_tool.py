@@ -206,6 +206,18 @@ def test_urdf_mistakes_are_one_line(args, needle) -> None:
     assert out.stderr.count("\n") == 1 and needle in out.stderr, out.stderr
 
 
+def test_urdf_check_of_a_broken_model_is_one_line(tmp_path) -> None:
+    bad = tmp_path / "bad.urdf"
+    bad.write_text('<robot name="x"><joint name="front_left_wheel_joint" type="continuous">'
+                   '<origin xyz="0 0.25 x"/></joint></robot>')
+    out = run("urdf", "--check", str(bad))
+    assert out.returncode == 1 and out.stdout == "" and out.stderr.count("\n") == 1
+    assert "bad.urdf has a number that is not one at joint front_left_wheel_joint" in out.stderr
+    (tmp_path / "not.urdf").write_text("<robot")
+    out = run("urdf", "--check", str(tmp_path / "not.urdf"))
+    assert out.returncode == 1 and "not.urdf is not XML" in out.stderr
+
+
 def test_urdf_refuses_a_file_with_a_typo(tmp_path) -> None:
     conf = tmp_path / "typo.yaml"
     conf.write_text("/**:\n  ros__parameters:\n    wheel_diamter: 0.3\n")
