@@ -83,3 +83,10 @@ def ctrl(rosclient):
     """A /CtrlCmd publisher of this test process."""
     from dgvmsg.msg import DriverVelocity
     return rosclient.Publisher("/CtrlCmd", DriverVelocity, queue_size=10, tcp_nodelay=True)
+
+
+@pytest.fixture(scope="module")
+def cmd_vel(rosclient):
+    """A /cmd_vel publisher of this test process."""
+    from geometry_msgs.msg import Twist
+    return rosclient.Publisher("/cmd_vel", Twist, queue_size=1, tcp_nodelay=True)

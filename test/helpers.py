@@ -156,6 +156,14 @@ def cmd(pub, *pairs) -> None:
     pub.publish(DriverVelocity(driver=[DriverNode(add=a, VRPM=v) for a, v in pairs]))
 
 
+def twist(v: float, w: float):
+    """A ROS 1 cmd_vel message: forward ``v`` m/s, turning ``w`` rad/s."""
+    from geometry_msgs.msg import Twist
+    t = Twist()
+    t.linear.x, t.angular.z = v, w
+    return t
+
+
 def frames_since(emu: emulator.Emulator, t: float) -> List[str]:
     return [p.hexdump(c.encode()) for c in emu.commands_since(t)]
 

@@ -15,7 +15,7 @@ from typing import Dict, List, Tuple
 
 import pytest
 
-from helpers import ROOT, wait_until
+from helpers import ROOT, twist, wait_until
 from mctrl_node.core import description
 from mctrl_node.core.settings import Settings
 from mctrl_node.sim import harness, tour
@@ -107,6 +107,11 @@ class Collect:
             return [(self.joints[k], self.tf[k]) for k in sorted(self.tf)
                     if k in self.joints and len(self.tf[k]) == 4]
 
+    def standing(self) -> bool:
+        """The last two matched joint states are the same: the wheels stopped."""
+        pairs = self.matched()
+        return len(pairs) > 2 and pairs[-1][0] == pairs[-2][0]
+
     def close(self) -> None:
         for s in self.subs:
             s.unregister()
@@ -130,7 +135,7 @@ def test_tf_has_the_wheels_at_the_models_offsets_turning_as_the_encoders_count(
             cmd_vel.publish(twist(0.4, 0.0 if time.monotonic() < end - 1.0 else 1.0))
             time.sleep(0.05)
         cmd_vel.publish(twist(0.0, 0.0))
-        time.sleep(0.5)
+        assert wait_until(seen.standing, 5.0), "the wheels did not stop"   # all of it is in
     finally:
         seen.close()
         stop(proc, roscore)
@@ -148,19 +153,6 @@ def test_tf_has_the_wheels_at_the_models_offsets_turning_as_the_encoders_count(
     travel = {j: last[j] - first[j] for j in first}
     assert all(v > 2.0 for v in travel.values()), travel      # > 2 rad: 0.26 m forward
     assert travel["front_right_wheel_joint"] > travel["front_left_wheel_joint"] + 0.5  # left turn
-
-
-def twist(v: float, w: float):
-    from geometry_msgs.msg import Twist
-    t = Twist()
-    t.linear.x, t.angular.z = v, w
-    return t
-
-
-@pytest.fixture(scope="module")
-def cmd_vel(rosclient):
-    from geometry_msgs.msg import Twist
-    return rosclient.Publisher("/cmd_vel", Twist, queue_size=1, tcp_nodelay=True)
 
 
 # --- RViz, headless ------------------------------------------------------------------

@@ -15,7 +15,7 @@ import pytest
 from helpers import ROOT, wait_until
 from mctrl_node.core import kinematics, protocol as p
 from mctrl_node.sim import emulator
-from helpers import NodeProcess, StalledSubscriber, sides_since, up
+from helpers import NodeProcess, StalledSubscriber, sides_since, twist, up
 from mctrl_node.sim import harness
 
 GEO = kinematics.Geometry()
@@ -45,19 +45,6 @@ class Latest:
 
     def close(self) -> None:
         self.sub.unregister()
-
-
-@pytest.fixture(scope="module")
-def cmd_vel(rosclient):
-    from geometry_msgs.msg import Twist
-    return rosclient.Publisher("/cmd_vel", Twist, queue_size=1, tcp_nodelay=True)
-
-
-def twist(v: float, w: float):
-    from geometry_msgs.msg import Twist
-    t = Twist()
-    t.linear.x, t.angular.z = v, w
-    return t
 
 
 def drive_for(pub, v: float, w: float, seconds: float, rate: float = 20.0) -> None:
