@@ -13,14 +13,19 @@ from typing import Any, Callable, Dict, List, Sequence, Tuple
 from . import chassis, protocol
 
 
+#: The vendor's package, executable and node name, the same on both generations.
+NODE_NAME = "MCtrlNode"
+
+
 def usage(launcher: str, more: str = "") -> str:
     """The usage line, as ``launcher`` (rosrun, ros2 run) starts the node."""
-    return ("usage: {} MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]]{}"
+    return ("usage: {} {} {} [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]]{}"
             "  (defaults: /dev/ttyUSB0 115200 1 1; DIR: 1 = as commanded, -1 or 0 = inverted)"
-            .format(launcher, " " + more if more else ""))
+            .format(launcher, NODE_NAME, NODE_NAME, " " + more if more else ""))
 
 
 USAGE = usage("rosrun")
+USAGE_ROS2 = usage("ros2 run", "[--ros-args -p NAME:=VALUE ... --params-file FILE]")
 POSITIONAL = ("port", "baud", "left_dir", "right_dir")
 #: Safe to change while the node runs (ROS 2: ``ros2 param set``); the rest need a restart.
 LIVE = ("max_rpm", "cmd_timeout", "max_linear_velocity", "max_angular_velocity",

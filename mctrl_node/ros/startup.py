@@ -16,9 +16,8 @@ import yaml
 
 from ..core import settings
 from ..core.link import LinkError, open_port
-from ..core.settings import UsageError
-
-NODE_NAME = "MCtrlNode"
+from ..common.parameters import private_words
+from ..core.settings import NODE_NAME, UsageError
 
 
 def read_private_params() -> Dict[str, Any]:
@@ -42,24 +41,11 @@ def wait_for_master(poll: float = 1.0) -> None:
         time.sleep(poll)
 
 
-def command_line_params(full_argv: Sequence[str]) -> Dict[str, Any]:
-    """The ``_name:=value`` private parameters of a command line, as rospy reads them."""
-    private: Dict[str, Any] = {}
-    for a in full_argv[1:]:
-        if a.startswith("_") and not a.startswith("__") and ":=" in a:
-            key, value = a[1:].split(":=", 1)
-            try:
-                private[key] = yaml.safe_load(value)
-            except yaml.YAMLError:
-                private[key] = value
-    return private
-
-
 def early_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Tuple[str, int]:
     """The port and baud this node will use, found before it registers with the master:
     positional argument, then ``_port:=`` on the command line, then ~port on the
     parameter server, then the default (the same order init_node and make_settings use)."""
-    private = command_line_params(full_argv)
+    private = private_words(full_argv[1:])
     name = rosgraph.names.load_mappings(full_argv).get("__name", NODE_NAME)
     full = rosgraph.names.ns_join(rosgraph.names.get_ros_namespace(argv=full_argv), name)
     master = rosgraph.Master(full)

@@ -17,6 +17,7 @@ from typing import List, Optional, TextIO
 
 from ..core import chassis, protocol as p
 from ..core.link import LinkError, SerialLink, Tap
+from ..core.settings import NODE_NAME
 from .explain import FrameError, explain, is_bad, lost_drivers
 
 #: How often ``drive`` repeats its frame: the keepalive the manual recommends, s.
@@ -240,7 +241,7 @@ def cmd_urdf(args: argparse.Namespace, out: TextIO) -> int:
     from ..core.settings import UsageError, make_settings
     from .params_file import ParamsError, overrides, read_params
     try:
-        params = read_params(args.config) if args.config else {}
+        params = read_params(args.config, args.node) if args.config else {}
         params.update(overrides(args.set))
         settings = make_settings(params, {})
     except (ParamsError, UsageError) as err:
@@ -341,6 +342,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="a parameter over the file's, as the node's _NAME:=VALUE")
     ur.add_argument("-c", "--config", metavar="FILE",
                     help="the node's parameter file (config/mctrl.yaml or mctrl.ros2.yaml)")
+    ur.add_argument("--node", default="/" + NODE_NAME, metavar="NAME",
+                    help="the node's full name, whose sections of a ROS 2 file count, as "
+                    "rcl matches them (%(default)s; /robot1/MCtrlNode in a namespace)")
     ur.add_argument("--frame-prefix", default="", metavar="PREFIX",
                     help="before every link name but base_frame's, e.g. robot1/")
     ur.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")

@@ -1,59 +1,39 @@
 """The node's parameters from a parameter file, as the node would read them.
 
 A ROS 1 file (config/mctrl.yaml: the private parameters at the top) or a ROS 2 one
-(config/mctrl.ros2.yaml: ``/**`` or ``MCtrlNode`` over ``ros__parameters``), and
-``NAME:=VALUE`` words read as ``rosparam`` and ``_NAME:=VALUE`` read their values.
+(config/mctrl.ros2.yaml: node sections over ``ros__parameters``, matched to the node's
+fully qualified name by rcl's rules: ``common.parameters``), and ``NAME:=VALUE`` words
+read as ``rosparam`` and ``_NAME:=VALUE`` read their values.
 """
 from __future__ import annotations
 
 from typing import Any, Dict, List
 
-from ..core.settings import unknown
+from ..common.parameters import NODE_NAME, file_parameters, yaml_value
+from ..core.settings import UsageError, unknown
 
-ROS2_KEY = "ros__parameters"
-#: The node sections of a ROS 2 file that are the node's, the wildcard first.
-ROS2_NODES = ("/**", "MCtrlNode", "/MCtrlNode")
+DEFAULT_NODE = "/" + NODE_NAME
 
 
 class ParamsError(Exception):
     """A parameter file or override that cannot be used: one line for the user."""
 
 
-def read_params(path: str) -> Dict[str, Any]:
-    """The node's parameters in ``path``; unknown names are an error (a typo)."""
-    import yaml
+def read_params(path: str, node: str = DEFAULT_NODE) -> Dict[str, Any]:
+    """Node ``node``'s parameters in ``path``; unknown names are an error (a typo)."""
+    fqn = node if node.startswith("/") else "/" + node
     try:
-        with open(path, encoding="utf-8") as f:
-            data = yaml.safe_load(f)
-    except OSError as err:
-        raise ParamsError("cannot read {}: {}".format(path, err.strerror or err)) from None
-    except yaml.YAMLError as err:
-        raise ParamsError("{} is not YAML: {}".format(path, str(err).splitlines()[0])) from None
-    if not isinstance(data, dict):
-        raise ParamsError("{} holds no parameters".format(path))
-    params = _ros2_section(data) if _is_ros2(data) else dict(data)
+        params = file_parameters(path, fqn)
+    except UsageError as err:
+        raise ParamsError(str(err)) from err
     bad = unknown(params)
     if bad:
         raise ParamsError("{}: unknown parameter {} (a typo?)".format(path, ", ".join(bad)))
     return params
 
 
-def _is_ros2(data: Dict[str, Any]) -> bool:
-    return any(isinstance(v, dict) and ROS2_KEY in v for v in data.values())
-
-
-def _ros2_section(data: Dict[str, Any]) -> Dict[str, Any]:
-    params: Dict[str, Any] = {}
-    for node in ROS2_NODES:
-        section = data.get(node)
-        if isinstance(section, dict):
-            params.update(section.get(ROS2_KEY) or {})
-    return params
-
-
 def overrides(words: List[str]) -> Dict[str, Any]:
     """``NAME:=VALUE`` (or ``_NAME:=VALUE``) words as parameters, values read as YAML."""
-    import yaml
     out: Dict[str, Any] = {}
     for word in words:
         name, sep, value = word.partition(":=")
@@ -62,8 +42,5 @@ def overrides(words: List[str]) -> Dict[str, Any]:
         name = name.lstrip("_~")
         if unknown({name: None}):
             raise ParamsError("unknown parameter {!r} (a typo?)".format(name))
-        try:
-            out[name] = yaml.safe_load(value) if value else ""
-        except yaml.YAMLError:
-            out[name] = value
+        out[name] = yaml_value(value)
     return out
