@@ -8,15 +8,18 @@
   <arg name="rate" default="20" description="feedback frames per second"/>
   <arg name="params_file" default="$(find-pkg-share MCtrlNode)/config/mctrl.ros2.yaml" description="parameter file"/>
   <arg name="robot_state_publisher" default="true" description="publish the model's TF (wheels) and robot_description from the parameter file"/>
+  <arg name="use_sim_time" default="false" description="stamp with /clock (a simulator's or a bag's time); the safety clocks stay monotonic"/>
 
   <executable cmd="$(find-pkg-prefix MCtrlNode)/lib/MCtrlNode/mctrl-sim --link $(var link) --rate $(var rate)"
               name="mctrl_sim" output="screen"/>
   <node pkg="MCtrlNode" exec="MCtrlNode" name="MCtrlNode" output="screen"
         args="$(var link) 115200 1 1">
     <param from="$(var params_file)"/>
+    <param name="use_sim_time" value="$(var use_sim_time)"/>
   </node>
   <node if="$(var robot_state_publisher)" pkg="robot_state_publisher" exec="robot_state_publisher"
         name="robot_state_publisher">
     <param name="robot_description" type="str" value="$(command '$(find-pkg-prefix MCtrlNode)/lib/MCtrlNode/mctrl-tool urdf --config $(var params_file)')"/>
+    <param name="use_sim_time" value="$(var use_sim_time)"/>
   </node>
 </launch>

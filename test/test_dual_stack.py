@@ -13,6 +13,7 @@ import pytest
 import yaml
 
 from helpers import ROOT
+from mctrl_node.common import parameters
 from mctrl_node.core import settings
 
 #: The ROS 2 definitions (rosidl takes lower-case field names only).
@@ -155,6 +156,9 @@ def check_node(node: ET.Element, args: Dict[str, str]) -> Dict[str, str]:
         if node.get("args"):
             settings.positional(["MCtrlNode"] + shlex.split(substitute(node.get("args"), args)))
         for name, value in given.items():
+            if name in parameters.RCLPY_OWN:
+                settings.flag(substitute(value, args), name)
+                continue
             assert name in settings.PARAM_NAMES, name
             settings.make_settings({name: substitute(value, args)}, {})
         return given
@@ -231,7 +235,7 @@ def test_ros2_rviz_config_shows_the_model_tf_and_odometry() -> None:
 
 def test_ros2_parameter_table_lists_every_parameter_and_says_which_are_live() -> None:
     text = open(os.path.join(ROOT, "docs", "ros2.md"), encoding="utf-8").read()
-    for name in settings.PARAM_NAMES + ("diagnostic_period",):
+    for name in settings.PARAM_NAMES + tuple(p[0] for p in parameters.ros2_only()):
         row = re.search(r"^\| `{}` \|.*\| (live|restart) \|".format(name), text, re.M)
         assert row, name
         assert (row.group(1) == "live") == (name in settings.LIVE), name

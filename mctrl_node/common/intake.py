@@ -70,11 +70,18 @@ class Intake:
             out.append(("disabled", "CtrlCmd " + DISABLED))
         return out
 
-    def cmd_vel(self, v: float, w: float, now: float) -> List[Warning]:
-        """``linear.x`` and ``angular.z`` of one cmd_vel message."""
+    def cmd_vel(self, v: float, w: float, now: float,
+                age: Optional[float] = None) -> List[Warning]:
+        """``linear.x`` and ``angular.z`` of one cmd_vel message; ``age``, a stamped
+        one's age by the node's clock (s): older than the command timeout, not obeyed."""
         if not (math.isfinite(v) and math.isfinite(w)):
             return [("nonfinite", "cmd_vel: rejected a non-finite command (linear.x={}, "
                      "angular.z={})".format(v, w))]
+        timeout = self.drive.cmd_timeout
+        if age is not None and 0 < timeout < age:
+            return [("stale", "cmd_vel: ignored a command stamped {:.3f} s ago, older than "
+                     "cmd_timeout ({} s): is the publisher's clock this node's (use_sim_time, "
+                     "clocks in step)?".format(age, timeout))]
         if self.drive.set_body_velocity(v, w, now):
             self.writer.poke()
             return []

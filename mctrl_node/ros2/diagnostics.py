@@ -3,7 +3,7 @@ schedule of ``common.schedule`` (diagnostic_updater has no wheel here, and its R
 form names each status ``node: status`` with a hardware id, as this does)."""
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
@@ -20,16 +20,19 @@ def to_message(st: Status, node_name: str, hardware_id: str) -> DiagnosticStatus
 
 
 class Diagnostics:
-    """Publishes the tasks on /diagnostics from the schedule's thread."""
+    """Publishes the tasks on /diagnostics from the schedule's thread, then runs ``tick``
+    there (the node's slow checks ride on this wakeup instead of one of their own)."""
 
     def __init__(self, node: Node, tasks: Tasks, period: float,
-                 now: Callable[[], object]) -> None:
+                 now: Callable[[], object], tick: Optional[Callable[[], None]] = None) -> None:
         self.tasks = tasks
+        self._tick = tick
         self._name = node.get_name()
         self._hardware_id = "F407 motion controller on {}".format(tasks.s.port)
         self._now = now
-        self._pub = node.create_publisher(DiagnosticArray, "/diagnostics", qos.STATE,
-                                          event_callbacks=qos.NO_EVENTS)
+        self._pub = node.create_publisher(DiagnosticArray, "/diagnostics", qos.own(qos.STATE),
+                                          event_callbacks=qos.NO_EVENTS,
+                                          qos_overriding_options=qos.overridable())
         self.schedule = Schedule(tasks, period, tasks.s.feedback_timeout, self._publish)
         self.start, self.stop = self.schedule.start, self.schedule.stop
         self.poke, self.on_frame = self.schedule.poke, self.schedule.on_frame
@@ -39,3 +42,5 @@ class Diagnostics:
                                       for st in self.tasks.all()])
         msg.header.stamp = self._now()
         self._pub.publish(msg)
+        if self._tick is not None:
+            self._tick()

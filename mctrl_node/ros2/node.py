@@ -14,31 +14,37 @@ import signal
 import sys
 import threading
 import time
-from typing import Any, List, Optional
+from typing import Any, Callable, List, Optional
 
 import rclpy
 import rclpy.parameter
 import serial
 from dgvmsg.msg import DriverVelocity
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import Twist, TwistStamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.exceptions import InvalidParameterTypeException
 from rclpy.node import Node
+from rclpy.qos_overriding_options import InvalidQosOverridesError
 from rclpy.signals import SignalHandlerOptions
 from std_srvs.srv import Empty, SetBool
 
 from ..common import intake
+from ..common import parameters
 from ..common.driver import DriverCore, open_capture
 from ..common.status import Tasks
 from ..core import protocol
 from ..core.capture import CaptureWriter
 from ..core.link import LinkError, open_port
-from ..core.settings import Settings, UsageError, make_settings, positional, unknown, usage
-from . import args as cli, params, qos
+from ..core.settings import USAGE_ROS2, Settings, UsageError, make_settings, positional
+from . import params, qos
 from .diagnostics import Diagnostics
 from .state import StatePublisher
+from .watch import CommandTypeWatch
 
-USAGE = usage("ros2 run", "[--ros-args -p NAME:=VALUE ... --params-file FILE]")
+USAGE = USAGE_ROS2
+CMD_VEL = "cmd_vel"
+NS = 1_000_000_000
 #: What ends the node: Ctrl-C, a kill, the terminal closing; SIGUSR1 is our own "stop".
 EXIT_SIGNALS = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGUSR1}
 
@@ -89,11 +95,22 @@ class Driver:
         self.feedback: Optional[protocol.Feedback] = None
         self._shut = False
         self._clock = node.get_clock()
-        self.state = StatePublisher(node, s, self.odometry)
-        self.diagnostics = Diagnostics(
-            node, Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
-                        lambda: 0),
-            float(node.get_parameter("diagnostic_period").value), self._now)
+        self._poke_diagnostics: Callable[[], None] = lambda: None   # until they exist
+        self.stamped = bool(node.get_parameter(parameters.STAMPED_CMD_VEL).value)
+        self.type_watch = CommandTypeWatch(
+            node, CMD_VEL, TwistStamped if self.stamped else Twist,
+            "Set {}:={}".format(parameters.STAMPED_CMD_VEL, str(not self.stamped).lower()))
+        try:
+            self.state = StatePublisher(node, s, self.odometry)
+            self.diagnostics = Diagnostics(
+                node, Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
+                            lambda: 0),
+                float(node.get_parameter("diagnostic_period").value), self._now,
+                self._on_diagnostics)
+            self._poke_diagnostics = self.diagnostics.poke
+        except (InvalidQosOverridesError, InvalidParameterTypeException):
+            self.core.close()      # a stop frame, the port released: the node will not run
+            raise
         self.live = params.LiveParameters(node, lambda: self.settings, self._apply)
 
     def start(self) -> None:
@@ -102,7 +119,10 @@ class Driver:
         self.link.start()
         n = self.node
         n.create_subscription(DriverVelocity, "CtrlCmd", self._on_cmd, qos.COMMAND)
-        n.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, qos.COMMAND)
+        if self.stamped:
+            n.create_subscription(TwistStamped, CMD_VEL, self._on_cmd_vel_stamped, qos.COMMAND)
+        else:
+            n.create_subscription(Twist, CMD_VEL, self._on_cmd_vel, qos.COMMAND)
         n.create_service(SetBool, "~/set_motors_enabled", self._on_set_enabled)
         n.create_service(Empty, "~/reset_odometry", self._on_reset_odometry)
         self.diagnostics.start()
@@ -122,6 +142,19 @@ class Driver:
 
     def _on_cmd_vel(self, msg: Twist) -> None:
         self._warn(self.intake.cmd_vel(msg.linear.x, msg.angular.z, time.monotonic()))
+
+    def _on_cmd_vel_stamped(self, msg: TwistStamped) -> None:
+        stamp = msg.header.stamp
+        age = None
+        if stamp.sec or stamp.nanosec:    # a zero stamp is "now", as diff_drive_controller
+            age = (self._clock.now().nanoseconds - stamp.sec * NS - stamp.nanosec) / NS
+        t = msg.twist
+        self._warn(self.intake.cmd_vel(t.linear.x, t.angular.z, time.monotonic(), age))
+
+    def _on_diagnostics(self) -> None:
+        """Once per diagnostics period, on its thread: the graph checks."""
+        for text in self.type_watch.check():
+            self.log.warning(text)
 
     def _on_set_enabled(self, req: Any, resp: Any) -> Any:
         resp.message = self.intake.set_enabled(bool(req.data), time.monotonic())
@@ -145,7 +178,7 @@ class Driver:
     def _on_connection(self, up: bool) -> None:
         if up:
             self.writer.poke()   # first frame at once: a stop, until a fresh command
-        self.diagnostics.poke()
+        self._poke_diagnostics()
 
     # --- wire -> ROS -------------------------------------------------------------------
     def _on_frame(self, fb: protocol.Feedback, t: float) -> None:
@@ -191,14 +224,14 @@ def main(argv: Optional[List[str]] = None) -> int:
         if hasattr(stream, "reconfigure"):
             stream.reconfigure(line_buffering=True)
     full = list(sys.argv if argv is None else argv)
-    user, ros = cli.split(full)
+    user, ros = parameters.split(full)
     if user[:1] in (["-h"], ["--help"]):
         print(USAGE)
         return 0
     try:
         given = positional([full[0]] + user)
         make_settings({}, given)          # the command line first, before any ROS
-        early = cli.overrides(ros)
+        early = parameters.RosArguments(ros).parameters()
     except UsageError as err:
         return fail("{}. {}".format(err, USAGE), 2)
     # Signals go to the main thread's sigwait only (threads started from now on inherit
@@ -227,9 +260,23 @@ def node_settings(node: Node, given: dict) -> Settings:
     return make_settings(values, given)
 
 
+def warn_undeclared(node: Node, early: dict) -> None:
+    """Parameters given to this node that nobody declared (rclpy's own, such as
+    use_sim_time, and the QoS overrides of our publishers are declared): typos."""
+    log = node.get_logger()
+    for name in sorted(n for n in early if not node.has_parameter(n)):
+        if name.startswith(qos.OVERRIDES_PREFIX):
+            log.warning("{} is not applied: only the state publishers' history, depth and "
+                        "reliability may be overridden (docs/ros2.md, QoS overrides)"
+                        .format(name))
+        else:
+            log.warning("unknown parameter {} is ignored (a typo? see "
+                        "config/mctrl.ros2.yaml)".format(name))
+
+
 def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
     """The node: declare and check the parameters, then spin until a signal."""
-    node = rclpy.create_node(cli.NODE_NAME, parameter_overrides=[
+    node = rclpy.create_node(parameters.NODE_NAME, parameter_overrides=[
         rclpy.parameter.Parameter(k, value=v) for k, v in typed(given).items()])
     try:
         settings = node_settings(node, given)
@@ -238,16 +285,17 @@ def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
         if opened is not None:
             opened.close()
         return fail("{}. {}".format(err, USAGE), 2)
-    for name in unknown(early):
-        node.get_logger().warning("unknown parameter {} is ignored (a typo? see "
-                                  "config/mctrl.ros2.yaml)".format(name))
     sys.setswitchinterval(0.001)   # the keepalive writer's turn at the GIL (see ros.node)
     try:
         capture = open_capture(settings, node.get_logger().info)
     except OSError as err:
         return fail("cannot write the capture file {}: {} (check the capture parameter)"
                     .format(settings.capture, err.strerror or err), 1)
-    driver = Driver(node, settings, opened, capture)
+    try:
+        driver = Driver(node, settings, opened, capture)
+    except (InvalidQosOverridesError, InvalidParameterTypeException) as err:
+        return fail("bad QoS override: {}. {}".format(err, USAGE), 2)
+    warn_undeclared(node, early)
     spinner = Spinner(node)
     try:
         driver.start()

@@ -12,11 +12,10 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 from rclpy.exceptions import InvalidParameterTypeException, ParameterException
 from rclpy.node import Node
 
+from ..common.parameters import ros2_only
 from ..core import protocol, settings
 from ..core.settings import LIVE, Settings, UsageError
 
-#: Not in the table: the diagnostics period (on ROS 1, diagnostic_updater's parameter).
-DIAGNOSTIC_PERIOD = ("diagnostic_period", 1.0, "s", "period of /diagnostics")
 BIG = sys.float_info.max
 #: Ranges a descriptor can state, by the table's check.
 RANGES: Dict[Callable[..., Any], Any] = {
@@ -69,7 +68,7 @@ def declare(node: Node) -> Dict[str, Any]:
     wrong type, with what to write instead."""
     checks = {f.name: f.metadata["check"] for f in dataclasses.fields(Settings)}
     values: Dict[str, Any] = {}
-    for name, default, unit, doc in settings.describe() + [DIAGNOSTIC_PERIOD]:
+    for name, default, unit, doc in settings.describe() + ros2_only():
         default = list(default) if isinstance(default, tuple) else default
         try:
             p = node.declare_parameter(name, default, descriptor(name, default, unit, doc,

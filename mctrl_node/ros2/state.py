@@ -32,10 +32,13 @@ class StatePublisher(state.StateFeed):
     """Every topic the feedback frames feed."""
 
     def __init__(self, node: Node, s: Settings, odometry: EncoderOdometry) -> None:
-        def pub(cls: type, name: str, profile: Any) -> Any:
-            return node.create_publisher(cls, name, profile, event_callbacks=qos.NO_EVENTS)
+        def pub(cls: type, name: str, profile: Any, overridable: bool = True) -> Any:
+            return node.create_publisher(
+                cls, name, qos.own(profile), event_callbacks=qos.NO_EVENTS,
+                qos_overriding_options=qos.overridable() if overridable else None)
         topics: Dict[str, Any] = {name: pub(cls, name, profile) for name, cls, profile in TOPICS}
-        topics.update({name: pub(Bool, name, qos.LATCHED) for name, _ in messages.FLAGS})
+        topics.update({name: pub(Bool, name, qos.LATCHED, overridable=False)
+                       for name, _ in messages.FLAGS})
         if s.publish_tf:
             topics[state.TF] = pub(TFMessage, state.TF, qos.TF)
         super().__init__(s, odometry, TYPES, topics, lambda p: p.get_subscription_count() > 0)

@@ -66,3 +66,28 @@ def drive_until(emu: emulator.Emulator, pub, rpm: int, timeout: float = 10.0) ->
             return hit[0]
         time.sleep(0.05)
     raise AssertionError("the wire never carried {} RPM".format(rpm))
+
+
+def twist_publisher(node, stamped: bool, topic: str = "/cmd_vel"):
+    """A cmd_vel publisher of either type (on a node of its own participant: DDS refuses
+    two types on one topic within one)."""
+    from geometry_msgs.msg import Twist, TwistStamped
+    from mctrl_node.ros2 import qos
+    return node.create_publisher(TwistStamped if stamped else Twist, topic, qos.COMMAND)
+
+
+def send_twist(node, pub, v: float, w: float = 0.0, age: float = 0.0, zero: bool = False):
+    """One cmd_vel of the publisher's type; a stamped one ``age`` s old by the test's
+    clock (the node's, with wall time on both), or with a zero stamp."""
+    from geometry_msgs.msg import Twist, TwistStamped
+    from rclpy.duration import Duration
+    if pub.msg_type is Twist:
+        msg = Twist()
+        twist = msg
+    else:
+        msg = TwistStamped()
+        twist = msg.twist
+        if not zero:
+            msg.header.stamp = (node.get_clock().now() - Duration(seconds=age)).to_msg()
+    twist.linear.x, twist.angular.z = v, w
+    pub.publish(msg)

@@ -167,7 +167,8 @@ def test_non_finite_cmd_vel_is_rejected(rcl, emu, start_node2) -> None:
     from geometry_msgs.msg import Twist
     from mctrl_node.ros2 import qos
     vel = rcl.node.create_publisher(Twist, "/cmd_vel", qos.COMMAND)
-    node = start_node2(emu.path, "115200", "1", "1")
+    node = start_node2(emu.path, "115200", "1", "1", "--ros-args",
+                       "-p", "enable_stamped_cmd_vel:=false")    # Kilted's default is true
     up(node, emu, vel)
     good = Twist()
     good.linear.x = 0.3
