@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import importlib
 import sys
-from typing import NoReturn
+from typing import NoReturn, Optional
 
 HINTS = {
     "serial": "install python3-serial (apt) or pyserial (pip)",
@@ -18,8 +18,15 @@ HINTS = {
 }
 
 
-def run(command: str, module: str) -> NoReturn:
-    """Import ``module`` and exit with its ``main()``'s status."""
+HELP = ("-h", "--help")
+
+
+def run(command: str, module: str, usage: Optional[str] = None) -> NoReturn:
+    """Import ``module`` and exit with its ``main()``'s status; given a ``usage``, a first
+    argument -h or --help prints it before anything is imported (no ROS needed)."""
+    if usage is not None and sys.argv[1:2] and sys.argv[1] in HELP:
+        print(usage)
+        sys.exit(0)
     try:
         main = importlib.import_module(module).main
     except ImportError as err:

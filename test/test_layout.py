@@ -111,12 +111,16 @@ def test_scripts_holds_only_the_installed_executables() -> None:
         assert len(text.splitlines()) <= 10, name   # a shim; the code is in mctrl_node
 
 
-@pytest.mark.parametrize("name,module", [("mctrl-sim", "--help"), ("mctrl-tool", "--help")])
-def test_executables_run_from_a_clone_with_the_system_python(name: str, module: str) -> None:
-    out = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", name), module],
-                         capture_output=True, text=True, timeout=60, cwd="/")
+@pytest.mark.parametrize("generation", ["1", "2"])
+@pytest.mark.parametrize("name", EXECUTABLES)
+def test_every_executable_answers_help_with_no_ros_running(name: str, generation: str) -> None:
+    """--help prints the usage and exits 0 at once, whatever ROS is (not) there: no
+    master to wait for (ROS_MASTER_URI names a port nobody listens on), no DDS."""
+    env = dict(os.environ, ROS_VERSION=generation, ROS_MASTER_URI="http://127.0.0.1:9")
+    out = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", name), "--help"],
+                         capture_output=True, text=True, timeout=30, cwd="/", env=env)
     assert out.returncode == 0, out.stderr
-    assert "usage: " + name in out.stdout
+    assert out.stdout.startswith("usage: ") and name in out.stdout.splitlines()[0], out.stdout
 
 
 def classes(tree: ast.AST) -> Iterator[Tuple[str, int]]:
