@@ -4,7 +4,7 @@ RUN := bash dev/rosenv
 PYTEST := .venv/bin/python -m pytest
 
 .PHONY: setup demo sim view test test-debian13 test-py38 test-build-tools bench soak clean \
-  setup-ros2 demo-ros2 sim-ros2 test-ros2
+  setup-ros2 demo-ros2 sim-ros2 test-ros2 test-ros2-fresh
 
 setup:
 	@bash dev/setup.sh
@@ -58,3 +58,7 @@ sim-ros2: setup-ros2
 
 test-ros2: setup-ros2
 	@$(RUN2) python3 -m pytest test
+
+# The README's ROS 2 commands in a fresh Debian 12 root, nothing of ROS 1 before them.
+test-ros2-fresh:
+	@bash dev/legs/ros2_fresh.sh

@@ -39,7 +39,7 @@ ROS_WHEELS="rclpy rmw-fastrtps-cpp rmw-implementation std-msgs geometry-msgs nav
   rosidl-pycommon python-cmake-module fastrtps-cmake-module"
 OTHER_WHEELS="catkin_pkg numpy colcon-common-extensions pyserial pyyaml pytest hypothesis
   rosbags matplotlib vermin"
-APT_PKGS="python3-dev python3-venv cmake g++ make tmux"
+APT_PKGS="python3-dev python3-venv cmake g++ make tmux python3-serial python3-yaml"
 
 # --- 0. the system's tools ---------------------------------------------------------------
 need=""
