@@ -37,8 +37,8 @@ clean:
 
 bench: setup setup-ros2
 	@bash dev/bench_setup.sh
-	@$(RUN) .venv/bin/python bench/bench.py
-	@$(RUN2) python3 bench/bench2.py --ros1 bench-results/latest.json
+	@$(RUN) .venv/bin/python bench/ros1_bench.py
+	@$(RUN2) python3 bench/ros2_bench.py --ros1 bench-results/latest.json
 
 soak: setup
 	@MCTRL_SOAK=1 $(RUN) $(PYTEST) test/ros/test_faults.py test/core/test_fuzz.py

@@ -1,8 +1,8 @@
 """The three drivers the benchmark runs side by side, and what it reads off their processes.
 
-``node`` is MCtrlNode with every feature on; ``floor`` is bench/floor.py, the lean rospy
-driver; ``twin`` is bench/twin.cpp, the same in roscpp; on ROS 2, the rclpy node and
-bench/floor2.py. Each has its own emulated port and namespace; all subscribe to the one
+``node`` is MCtrlNode with every feature on; ``floor`` is bench/rospy_floor.py, the lean rospy
+driver; ``twin`` is bench/roscpp_floor.cpp, the same in roscpp; on ROS 2, the rclpy node and
+bench/rclpy_floor.py. Each has its own emulated port and namespace; all subscribe to the one
 global /CtrlCmd, so a single publish reaches every driver in the same instant (paired
 samples).
 """
@@ -19,7 +19,7 @@ sys.path.insert(0, ROOT)
 
 from mctrl_node.sim import emulator, harness  # noqa: E402
 
-TWIN_SOURCE = os.path.join(ROOT, "bench", "twin.cpp")
+TWIN_SOURCE = os.path.join(ROOT, "bench", "roscpp_floor.cpp")
 
 
 def build_twin(out_dir: str) -> Tuple[Optional[str], str]:
@@ -59,7 +59,7 @@ def ros1_command(name: str, twin: Optional[str] = None) -> Callable[[str], List[
         if name == "node":
             return ["rosrun", "MCtrlNode", "MCtrlNode", tty, "115200", "1", "1"] + remap
         if name == "floor":
-            return [sys.executable, os.path.join(ROOT, "bench", "floor.py"), tty] + remap
+            return [sys.executable, os.path.join(ROOT, "bench", "rospy_floor.py"), tty] + remap
         assert twin is not None
         return [twin, tty] + remap
     return command
@@ -72,7 +72,7 @@ def ros2_command(name: str) -> Callable[[str], List[str]]:
     def command(tty: str) -> List[str]:
         if name == "node":
             return ["MCtrlNode", tty, "115200", "1", "1"] + remap
-        return [sys.executable, os.path.join(ROOT, "bench", "floor2.py"), tty] + remap
+        return [sys.executable, os.path.join(ROOT, "bench", "rclpy_floor.py"), tty] + remap
     return command
 
 

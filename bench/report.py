@@ -121,7 +121,7 @@ def render(rows: List[Row]) -> List[str]:
 
 def table2(r: Dict, ros1: Optional[Dict]) -> List[str]:
     """The ROS 2 node against the rclpy floor (targets of the ROS 2 port), and against
-    the ROS 1 node of bench.py's run where it is given."""
+    the ROS 1 node of ros1_bench.py's run where it is given."""
     s = r["ros2"]
     lat, cpu = s["latency"], s["cpu_10hz_cmd_50hz_fb"]
     node_cpu, floor_cpu = cpu["node"]["cpu_percent"], cpu["floor"]["cpu_percent"]

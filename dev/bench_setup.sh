@@ -1,5 +1,5 @@
 # What `make bench` adds to `make setup`, where it can: roscpp headers, g++ and pkg-config
-# for the C++ twin (bench/twin.cpp), py-spy for the node's thread names. Without them the
+# for the C++ twin (bench/roscpp_floor.cpp), py-spy for the node's thread names. Without them the
 # bench says so in one line and goes on. Run with bash.
 set -uo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

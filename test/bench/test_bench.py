@@ -16,7 +16,7 @@ ROWS = ("command latency", "feedback latency", "CPU, 10 Hz cmd + 50 Hz fb",
 
 
 def test_a_short_bench_reports_every_figure(tmp_path) -> None:
-    res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "bench.py"),
+    res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "ros1_bench.py"),
                           "--commands", "100", "--cpu-seconds", "2",
                           "--keepalive-seconds", "2", "--startup-runs", "1",
                           "--out", str(tmp_path)], capture_output=True, text=True,

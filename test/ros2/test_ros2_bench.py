@@ -22,7 +22,7 @@ def test_a_short_ros2_bench_reports_every_figure(tmp_path) -> None:
     side = {"cpu_10hz_cmd_50hz_fb": {"node": {"cpu_percent": 1.8, "rss_kib": 36000}},
             "latency": {"node": {"command": {"p99": 0.002}}}}
     ros1.write_text(json.dumps({"side": side}))
-    res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "bench2.py"),
+    res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "ros2_bench.py"),
                           "--commands", "100", "--cpu-seconds", "2", "--keepalive-seconds", "2",
                           "--startup-runs", "1", "--ros1", str(ros1), "--out", str(tmp_path)],
                          capture_output=True, text=True, timeout=300)

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The lean rclpy floor: the least a safe ROS 2 driver does, for the benchmark to compare.
 
-``floor2.py PORT [--ros-args ...]``: bench/floor.py on rclpy. Subscribe CtrlCmd and
-write the frame at once, repeat it at 10 Hz, read and parse the port (bench/lean.py)
+``rclpy_floor.py PORT [--ros-args ...]``: bench/rospy_floor.py on rclpy. Subscribe CtrlCmd and
+write the frame at once, repeat it at 10 Hz, read and parse the port (bench/floor_io.py)
 and publish DriverEncounterS.
 """
 from __future__ import annotations
@@ -13,10 +13,10 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import rclpy  # noqa: E402
-from dgvmsg.msg import DriverVelocity, Encounter, EncounterV  # noqa: E402
+from floor_io import Lean, encounters  # noqa: E402
 from rclpy.utilities import remove_ros_args  # noqa: E402
 
-from lean import Lean, encounters  # noqa: E402
+from dgvmsg.msg import DriverVelocity, Encounter, EncounterV  # noqa: E402
 from mctrl_node.core import protocol  # noqa: E402
 
 

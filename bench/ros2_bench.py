@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """``make bench``, ROS 2 part: the rclpy node beside the lean rclpy floor, in one run.
 
-Runs in the ROS 2 environment (``bash dev/ros2env python3 bench/bench2.py``), with the
-methods of bench/bench.py: one CtrlCmd publish that both drivers receive in the same
+Runs in the ROS 2 environment (``bash dev/ros2env python3 bench/ros2_bench.py``), with the
+methods of bench/ros1_bench.py: one CtrlCmd publish that both drivers receive in the same
 instant, feedback frames written to both ports in the same instant (paired samples),
-CPU from schedstat. ``--ros1 FILE`` (bench.py's latest.json) adds the ROS 1 node beside.
+CPU from schedstat. ``--ros1 FILE`` (ros1_bench.py's latest.json) adds the ROS 1 node beside.
 """
 from __future__ import annotations
 
@@ -20,8 +20,18 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
-from bench import (SideBase, arguments, bench_cpu, bench_keepalive,  # noqa: E402
-                   bench_latency, machine, report, summary, thread_names)
+from ros1_bench import (  # noqa: E402
+    SideBase,
+    arguments,
+    bench_cpu,
+    bench_keepalive,
+    bench_latency,
+    machine,
+    report,
+    summary,
+    thread_names,
+)
+
 from drivers import Driver, ros2_command  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table2  # noqa: E402
@@ -33,9 +43,10 @@ class Side2(SideBase):
 
     def __init__(self, drivers: List[Driver]) -> None:
         import rclpy
-        from dgvmsg.msg import DriverVelocity, EncounterV
         from nav_msgs.msg import Odometry
         from rclpy.executors import SingleThreadedExecutor
+
+        from dgvmsg.msg import DriverVelocity, EncounterV
         from mctrl_node.ros2 import qos
         super().__init__(drivers)
         rclpy.init()
@@ -115,7 +126,7 @@ def run(args: argparse.Namespace, workdir: str) -> Dict:
 
 def main(argv: Optional[List[str]] = None) -> int:
     ap = arguments(__doc__)
-    ap.add_argument("--ros1", help="bench.py's JSON, to print the ROS 1 node beside")
+    ap.add_argument("--ros1", help="ros1_bench.py's JSON, to print the ROS 1 node beside")
     args = ap.parse_args(argv)
     workdir = os.path.join(args.out, "logs2")
     os.makedirs(workdir, exist_ok=True)

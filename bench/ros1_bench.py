@@ -21,14 +21,15 @@ import subprocess
 import sys
 import threading
 import time
-from typing import Callable, Dict, List, Optional
+from typing import Any, Callable, Dict, List, Optional
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
 from drivers import Driver, build_twin, ros1_command, thread_shares  # noqa: E402
-from mctrl_node.core import chassis, protocol as p  # noqa: E402
+from mctrl_node.core import chassis  # noqa: E402
+from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table  # noqa: E402
 
@@ -90,6 +91,11 @@ class SideBase:
         self.drivers = drivers
         self.recv: Dict[str, Dict[int, float]] = {d.name: {} for d in drivers}
         self._lock = threading.Lock()
+        self.pub: Any = None
+        self.subs: List[Any] = []
+        #: How many subscribers a publisher has, and publishers a subscriber, in this ROS.
+        self.subscribers: Callable[[Any], int] = lambda _e: 0
+        self.publishers: Callable[[Any], int] = lambda _e: 0
 
     def _on_fb(self, msg, name: str) -> None:
         t = time.monotonic()
@@ -125,8 +131,9 @@ class Side(SideBase):
     """ROS 1: this process's /CtrlCmd publisher and its feedback subscribers (rospy)."""
 
     def __init__(self, rospy, drivers: List[Driver]) -> None:
-        from dgvmsg.msg import DriverVelocity, EncounterV
         from nav_msgs.msg import Odometry
+
+        from dgvmsg.msg import DriverVelocity, EncounterV
         super().__init__(drivers)
         self.pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
         self.subs = [rospy.Subscriber("/{}/DriverEncounterS".format(d.name), EncounterV,
@@ -143,7 +150,7 @@ class Side(SideBase):
         self.pub.unregister()
 
 
-def feedback_pacer(side: Side, rate: float, stop: threading.Event, sent: Dict[int, float],
+def feedback_pacer(side: SideBase, rate: float, stop: threading.Event, sent: Dict[int, float],
                    start_id: int) -> threading.Thread:
     """The same feedback frame (a unique LF count) to every port in the same instant."""
     def run() -> None:
@@ -175,7 +182,7 @@ def first_frames(emu: emulator.Emulator, sent: Dict[int, float]) -> Dict[int, fl
     return out
 
 
-def bench_latency(side: Side, commands: int, rate: float) -> Dict[str, Dict]:
+def bench_latency(side: SideBase, commands: int, rate: float) -> Dict[str, Dict]:
     """Paired /CtrlCmd -> pty and pty -> DriverEncounterS latencies, per driver."""
     names = [d.name for d in side.drivers]
     cmd: Dict[str, List[float]] = {n: [] for n in names}
@@ -208,7 +215,8 @@ def bench_latency(side: Side, commands: int, rate: float) -> Dict[str, Dict]:
     return out
 
 
-def bench_cpu(side: Side, cmd_rate: float, fb_rate: float, window: float) -> Dict[str, Dict]:
+def bench_cpu(side: SideBase, cmd_rate: float, fb_rate: float,
+              window: float) -> Dict[str, Dict]:
     """CPU of each driver over the same window and load; wakeups; the node's threads."""
     before = {d.name: (d.cpu_seconds(), d.wakeups(), d.threads()) for d in side.drivers}
     t0 = time.monotonic()
@@ -285,6 +293,7 @@ def bench_keepalive(node_cmd: Callable[[str], List[str]], env: Dict[str, str], w
     settle = 4.0
     meter = subprocess.Popen([sys.executable, os.path.join(ROOT, "bench", "meter.py"),
                               str(seconds + settle), out], stdout=subprocess.PIPE)
+    assert meter.stdout is not None
     path = meter.stdout.readline().decode().strip()
     node = harness.spawn(node_cmd(path), env,
                          os.path.join(workdir, "keepalive-{}.log".format(name)))
@@ -349,7 +358,7 @@ def machine() -> str:
 
 
 def arguments(doc: str) -> argparse.ArgumentParser:
-    """The options of both benchmarks (bench.py, bench2.py)."""
+    """The options of both benchmarks (ros1_bench.py, ros2_bench.py)."""
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--commands", type=int, default=2000, help="latency samples (2000)")
     ap.add_argument("--rate", type=float, default=50.0, help="command/feedback rate (50 Hz)")

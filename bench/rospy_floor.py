@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """The lean rospy floor: the least a safe rospy driver does, for the benchmark to compare.
 
-``floor.py PORT``: subscribe /CtrlCmd and write the frame at once, repeat it at 10 Hz,
-read and parse the port (bench/lean.py) and publish /DriverEncounterS. bench/twin.cpp is
-the same in C++, bench/floor2.py on rclpy.
+``rospy_floor.py PORT``: subscribe /CtrlCmd and write the frame at once, repeat it at 10 Hz,
+read and parse the port (bench/floor_io.py) and publish /DriverEncounterS. bench/roscpp_floor.cpp is
+the same in C++, bench/rclpy_floor.py on rclpy.
 """
 from __future__ import annotations
 
@@ -13,9 +13,9 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import rospy  # noqa: E402
-from dgvmsg.msg import DriverVelocity, Encounter, EncounterV  # noqa: E402
+from floor_io import Lean, encounters  # noqa: E402
 
-from lean import Lean, encounters  # noqa: E402
+from dgvmsg.msg import DriverVelocity, Encounter, EncounterV  # noqa: E402
 from mctrl_node.core import protocol  # noqa: E402
 
 

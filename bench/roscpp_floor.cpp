@@ -1,5 +1,5 @@
-// The C++ twin of bench/floor.py: what the vendor's roscpp node must do at the least.
-//   twin PORT   (built by bench/bench.py with the system's roscpp and the workspace's
+// The C++ twin of bench/rospy_floor.py: what the vendor's roscpp node must do at the least.
+//   twin PORT   (built by bench/ros1_bench.py with the system's roscpp and the workspace's
 //                generated dgvmsg headers; run like the node, in the same roscore)
 // Subscribes CtrlCmd and writes the control frame at once; a 10 Hz keepalive repeats the
 // latest frame; a reader thread selects on the port, reads what arrived in one read,

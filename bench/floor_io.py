@@ -1,4 +1,4 @@
-"""What both lean floors (floor.py on rospy, floor2.py on rclpy) do besides ROS: write a
+"""What both lean floors (rospy_floor.py, rclpy_floor.py) do besides ROS: write a
 command's frame at once, repeat the latest at 10 Hz, read the port with one select and
 one ``os.read`` per burst and parse it. No timeout, no checks, no extras."""
 from __future__ import annotations
