@@ -3,11 +3,15 @@ SHELL := /bin/bash
 RUN := bash dev/rosenv
 PYTEST := .venv/bin/python -m pytest
 
-.PHONY: setup demo sim view test test-debian13 test-py38 test-build-tools bench soak clean \
+.PHONY: setup lint demo sim view test test-debian13 test-py38 test-build-tools bench soak clean \
   setup-ros2 demo-ros2 sim-ros2 test-ros2 test-ros2-fresh
 
 setup:
 	@bash dev/setup.sh
+
+# ruff and mypy over mctrl_node/, bench/ and test/ (CI's first leg; no ROS needed).
+lint:
+	@bash dev/lint.sh
 
 demo: setup
 	@$(RUN) python3 -m mctrl_node.sim.demo

@@ -30,6 +30,7 @@ from typing import Any, Dict, Iterator, List, NamedTuple, Optional, Sequence, Tu
 import yaml
 
 from ..core.settings import NODE_NAME, UsageError
+
 ROS_ARGS = "--ros-args"
 END_OF_ROS_ARGS = "--"
 PARAMS_KEY = "ros__parameters"

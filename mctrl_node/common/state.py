@@ -12,7 +12,8 @@ from __future__ import annotations
 from typing import Any, Callable, Dict, NamedTuple, Optional
 
 from ..core import protocol
-from ..core.odometry import OdomState, Odometry as EncoderOdometry
+from ..core.odometry import Odometry as EncoderOdometry
+from ..core.odometry import OdomState
 from ..core.settings import Settings
 from . import messages
 

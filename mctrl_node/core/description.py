@@ -101,7 +101,7 @@ def _shape(link: ET.Element, kind: str, xyz: Tuple[float, float, float],
     for tag in ("visual", "collision") if collide else ("visual",):
         el = ET.SubElement(link, tag)
         ET.SubElement(el, "origin", xyz=_xyz(xyz), rpy=_xyz(rpy))
-        ET.SubElement(ET.SubElement(el, "geometry"), kind, **geometry)
+        ET.SubElement(ET.SubElement(el, "geometry"), kind, geometry)
         if tag == "visual":
             ET.SubElement(el, "material", name=material)
 

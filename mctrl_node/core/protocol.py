@@ -9,7 +9,18 @@ from __future__ import annotations
 
 import math
 import struct
-from typing import Callable, Dict, Generic, Iterable, List, NamedTuple, Optional, Tuple, TypeVar
+from typing import (
+    Callable,
+    Dict,
+    Generic,
+    Iterable,
+    List,
+    NamedTuple,
+    Optional,
+    Tuple,
+    TypeVar,
+    Union,
+)
 
 BAUD_DEFAULT = 115200
 #: Bits per byte on the wire at 8N1 (start + 8 data + stop).
@@ -58,7 +69,11 @@ assert _CMD_BODY.size == CMD_LEN - 1
 assert _FB_BODY.size == FEEDBACK_LEN - 1
 
 
-def checksum(body: bytes) -> int:
+#: What frames are cut from: a bytes object, or the parser's buffer.
+Bytes = Union[bytes, bytearray]
+
+
+def checksum(body: Bytes) -> int:
     """Low 8 bits of the sum of ``body`` (every byte of a frame before its checksum)."""
     return sum(body) & 0xFF
 
@@ -234,13 +249,13 @@ _FB_FIELDS = struct.Struct(_FB_BODY.format[:1] + _FB_BODY.format[3:])  # without
 _make_feedback = Feedback._make
 
 
-def unpack_feedback(buf: bytes, offset: int = 0) -> Feedback:
+def unpack_feedback(buf: Bytes, offset: int = 0) -> Feedback:
     """The fields of the feedback frame at ``offset``, header and checksum unchecked
     (for the parser, which checked them, and for tools that explain a broken frame)."""
     return _make_feedback(_FB_FIELDS.unpack_from(buf, offset + 2))
 
 
-def unpack_command(buf: bytes, offset: int = 0) -> Command:
+def unpack_command(buf: Bytes, offset: int = 0) -> Command:
     """The fields of the control frame at ``offset``, header and checksum unchecked."""
     _, _, control, states, left, right = _CMD_BODY.unpack_from(buf, offset)
     return Command(control, (states >> LEFT_STATE_SHIFT) & STATE_MASK,
@@ -290,7 +305,7 @@ class _FrameParser(Generic[T]):
     """
 
     def __init__(self, head: bytes, frame_len: int, length_bytes: Iterable[int],
-                 decode: Callable[[bytes, int], T]) -> None:
+                 decode: Callable[[Bytes, int], T]) -> None:
         self._head = head
         self._head0 = head[0]
         self._len = frame_len

@@ -12,7 +12,6 @@ from typing import Any, Callable, Dict, List, Sequence, Tuple
 
 from . import chassis, protocol
 
-
 #: The vendor's package, executable and node name, the same on both generations.
 NODE_NAME = "MCtrlNode"
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import threading
 import xmlrpc.client
-from typing import Optional
+from typing import Any, Optional
 
 import rosgraph
 import rospy
@@ -42,7 +42,7 @@ class MasterWatch:
             self._thread.join(2.0)
 
     @staticmethod
-    def _master() -> xmlrpc.client.ServerProxy:
+    def _master() -> Any:
         return xmlrpc.client.ServerProxy(rosgraph.get_master_uri())
 
     def _master_pid(self) -> Optional[int]:

@@ -17,9 +17,10 @@ from typing import Any, List, Optional
 
 import rospy
 import serial
-from dgvmsg.msg import DriverVelocity, Encounter, EncounterV
 from geometry_msgs.msg import Twist
 from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse
+
+from dgvmsg.msg import DriverVelocity, Encounter, EncounterV
 
 from ..common import intake
 from ..common.driver import DriverCore, open_capture
@@ -45,8 +46,8 @@ class MCtrlNode:
                                    logging.getLogger("rosout.mctrl_link"), opened, capture)
         self.drive, self.link, self.writer = c.drive, c.link, c.writer
         self.intake, self.odometry = c.intake, c.odometry
-        from .diagnostics import Diagnostics    # after the first frame: the message
-        from .state import StatePublisher       # modules take tens of ms to import
+        from .diagnostics import Diagnostics  # after the first frame: the message
+        from .state import StatePublisher  # modules take tens of ms to import
         self.feedback: Optional[protocol.Feedback] = None
         self._seq = 0
         self._shut = False

@@ -12,11 +12,10 @@ from typing import Any, Dict, Optional, Sequence, Tuple
 import rosgraph
 import rospy
 import serial
-import yaml
 
+from ..common.parameters import private_words
 from ..core import settings
 from ..core.link import LinkError, open_port
-from ..common.parameters import private_words
 from ..core.settings import NODE_NAME, UsageError
 
 

@@ -10,7 +10,7 @@ import argparse
 import os
 import sys
 import threading
-from typing import List, Optional
+from typing import Any, List, Optional
 
 from ..core import chassis
 from ..sim import demo
@@ -21,8 +21,7 @@ PACKAGE = "MCtrlNode"
 def params_file() -> str:
     """config/mctrl.ros2.yaml of the installed package, else of this clone."""
     try:
-        from ament_index_python.packages import (PackageNotFoundError,
-                                                 get_package_share_directory)
+        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
         return os.path.join(get_package_share_directory(PACKAGE), "config", "mctrl.ros2.yaml")
     except (ImportError, PackageNotFoundError):
         return os.path.join(demo.SOURCE_TREE, "config", "mctrl.ros2.yaml")
@@ -35,8 +34,8 @@ class Ros2:
 
     def __init__(self, workdir: str) -> None:
         self.workdir = workdir
-        self.pub = None
-        self._executor = None
+        self.pub: Any = None          # an rclpy publisher, once the client is up
+        self._executor: Any = None
         self._thread: Optional[threading.Thread] = None
 
     def start(self) -> None:
@@ -53,9 +52,11 @@ class Ros2:
 
     def client(self) -> demo.Monitor:
         import rclpy
-        from dgvmsg.msg import EncounterV
         from nav_msgs.msg import Odometry
         from rclpy.executors import SingleThreadedExecutor
+
+        from dgvmsg.msg import EncounterV
+
         from .qos import COMMAND, STATE
         rclpy.init()
         node = rclpy.create_node("mctrl_demo")

@@ -19,18 +19,18 @@ from typing import Any, Callable, List, Optional
 import rclpy
 import rclpy.parameter
 import serial
-from dgvmsg.msg import DriverVelocity
 from geometry_msgs.msg import Twist, TwistStamped
+from rclpy.exceptions import InvalidParameterTypeException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-from rclpy.exceptions import InvalidParameterTypeException
 from rclpy.node import Node
 from rclpy.qos_overriding_options import InvalidQosOverridesError
 from rclpy.signals import SignalHandlerOptions
 from std_srvs.srv import Empty, SetBool
 
-from ..common import intake
-from ..common import parameters
+from dgvmsg.msg import DriverVelocity
+
+from ..common import intake, parameters
 from ..common.driver import DriverCore, open_capture
 from ..common.status import Tasks
 from ..core import protocol
@@ -325,6 +325,7 @@ class Spinner:
         self.executor = SingleThreadedExecutor()
         self.executor.add_node(node)
         self._stopping = False
+        self._main = threading.get_ident()        # made by run(), on the main thread
         self._thread = threading.Thread(target=self._run, name="mctrl-executor", daemon=True)
 
     def start(self) -> None:
@@ -335,7 +336,7 @@ class Spinner:
             self.executor.spin()
         finally:
             if not self._stopping:
-                signal.pthread_kill(threading.main_thread().ident, signal.SIGUSR1)
+                signal.pthread_kill(self._main, signal.SIGUSR1)
 
     def stop(self, timeout: float = 5.0) -> None:
         self._stopping = True

@@ -11,7 +11,7 @@ import copy
 
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.qos_overriding_options import QoSOverridingOptions, QosCallbackResult
+from rclpy.qos_overriding_options import QosCallbackResult, QoSOverridingOptions
 
 SENSOR_DEPTH = 10
 OVERRIDES_PREFIX = "qos_overrides."

@@ -6,13 +6,14 @@ from __future__ import annotations
 from typing import Any, Dict
 
 from builtin_interfaces.msg import Time
-from dgvmsg.msg import Encounter, EncounterV
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from sensor_msgs.msg import BatteryState, JointState, RelativeHumidity, Temperature
 from std_msgs.msg import Bool
 from tf2_msgs.msg import TFMessage
+
+from dgvmsg.msg import Encounter, EncounterV
 
 from ..common import messages, state
 from ..core import chassis, protocol

@@ -18,6 +18,7 @@ def main() -> int:
     import rclpy
     from geometry_msgs.msg import Twist, TwistStamped
     from rclpy.executors import ExternalShutdownException
+
     from ..common import parameters
     rclpy.init(args=sys.argv)
     node = rclpy.create_node("mctrl_tour")

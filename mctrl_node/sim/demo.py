@@ -45,8 +45,9 @@ class Table:
 
     def row(self, phase: str, left: int, right: int, mon: "Monitor") -> None:
         x, y, yaw = mon.pose
-        line = "{:<22} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>6.1f} {:>7.3f} {:>7.3f} {:>5.0f}d"\
-            .format(phase[:22], left, right, *mon.encoders, mon.rate(), x, y, math.degrees(yaw))
+        line = ("{:<22} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>6.1f} {:>7.3f} {:>7.3f} "
+                "{:>5.0f}d").format(phase[:22], left, right, *mon.encoders, mon.rate(), x, y,
+                                     math.degrees(yaw))
         if not self._printed_header:
             print(self.HEADER, file=self.stream)
             self._printed_header = True
@@ -158,9 +159,9 @@ class Ros1:
     def client(self) -> "Monitor":
         import rospy
         rospy.init_node("mctrl_demo", anonymous=True, disable_signals=True)
-        from dgvmsg.msg import DriverVelocity
-        from dgvmsg.msg import EncounterV
         from nav_msgs.msg import Odometry
+
+        from dgvmsg.msg import DriverVelocity, EncounterV
         self.pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
         mon = Monitor()
         rospy.Subscriber("/DriverEncounterS", EncounterV, mon.on_encounters, queue_size=50)

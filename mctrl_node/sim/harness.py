@@ -12,7 +12,7 @@ import subprocess
 import tempfile
 import time
 import xmlrpc.client
-from typing import Dict, List, Optional
+from typing import Any, Dict, List, Optional
 
 
 def free_port() -> int:
@@ -77,13 +77,14 @@ class RosCore:
 
     def is_up(self) -> bool:
         try:
-            code, _, _ = xmlrpc.client.ServerProxy(self.uri).getPid("/mctrl_harness")
+            master: Any = xmlrpc.client.ServerProxy(self.uri)
+            code, _, _ = master.getPid("/mctrl_harness")
         except (OSError, xmlrpc.client.Error):
             return False
         if code != 1:
             return False
         try:  # rosout registers after the master: wait for it too, /rosout is what nodes use
-            code, _, topics = xmlrpc.client.ServerProxy(self.uri).getSystemState("/mctrl_harness")
+            code, _, topics = master.getSystemState("/mctrl_harness")
         except (OSError, xmlrpc.client.Error):
             return False
         return code == 1 and any(t[0] == "/rosout" for t in topics[1])

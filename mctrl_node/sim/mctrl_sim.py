@@ -11,9 +11,8 @@ import os
 import signal
 import sys
 import threading
-from typing import List, Optional
-
 import time
+from typing import List, Optional
 
 from ..core import chassis, protocol
 from ..core.capture import CaptureError, load_capture

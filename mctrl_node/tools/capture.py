@@ -10,8 +10,9 @@ from __future__ import annotations
 import statistics
 from typing import Dict, List, Optional, Sequence, TextIO, Tuple
 
-from ..core import chassis, protocol as p
-from ..core.capture import FROM_CONTROLLER, TO_CONTROLLER, CaptureError, Chunk, load_capture
+from ..core import chassis
+from ..core import protocol as p
+from ..core.capture import FROM_CONTROLLER, TO_CONTROLLER, Chunk, load_capture
 from .explain import STATES, lost_drivers
 
 #: Longest interval between control frames the manual allows, s (it asks for 50..200 ms).

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 from typing import List
 
-from ..core import chassis, protocol as p
+from ..core import chassis
+from ..core import protocol as p
 
 STATES = {p.MOTOR_STOP: "Stop (braked)", p.MOTOR_RUN: "run", p.MOTOR_FREE: "Free (coast)",
           p.MOTOR_UNDOCUMENTED: "undocumented (10)"}

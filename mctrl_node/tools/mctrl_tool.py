@@ -15,7 +15,8 @@ import threading
 import time
 from typing import List, Optional, TextIO
 
-from ..core import chassis, protocol as p
+from ..core import chassis
+from ..core import protocol as p
 from ..core.link import LinkError, SerialLink, Tap
 from ..core.settings import NODE_NAME
 from .explain import FrameError, explain, is_bad, lost_drivers
@@ -75,8 +76,8 @@ def _status_line(feed: LatestFeedback, link: SerialLink) -> str:
     if fb is None:
         head = "no feedback yet"
     else:
-        head = ("enc {} {} {} {} | bat {}% {:.1f}V {:+.2f}A | bump {}{} | rc {} | lost {} | "
-                "{}C {}%").format(*fb.encoders, fb.soc, fb.voltage, fb.current,
+        head = ("enc {} | bat {}% {:.1f}V {:+.2f}A | bump {}{} | rc {} | lost {} | "
+                "{}C {}%").format(" ".join(map(str, fb.encoders)), fb.soc, fb.voltage, fb.current,
                                   "F" if fb.front_bumper else "-", "R" if fb.rear_bumper else "-",
                                   "ON" if fb.rc_active else "off",
                                   " ".join(lost_drivers(fb)) or "none",
@@ -167,7 +168,8 @@ def cmd_decode(args: argparse.Namespace, out: TextIO) -> int:
 
 def decode_capture_file(path: str, out: TextIO) -> int:
     """A capture frame by frame; exit status 1 when it holds bad checksums or lengths."""
-    from .capture import CaptureError, decode_capture
+    from ..core.capture import CaptureError
+    from .capture import decode_capture
     try:
         _, bad = decode_capture(path, out)
     except CaptureError as err:

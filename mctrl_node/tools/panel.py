@@ -17,7 +17,8 @@ import threading
 import time
 from typing import Any, List, Optional
 
-from ..core import chassis, protocol as p
+from ..core import chassis
+from ..core import protocol as p
 from ..core.keepalive import KeepaliveWriter
 from ..core.link import SerialLink
 from .capture import command_text

@@ -15,7 +15,8 @@ import threading
 import time
 from typing import Deque, List, Optional, Tuple
 
-from ..core import chassis, protocol as p
+from ..core import chassis
+from ..core import protocol as p
 from ..core.command import Drive
 from .capture import feedback_text
 

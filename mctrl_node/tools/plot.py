@@ -7,19 +7,20 @@ All are imported only here, so the node never needs them.
 from __future__ import annotations
 
 import math
-from typing import Dict, List, Tuple
+from typing import Any, Dict, List, Tuple
 
 
 class PlotError(Exception):
     """The bag cannot be plotted; the message says why."""
 
 
-Messages = Dict[str, List[Tuple[float, object]]]
+Messages = Dict[str, List[Tuple[float, Any]]]   # a message of either generation
 
 
 def load_with_rosbags(path: str, topics: Tuple[str, ...]) -> Messages:
     """The bag's messages on ``topics`` through rosbags (pip, Python >= 3.10)."""
     from pathlib import Path
+
     from rosbags.highlevel import AnyReader, AnyReaderError
     from rosbags.rosbag1 import ReaderError
     from rosbags.typesys import Stores, get_typestore
