@@ -9,7 +9,7 @@ import signal
 import sys
 import threading
 import time
-from typing import Callable, List, Optional, Tuple
+from typing import Any, Callable, List, Optional, Tuple
 
 #: The repository (through the links of a workspace's package folder, as run_tests sees it).
 ROOT = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
@@ -20,14 +20,40 @@ from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.sim import emulator  # noqa: E402
 
 
-def wait_until(predicate: Callable[[], bool], timeout: float = 5.0, step: float = 0.01) -> bool:
+def wait_until(predicate: Callable[[], object], timeout: float = 5.0,
+               step: float = 0.01) -> bool:
     """Poll ``predicate`` until it holds or ``timeout`` passes."""
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         if predicate():
             return True
         time.sleep(step)
-    return predicate()
+    return bool(predicate())
+
+
+def holds_for(predicate: Callable[[], object], seconds: float, step: float = 0.01) -> bool:
+    """Whether ``predicate`` holds at every poll for ``seconds``: "nothing happens for N
+    s". False at the first poll it does not."""
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if not predicate():
+            return False
+        time.sleep(step)
+    return bool(predicate())
+
+
+def send_until(send: Callable[[], None], done: Callable[[], object], timeout: float = 5.0,
+               period: float = 0.05) -> bool:
+    """Call ``send()`` every ``period`` s, as a commander at a rate does, until ``done()``
+    holds (True) or ``timeout`` passes (False)."""
+    end = time.monotonic() + timeout
+    while True:
+        send()
+        if done():
+            return True
+        if time.monotonic() >= end:
+            return False
+        time.sleep(period)   # pacing: the commander's rate
 
 
 class NodeProcess:
@@ -70,14 +96,15 @@ class Repeater:
         self._thread.join()
 
 
-def inject_all(emu: emulator.Emulator, chunks: List[bytes], done: Callable[[], bool]) -> None:
-    """Write ``chunks`` on the line 20 ms apart, then wait until ``done()`` (or 5 s) and
-    a little more, so that a message too many would show up too."""
+def inject_all(emu: emulator.Emulator, chunks: List[bytes], count: Callable[[], int],
+               want: int) -> None:
+    """Write ``chunks`` on the line 20 ms apart, wait until ``count()`` reaches ``want``,
+    then 0.3 s in which a message too many would show up (the caller's diff says so)."""
     for chunk in chunks:
         emu.inject(chunk)
-        time.sleep(0.02)
-    wait_until(done, 5.0)
-    time.sleep(0.3)
+        time.sleep(0.02)   # pacing: a controller's bursts, 20 ms apart
+    assert wait_until(lambda: count() >= want, 5.0), "{} of {} messages".format(count(), want)
+    holds_for(lambda: count() <= want, 0.3)
 
 
 def encounter_lines(msgs, status_field: str) -> List[str]:
@@ -99,13 +126,13 @@ def unplug_while_driving(emu: emulator.Emulator, send: Callable[[], None]) -> fl
     with Repeater(send):
         assert emu.wait_for(lambda: emu.firmware.rpm[0] >= 600, 3.0)
         emu.unplug()
-        time.sleep(1.5)
+        time.sleep(1.5)   # pacing: the case's 1.5 s unplugged, the commander sending on
     emu.replug()
     t_back = time.monotonic()
     assert emu.wait_for(lambda: len(emu.commands_since(t_back)) > 0, 5.0)
     first = min(r.time for r in emu.received if r.time >= t_back)
     assert first - t_back < 2.0                          # resumed within 2 s
-    time.sleep(0.5)
+    assert emu.wait_for(lambda: len(emu.commands_since(t_back)) >= 5, 3.0)
     assert set(sides_since(emu, t_back)) == {(0, 0)}     # until a fresh command
     return t_back
 
@@ -151,9 +178,17 @@ class HeldDemo:
         self.status = self.proc.wait(30)
 
 
+#: This run's ROS generation (one per run: test/conftest.py).
+ROS2 = os.environ.get("ROS_VERSION") == "2"
+#: dgvmsg/DriverNode's RPM field: VRPM on ROS 1, vrpm on ROS 2 (ROS 2 names are lower case).
+RPM_FIELD = "vrpm" if ROS2 else "VRPM"
+
+
 def cmd(pub, *pairs) -> None:
+    """One CtrlCmd of (add, rpm) pairs, on either generation's publisher."""
     from dgvmsg.msg import DriverNode, DriverVelocity
-    pub.publish(DriverVelocity(driver=[DriverNode(add=a, VRPM=v) for a, v in pairs]))
+    pub.publish(DriverVelocity(driver=[DriverNode(**{"add": a, RPM_FIELD: v})
+                                       for a, v in pairs]))
 
 
 def twist(v: float, w: float):
@@ -172,14 +207,20 @@ def sides_since(emu: emulator.Emulator, t: float) -> List[Tuple[int, int]]:
     return [(c.left_rpm, c.right_rpm) for c in emu.commands_since(t)]
 
 
+def subscribers(pub) -> int:
+    """How many subscribers a publisher of either generation has."""
+    return pub.get_subscription_count() if ROS2 else pub.get_num_connections()
+
+
 def up(node, emu: emulator.Emulator, pub=None, timeout: float = 20.0) -> None:
-    """Wait until the node writes to the port and has subscribed (and, given a publisher,
-    until it is connected to the node)."""
+    """Wait until the node writes to the port and logs that it runs (and, given a
+    publisher, until the node's subscription has matched it)."""
     assert emu.wait_for(lambda: len(emu.received) > 0, timeout), node.log()
     assert wait_until(lambda: "keepalive" in node.log(), timeout), node.log()
     if pub is not None:
-        assert wait_until(lambda: pub.get_num_connections() > 0, timeout), node.log()
-        time.sleep(0.2)  # the connection's header exchange finishes after the count rises
+        # rospy counts the connection once our header is written: what we publish from
+        # then on waits in the socket behind it until the node has read it, none is lost
+        assert wait_until(lambda: subscribers(pub) > 0, timeout), node.log()
 
 
 
@@ -216,17 +257,17 @@ class StalledSubscriber:
     as a paused ``rostopic echo /odom | less`` does. Its receive buffer is small; on
     loopback the publisher's socket still takes about 2 MB before it is full."""
 
-    def __init__(self, master_uri: str, topic: str, msg_class: type, rcvbuf: int = 4096) -> None:
+    def __init__(self, master_uri: str, topic: str, msg_class: Any, rcvbuf: int = 4096) -> None:
         import socket
         import struct
         import xmlrpc.client
         caller = "/stalled_subscriber"
-        master = xmlrpc.client.ServerProxy(master_uri)
+        master: Any = xmlrpc.client.ServerProxy(master_uri)
         _, _, state = master.getSystemState(caller)
         node = next(nodes[0] for name, nodes in state[0] if name == topic)
         _, _, node_uri = master.lookupNode(caller, node)
-        _, _, proto = xmlrpc.client.ServerProxy(node_uri).requestTopic(caller, topic,
-                                                                       [["TCPROS"]])
+        publisher: Any = xmlrpc.client.ServerProxy(node_uri)
+        _, _, proto = publisher.requestTopic(caller, topic, [["TCPROS"]])
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf)
         self.sock.connect((proto[1], proto[2]))
@@ -248,3 +289,30 @@ class StalledSubscriber:
 
     def close(self) -> None:
         self.sock.close()
+
+
+def matched_both_ways(emu: emulator.Emulator, count: Callable[[], int],
+                      timeout: float = 10.0) -> int:
+    """Inject a valid feedback frame every 0.1 s until the node's message about it
+    reaches this test's subscriber (``count()`` rises), then until no more arrive. The
+    two ends learn of each other apart: a subscriber that counts the node's publisher
+    (DDS matching, a rospy connection) may not be counted by it yet, and the node
+    publishes nothing to nobody. How many frames it took."""
+    n0, sent = count(), []
+    frame = p.encode_feedback(p.make_feedback())
+
+    def send() -> None:
+        emu.inject(frame)
+        sent.append(frame)
+    assert send_until(send, lambda: count() > n0, timeout, period=0.1), "no message came"
+    settled(count)                       # the last probe's message, if it is on its way
+    return len(sent)
+
+
+def settled(count: Callable[[], int], quiet: float = 0.3, timeout: float = 5.0) -> None:
+    """Wait until ``count()`` has not changed for ``quiet`` s."""
+    end = time.monotonic() + timeout
+    last = count()
+    while not holds_for(lambda: count() == last, quiet):
+        assert time.monotonic() < end, "still changing after {} s".format(timeout)
+        last = count()

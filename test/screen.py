@@ -92,5 +92,6 @@ class Image:
                     + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF))
         with open(path, "wb") as f:
             f.write(b"\x89PNG\r\n\x1a\n"
-                    + chunk(b"IHDR", struct.pack(">IIBBBBB", self.width, self.height, 8, 2, 0, 0, 0))
+                    + chunk(b"IHDR", struct.pack(">IIBBBBB", self.width, self.height,
+                                                 8, 2, 0, 0, 0))
                     + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))

@@ -190,7 +190,8 @@ def test_ros2_launch_files_name_what_exists(name: str) -> None:
         declared = {a.get("name") for a in included.iter("arg") if a.get("name")}
         assert {a.get("name") for a in inc.iter("arg")} <= declared
     cmake = open(os.path.join(ROOT, "cmake", "ros2.cmake"), encoding="utf-8").read()
-    assert "install(DIRECTORY config docs launch rviz udev urdf DESTINATION share/${PROJECT_NAME})" in cmake
+    assert ("install(DIRECTORY config docs launch rviz udev urdf DESTINATION "
+            "share/${PROJECT_NAME})") in cmake
     assert all(x in cmake for x in ("scripts/${PROJECT_NAME}", "scripts/mctrl-sim",
                                     "scripts/mctrl-tool", "scripts/mctrl-tour"))
 
@@ -205,7 +206,8 @@ def test_ros2_launch_gives_robot_state_publisher_the_nodes_model(name: str, extr
     args.update(extra)
     nodes = {n.get("exec"): n for n in root.iter("node")}
     rsp = nodes["robot_state_publisher"]
-    assert rsp.get("if") == "$(var robot_state_publisher)" and args["robot_state_publisher"] == "true"
+    assert rsp.get("if") == "$(var robot_state_publisher)"
+    assert args["robot_state_publisher"] == "true"
     assert rsp.get("namespace") == nodes["MCtrlNode"].get("namespace")
     param = next(p for p in rsp.iter("param") if p.get("name") == "robot_description")
     assert param.get("type") == "str"
@@ -214,7 +216,7 @@ def test_ros2_launch_gives_robot_state_publisher_the_nodes_model(name: str, extr
     base = substitute(mine.get("base_frame", settings.Settings().base_frame), args)
     assert robot.find("link").get("name") == base
     assert {"{}front_left_wheel".format(extra.get("frame_prefix", ""))} <= {
-        l.get("name") for l in robot.iter("link")}
+        k.get("name") for k in robot.iter("link")}
 
 
 def test_ros2_rviz_config_shows_the_model_tf_and_odometry() -> None:

@@ -78,7 +78,8 @@ def test_missing_dgvmsg_link_gives_a_clear_cmake_error(tmp_path) -> None:
         parts = [p for p in env.get(var, "").split(":")     # no workspace of this clone's
                  if p and not os.path.realpath(p).startswith(os.path.join(ROOT, "build"))]
         env[var] = ":".join(parts)
-    out = subprocess.run(["catkin_make", "-C", str(tmp_path / "ws"), "-DPYTHON_EXECUTABLE=/usr/bin/python3"],
+    out = subprocess.run(["catkin_make", "-C", str(tmp_path / "ws"),
+                          "-DPYTHON_EXECUTABLE=/usr/bin/python3"],
                          cwd=str(tmp_path / "ws"), env=env, capture_output=True, text=True,
                          timeout=300)
     text = out.stdout + out.stderr
@@ -89,6 +90,7 @@ def test_missing_dgvmsg_link_gives_a_clear_cmake_error(tmp_path) -> None:
 
 def test_config_yaml_lists_every_parameter_with_its_default() -> None:
     import yaml
+
     from mctrl_node.core import settings
     with open(os.path.join(ROOT, "config", "mctrl.yaml")) as f:
         text = f.read()

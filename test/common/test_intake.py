@@ -13,7 +13,10 @@ from mctrl_node.core.settings import make_settings
 def make(frames: List[bytes]) -> intake.Intake:
     s = make_settings({}, {})
     drive = intake.make_drive(s)
-    writer = KeepaliveWriter(drive, lambda f: frames.append(f) or True, lambda: 0.0)
+    def write(frame: bytes) -> bool:
+        frames.append(frame)
+        return True
+    writer = KeepaliveWriter(drive, write, lambda: 0.0)
     return intake.Intake(drive, writer)
 
 

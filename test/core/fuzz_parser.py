@@ -82,7 +82,8 @@ def run_atheris(runs: int) -> None:
 
 
 def run_hypothesis(runs: int) -> None:
-    from hypothesis import HealthCheck, given, settings, strategies as st
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
 
     @settings(max_examples=runs, deadline=None, database=None,
               suppress_health_check=list(HealthCheck))

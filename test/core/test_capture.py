@@ -3,8 +3,16 @@ from __future__ import annotations
 
 import pytest
 
-from mctrl_node.core.capture import (CAP_REACHED, FROM_CONTROLLER, MAGIC, TO_CONTROLLER,
-                                     CaptureError, CaptureWriter, Chunk, load_capture)
+from mctrl_node.core.capture import (
+    CAP_REACHED,
+    FROM_CONTROLLER,
+    MAGIC,
+    TO_CONTROLLER,
+    CaptureError,
+    CaptureWriter,
+    Chunk,
+    load_capture,
+)
 
 
 class Clock:

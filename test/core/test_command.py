@@ -5,7 +5,8 @@ from typing import Tuple
 
 import pytest
 
-from mctrl_node.core import kinematics, protocol as p
+from mctrl_node.core import kinematics
+from mctrl_node.core import protocol as p
 from mctrl_node.core.command import Drive
 from mctrl_node.core.ramp import RAMP_STEP, AccelerationRamp
 

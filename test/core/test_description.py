@@ -37,11 +37,11 @@ def test_the_wheels_sit_where_the_odometry_puts_them() -> None:
         assert x == pytest.approx(s.wheelbase / 2 * (1 if name[1] == "F" else -1))
         assert y == pytest.approx(geo.wheel_separation / 2 * (1 if name[0] == "L" else -1))
         assert z == pytest.approx(geo.wheel_diameter / 2)       # the axle over the ground
-        link = next(l for l in robot.iter("link") if l.get("name") == j.find("child").get("link"))
+        link = next(k for k in robot.iter("link") if k.get("name") == j.find("child").get("link"))
         cyl = link.find("visual/geometry/cylinder")
         assert float(cyl.get("radius")) * 2 == pytest.approx(geo.wheel_diameter)
         assert float(cyl.get("length")) == pytest.approx(s.wheel_width)
-    body = next(l for l in robot.iter("link") if l.get("name") == s.base_frame)
+    body = next(k for k in robot.iter("link") if k.get("name") == s.base_frame)
     size = [float(v) for v in body.find("visual/geometry/box").get("size").split()]
     assert size == pytest.approx([s.body_length, s.body_width, s.body_height])
     assert js["base_footprint_joint"].find("child").get("link") == "base_footprint"
@@ -61,20 +61,21 @@ def test_joint_names_and_frames_follow_the_parameters() -> None:
     s = dataclasses.replace(Settings(), base_frame="robot1/base_link",
                             joint_names=("a_joint", "b_joint", "c", "d"))
     text = description.urdf(s, frame_prefix="robot1/")
-    links = [l.get("name") for l in ET.fromstring(text).iter("link")]
+    links = [k.get("name") for k in ET.fromstring(text).iter("link")]
     assert links == ["robot1/base_link", "robot1/base_footprint", "robot1/a", "robot1/b",
                      "robot1/c_link", "robot1/d_link"]
     assert list(joints(text)) == ["base_footprint_joint", "a_joint", "b_joint", "c", "d"]
     # a base frame named base_footprint is the root itself: no second one
     s = dataclasses.replace(Settings(), base_frame="base_footprint")
-    assert [l.get("name") for l in ET.fromstring(description.urdf(s)).iter("link")][:2] == \
+    assert [k.get("name") for k in ET.fromstring(description.urdf(s)).iter("link")][:2] == \
         ["base_footprint", "front_left_wheel"]
 
 
 def test_the_wheel_mark_turns_with_the_wheel_and_no_number_is_negative_zero() -> None:
     text = description.urdf(Settings())
     assert "-0 " not in text and "-0\"" not in text
-    wheel = next(l for l in ET.fromstring(text).iter("link") if l.get("name") == "front_left_wheel")
+    wheel = next(k for k in ET.fromstring(text).iter("link")
+                 if k.get("name") == "front_left_wheel")
     visuals = wheel.findall("visual")
     assert [v.find("material").get("name") for v in visuals] == ["tyre", "mark"]
     assert float(visuals[0].find("origin").get("rpy").split()[0]) == pytest.approx(math.pi / 2)

@@ -5,9 +5,9 @@ import os
 import subprocess
 import sys
 
-from hypothesis import given, settings, strategies as st
-
 import fuzz_parser
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 

@@ -97,7 +97,8 @@ def test_wall_clock_jump_changes_nothing() -> None:
             w.poke()
             assert wait_until(lambda: any(sides(f) == (100, 100) for _, f in wire.since(t0)), 1.0)
             assert wait_until(lambda: real_time() - time.time() > 3000, 1.0)  # jumped
-            assert wait_until(lambda: any(f == p.stop_frame() for _, f in wire.since(t0 + 0.4)), 1.5)
+            assert wait_until(lambda: any(f == p.stop_frame()
+                                          for _, f in wire.since(t0 + 0.4)), 1.5)
             frames = wire.since(t0 + 0.05)
             running = [t for t, f in frames if sides(f) == (100, 100)]
             assert running and max(running) < t0 + 0.4

@@ -9,8 +9,9 @@ from typing import List
 import pytest
 import serial
 
-from helpers import wait_until
-from mctrl_node.core import link as lk, protocol as p
+from helpers import holds_for, wait_until
+from mctrl_node.core import link as lk
+from mctrl_node.core import protocol as p
 from mctrl_node.sim import emulator
 
 
@@ -56,7 +57,7 @@ def test_close_writes_the_final_frame_then_nothing(emu: emulator.Emulator, rec: 
     assert emu.wait_for(lambda: len(emu.received) == 1, 1.0)
     assert not ln.write(p.encode_command(100, 100))
     assert not ln._thread.is_alive()
-    time.sleep(0.1)
+    assert holds_for(lambda: len(emu.received) == 1, 0.1)
     assert [r.command for r in emu.received] == [p.decode_command(p.stop_frame())]
 
 
@@ -97,7 +98,7 @@ def test_close_is_prompt_while_the_reader_blocks(emu: emulator.Emulator, rec: Re
     ln = make(emu.path, rec, read_timeout=5.0)   # only cancel_read() can end this read
     ln.start()
     assert wait_until(lambda: ln.connected, 3.0)
-    time.sleep(0.1)
+    assert holds_for(lambda: ln.connected, 0.1)   # by then the reader is in its read
     t0 = time.monotonic()
     ln.close()
     assert time.monotonic() - t0 < 1.0
@@ -111,9 +112,11 @@ def test_missing_port_is_explained_once_and_retried(tmp_path, rec: Recorder, cap
     with caplog.at_level(logging.INFO, logger="test.link.missing"):
         ln.start()
         try:
-            time.sleep(0.7)                       # several retries
-            errors = [r for r in caplog.records if r.levelno >= logging.ERROR]
-            assert len(errors) == 1
+            def logged_errors() -> list:
+                return [r for r in caplog.records if r.levelno >= logging.ERROR]
+            assert wait_until(logged_errors, 3.0)
+            assert holds_for(lambda: len(logged_errors()) == 1, 0.7)   # retries, said once
+            errors = logged_errors()
             assert path in errors[0].getMessage() and "does not exist" in errors[0].getMessage()
             emu = emulator.Emulator(link_path=path).start()
             try:
@@ -132,7 +135,7 @@ def test_unplug_then_replug_resumes(emu: emulator.Emulator, rec: Recorder) -> No
         emu.unplug()
         assert wait_until(lambda: not ln.connected, 2.0)
         assert not ln.write(p.stop_frame())
-        time.sleep(0.5)
+        time.sleep(0.5)   # pacing: the adapter stays out for 0.5 s
         emu.replug()
         t0 = time.monotonic()
         n = len(rec.frames)
@@ -144,7 +147,8 @@ def test_unplug_then_replug_resumes(emu: emulator.Emulator, rec: Recorder) -> No
         ln.close()
 
 
-def test_second_opener_is_refused_with_a_clear_reason(emu: emulator.Emulator, rec: Recorder) -> None:
+def test_second_opener_is_refused_with_a_clear_reason(emu: emulator.Emulator,
+                                                      rec: Recorder) -> None:
     first = make(emu.path, rec)
     first.start()
     try:
@@ -167,7 +171,8 @@ def test_second_opener_is_refused_with_a_clear_reason(emu: emulator.Emulator, re
      "in use by another program"),
     (serial.SerialException(errno.EBUSY, "could not open port: Device or resource busy"),
      "in use by another program"),
-    (serial.SerialException(errno.EIO, "could not open port: I/O error"), "cannot open serial port"),
+    (serial.SerialException(errno.EIO, "could not open port: I/O error"),
+     "cannot open serial port"),
 ])
 def test_open_errors_say_what_to_do(err: Exception, needle: str) -> None:
     text = lk.explain_open_error("/dev/ttyUSB9", err)

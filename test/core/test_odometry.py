@@ -8,7 +8,7 @@ from typing import List, Optional, Sequence
 import pytest
 
 from mctrl_node.core.kinematics import Geometry
-from mctrl_node.core.odometry import VELOCITY_WINDOW, OdomState, Odometry
+from mctrl_node.core.odometry import VELOCITY_WINDOW, Odometry, OdomState
 
 GEO = Geometry()
 MM = GEO.mm_per_count / 1000.0      # m per count

@@ -5,7 +5,8 @@ import random
 from typing import List
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from mctrl_node.core import protocol as p
 
@@ -16,14 +17,16 @@ def h(text: str) -> bytes:
 
 # --- control frames: known values ------------------------------------------------------
 COMMAND_TABLE = [
-    # (left, right, kwargs, expected frame) -- the first two are the worked examples of docs/protocol.md
+    # (left, right, kwargs, expected frame) -- the first two are the worked examples of
+    # docs/protocol.md
     (100, 100, {}, "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"),
     (0, 0, {}, "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"),
     (-100, 100, {}, "66 AA 0B 03 05 FF 9C 00 64 00 00 00 00 22"),
     (3500, -3500, {}, "66 AA 0B 03 05 0D AC F2 54 00 00 00 00 22"),
     (100, 0, {}, "66 AA 0B 03 01 00 64 00 00 00 00 00 00 83"),
     (0, 100, {}, "66 AA 0B 03 04 00 00 00 64 00 00 00 00 86"),
-    (0, 0, {"front_bumper": False, "rear_bumper": False}, "66 AA 0B 00 00 00 00 00 00 00 00 00 00 1B"),
+    (0, 0, {"front_bumper": False, "rear_bumper": False},
+     "66 AA 0B 00 00 00 00 00 00 00 00 00 00 1B"),
     (0, 0, {"rear_bumper": False}, "66 AA 0B 01 00 00 00 00 00 00 00 00 00 1C"),
     (0, 0, {"left_state": p.MOTOR_FREE, "right_state": p.MOTOR_FREE},
      "66 AA 0B 03 0F 00 00 00 00 00 00 00 00 2D"),
@@ -200,7 +203,8 @@ def test_parser_garbage_before_between_after() -> None:
     assert parser.buffered == 1                     # the trailing 0x88 may start a header
     assert parser.stats.bytes_skipped == 3 + 9
     assert parser.stats.resyncs == 2
-    assert parser.stats.bytes_in == parser.stats.frames * 52 + parser.stats.bytes_skipped + parser.buffered
+    stats = parser.stats
+    assert stats.bytes_in == stats.frames * 52 + stats.bytes_skipped + parser.buffered
 
 
 def test_parser_valid_frame_inside_a_broken_one_is_kept() -> None:
@@ -315,7 +319,8 @@ def test_random_bytes_interleaved_with_frames_yield_exactly_those_frames(items, 
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.lists(st.one_of(st.binary(max_size=120), fb_strategy.map(p.encode_feedback)), max_size=15))
+@given(st.lists(st.one_of(st.binary(max_size=120), fb_strategy.map(p.encode_feedback)),
+                max_size=15))
 def test_any_bytes_never_raise_and_only_valid_frames_come_out(chunks) -> None:
     parser = p.FeedbackParser()
     for c in chunks:

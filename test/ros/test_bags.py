@@ -15,7 +15,7 @@ import pytest
 pytest.importorskip("rosbags", reason="rosbags needs Python >= 3.10")
 from rosbags.rosbag1 import Reader  # noqa: E402
 
-from helpers import diff, encounter_lines, inject_all, up, wait_until  # noqa: E402
+from helpers import diff, encounter_lines, holds_for, inject_all, matched_both_ways, up, wait_until  # noqa: E402
 from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.sim import emulator  # noqa: E402
 
@@ -47,8 +47,9 @@ def test_bags_match_their_generator(tmp_path) -> None:
                                       ("ctrlcmd_inverted.bag", ("-1", "1"))])
 def test_ctrlcmd_bag_produces_its_wire_frames(rosclient, emu: emulator.Emulator, start_node,
                                               bag: str, dirs) -> None:
-    from dgvmsg.msg import DriverVelocity
     from std_msgs.msg import String
+
+    from dgvmsg.msg import DriverVelocity
     pub = rosclient.Publisher("/CtrlCmd", DriverVelocity, queue_size=10, tcp_nodelay=True)
     node = start_node(emu.path, "115200", *dirs, "_cmd_timeout:=0")
     up(node, emu, pub)
@@ -65,8 +66,8 @@ def test_ctrlcmd_bag_produces_its_wire_frames(rosclient, emu: emulator.Emulator,
         t0 = time.monotonic()
         pub.publish(msg)
         emu.wait_for(lambda: _last_hex(emu, t0) == want, 3.0)
-        time.sleep(0.15)                 # a keepalive or two: nothing else may show up
-        seen = []
+        holds_for(lambda: _last_hex(emu, t0) == want, 0.15)   # nothing else may show up
+        seen: List[str] = []
         for c in emu.commands_since(t0):
             h = _hex(c)
             if not seen or seen[-1] != h:
@@ -91,8 +92,9 @@ def _last_hex(emu: emulator.Emulator, t0: float) -> str:
 
 def test_feedback_bag_produces_its_messages(rosclient, emu: emulator.Emulator,
                                             start_node) -> None:
-    from dgvmsg.msg import EncounterV
     from std_msgs.msg import String
+
+    from dgvmsg.msg import EncounterV
     items = read_bag(BAGS / "feedback.bag")
     chunks = [bytes.fromhex(String().deserialize(raw).data)
               for topic, raw in items if topic == "/wire/feedback"]
@@ -110,8 +112,10 @@ def test_feedback_bag_produces_its_messages(rosclient, emu: emulator.Emulator,
         node = start_node(emu.path, "115200", "1", "1")
         up(node, emu)
         assert wait_until(lambda: sub.get_num_connections() > 0, 10.0)
-        time.sleep(0.3)
-        inject_all(emu, chunks, lambda: len(got) >= len(want))
+        matched_both_ways(emu, lambda: len(got))
+        with lock:
+            got.clear()
+        inject_all(emu, chunks, lambda: len(got), len(want))
     finally:
         sub.unregister()
 

@@ -8,9 +8,7 @@ import threading
 import time
 from typing import List, Tuple
 
-import pytest
-
-from helpers import ROOT, cmd, sides_since, up, wait_until
+from helpers import ROOT, cmd, holds_for, matched_both_ways, send_until, sides_since, up, wait_until
 from mctrl_node.core import protocol as p
 from mctrl_node.core.capture import FROM_CONTROLLER, TO_CONTROLLER, load_capture
 from mctrl_node.sim import emulator
@@ -39,6 +37,10 @@ class EncounterLog:
         with self._lock:
             return list(self.items)
 
+    def clear(self) -> None:
+        with self._lock:
+            self.items.clear()
+
 
 def frames_of(path: str) -> List[Encounters]:
     parser = p.FeedbackParser()
@@ -59,12 +61,13 @@ def replay_through_node(path: str, rosclient, start_node, tmp_path, speed: float
         node = start_node(emu.path, "115200", "1", "1")
         up(node, emu)
         assert wait_until(lambda: log.sub.get_num_connections() > 0, 10.0), node.log()
-        time.sleep(0.2)   # the connection's header exchange finishes after the count rises
+        matched_both_ways(emu, lambda: len(log.take()))
+        log.clear()
         replay.start(time.monotonic())
         assert replay.done.wait(30.0)
         n = len(frames_of(path))
         assert wait_until(lambda: len(log.take()) >= n, 5.0), (len(log.take()), n)
-        time.sleep(0.2)
+        holds_for(lambda: len(log.take()) <= n, 0.2)    # a message too many would show
         return log.take(), emu, node
     finally:
         log.sub.unregister()
@@ -104,7 +107,7 @@ def test_a_run_captured_by_the_node_replays_to_the_same_messages(rosclient, emu,
         t0 = time.monotonic()
         for _ in range(15):
             cmd(ctrl, (100, 400), (101, 300))
-            time.sleep(0.1)
+            time.sleep(0.1)   # pacing: a commander at 10 Hz for 1.5 s, all of it captured
         assert (400, 300) in sides_since(emu, t0)
         assert node.stop() == 0
     finally:
@@ -129,10 +132,8 @@ def test_the_vendors_four_driver_commander_drives_without_a_warning(roscore, emu
     node = start_node(emu.path, "115200", "1", "1")
     up(node, emu, ctrl)
     t0 = time.monotonic()
-    for _ in range(12):      # 10 Hz, as the vendor's manager node publishes
-        cmd(ctrl, (100, 300), (102, 300), (101, 200), (103, 200))
-        time.sleep(0.1)
-    assert (300, 200) in sides_since(emu, t0)
+    assert send_until(lambda: cmd(ctrl, (100, 300), (102, 300), (101, 200), (103, 200)),
+                      lambda: (300, 200) in sides_since(emu, t0), period=0.1)   # 10 Hz
     assert "CtrlCmd" not in node.log()
     cmd(ctrl, (102, 500), (103, 500))                   # back wheels only: no command
     t1 = time.monotonic()

@@ -13,6 +13,7 @@ from mctrl_node.core.settings import make_settings
 
 def test_the_diagnostics_thread_publishes_and_stops(rosclient, tmp_path) -> None:
     from diagnostic_msgs.msg import DiagnosticArray
+
     from mctrl_node.ros.diagnostics import Diagnostics
     s = make_settings({}, {"port": str(tmp_path / "no-such-port")})
     link = SerialLink(s.port, on_frame=lambda fb, t: None)      # never started: not open

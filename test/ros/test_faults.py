@@ -13,13 +13,23 @@ import time
 from typing import List, Tuple
 
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
-from helpers import wait_until
+from helpers import (
+    cmd,
+    holds_for,
+    matched_both_ways,
+    node_rss_kib,
+    seeded_stream,
+    send_until,
+    sides_since,
+    unplug_while_driving,
+    up,
+    wait_until,
+)
 from mctrl_node.core import protocol as p
 from mctrl_node.sim import emulator, harness
-from helpers import (cmd, node_rss_kib, seeded_stream, sides_since, unplug_while_driving,
-                     up)
 
 SOAK = os.environ.get("MCTRL_SOAK") == "1"
 RUNS = 100 if SOAK else 20
@@ -75,8 +85,9 @@ def test_small_and_odd_chunkings_give_the_same_frames(sizes: List[int]) -> None:
 def test_the_node_publishes_exactly_the_embedded_frames(rosclient, emu, start_node) -> None:
     """1: the 2 MiB stream through the node: the 1000 frames are published bit-exact, and
     its counters match what the reference parser counts on the same bytes."""
-    from dgvmsg.msg import EncounterV
     from diagnostic_msgs.msg import DiagnosticArray
+
+    from dgvmsg.msg import EncounterV
     got: List[Tuple[int, ...]] = []
     diag: List = []
     lock = threading.Lock()
@@ -94,12 +105,14 @@ def test_the_node_publishes_exactly_the_embedded_frames(rosclient, emu, start_no
         node = start_node(emu.path, "115200", "1", "1")
         up(node, emu)
         assert wait_until(lambda: sub.get_num_connections() > 0, 10.0)
-        time.sleep(0.3)
-        for i in range(0, len(STREAM), 4096):    # ~2 MB/s: 180 times the line rate
+        probes = matched_both_ways(emu, lambda: len(got))
+        with lock:
+            got.clear()
+        for i in range(0, len(STREAM), 4096):
             emu.inject(STREAM[i:i + 4096])
-            time.sleep(0.002)
+            time.sleep(0.002)   # pacing: ~2 MB/s, 180 times the line rate
         assert wait_until(lambda: len(got) >= 1000, 30.0), len(got)
-        time.sleep(1.5)
+        holds_for(lambda: len(got) <= 1000, 1.5)     # a message too many would show
         want = [fb.encoders + tuple(int(b) for b in fb.driver_lost) for fb in STREAM_FRAMES]
         with lock:
             assert got == want
@@ -111,7 +124,7 @@ def test_the_node_publishes_exactly_the_embedded_frames(rosclient, emu, start_no
                     if s.name.endswith("serial link"):
                         return {kv.key: kv.value for kv in s.values}
             return {}
-        assert wait_until(lambda: counters().get("feedback frames") == "1000", 5.0)
+        assert wait_until(lambda: counters().get("feedback frames") == str(1000 + probes), 5.0)
         c = counters()
         assert c["checksum errors"] == str(ref.stats.checksum_errors)
         assert c["rejected length bytes"] == str(ref.stats.length_errors)
@@ -134,7 +147,8 @@ def test_broken_frames_through_the_node(rosclient, emu, start_node) -> None:
         node = start_node(emu.path, "115200", "1", "1")
         up(node, emu)
         assert wait_until(lambda: sub.get_num_connections() > 0, 10.0)
-        time.sleep(0.3)
+        matched_both_ways(emu, lambda: len(got))
+        got.clear()
         frame = lambda n: p.encode_feedback(p.make_feedback((n, 0, 0, 0)))  # noqa: E731
         emu.inject(frame(1)[:20] + frame(2))              # valid inside a broken one
         emu.inject(frame(3)[:40])                          # truncated ...
@@ -145,10 +159,10 @@ def test_broken_frames_through_the_node(rosclient, emu, start_node) -> None:
         for flood in (b"\x00" * 10240, b"\xFF" * 10240, b"\x88" * 10240, b"\x88\xBB" * 5120,
                       bad51 * 200, bad53 * 200):
             emu.inject(flood)
-            time.sleep(0.05)
+            time.sleep(0.05)   # pacing: one flood after another, as a noisy line sends them
         emu.inject(b"\x00" * 60 + frame(5))
         assert wait_until(lambda: 5 in got, 5.0)
-        time.sleep(0.3)
+        holds_for(lambda: got == [2, 4, 5], 0.3)       # nothing after the last frame
         assert got == [2, 4, 5]
         assert node.proc.poll() is None and "Traceback" not in node.log()
     finally:
@@ -157,8 +171,9 @@ def test_broken_frames_through_the_node(rosclient, emu, start_node) -> None:
 
 # --- 6: out-of-range commands ----------------------------------------------------------------
 def test_out_of_range_commands_are_clamped_never_wrapped(rosclient, emu, start_node) -> None:
-    from dgvmsg.msg import DriverVelocity
     from geometry_msgs.msg import Twist
+
+    from dgvmsg.msg import DriverVelocity
     ctrl = rosclient.Publisher("/CtrlCmd", DriverVelocity, queue_size=1)
     vel = rosclient.Publisher("/cmd_vel", Twist, queue_size=1)
     node = start_node(emu.path, "115200", "1", "1", "_cmd_timeout:=0")
@@ -172,14 +187,13 @@ def test_out_of_range_commands_are_clamped_never_wrapped(rosclient, emu, start_n
             cmd(ctrl, (100, left), (101, right))
             assert emu.wait_for(lambda: wire in sides_since(emu, t0), 3.0), (left, right)
         assert wait_until(lambda: vel.get_num_connections() > 0, 10.0)
-        time.sleep(0.2)
         t1 = time.monotonic()
         for bad in (float("nan"), float("inf")):
             t = Twist()
             t.linear.x = bad
             vel.publish(t)
-            time.sleep(0.1)
-        time.sleep(0.3)
+        t_sent = time.monotonic()
+        assert emu.wait_for(lambda: len(emu.commands_since(t_sent)) >= 4, 3.0)
         assert set(sides_since(emu, t1)) == {(-3500, 3500)}   # NaN/inf changed nothing
     finally:
         ctrl.unregister()
@@ -202,11 +216,9 @@ def test_stop_on_exit_every_time(roscore, rosclient, tmp_path, sig) -> None:
                 assert emu.wait_for(lambda: len(emu.received) > 0, 20.0)
                 rpm = 100 + run
                 t0 = time.monotonic()
-                end = t0 + 10.0
-                while (rpm, rpm) not in sides_since(emu, t0) and time.monotonic() < end:
-                    cmd(ctrl, (100, rpm), (101, rpm))
-                    time.sleep(0.05)
-                assert (rpm, rpm) in sides_since(emu, t0), "run {} never drove".format(run)
+                assert send_until(lambda: cmd(ctrl, (100, rpm), (101, rpm)),
+                                  lambda: (rpm, rpm) in sides_since(emu, t0), 10.0), \
+                    "run {} never drove".format(run)
             finally:
                 status = harness.stop_process(harness_node, sig, timeout=15.0)
             frames = sides_since(emu, t0)
@@ -290,7 +302,7 @@ def test_command_flood_latest_wins_and_nothing_grows(roscore, emu, start_node,
             cmd(ctrl, (100, i % 3000), (101, i % 3000))
             i += 1
             if i % 20 == 0:
-                time.sleep(0.01)
+                time.sleep(0.01)   # pacing: a flooding commander, ~2000 messages/s
         rate = i / seconds
         big = DriverVelocity(driver=[DriverNode(add=100 + (k % 2), VRPM=k % 3000)
                                      for k in range(10000)])
@@ -309,7 +321,7 @@ def test_command_flood_latest_wins_and_nothing_grows(roscore, emu, start_node,
         ctrl.unregister()
 
 
-# --- 12: the roscore dies while driving ------------------------------------------------------------
+# --- 12: the roscore dies while driving ---------------------------------------------------
 def test_roscore_dies_while_driving(tmp_path) -> None:
     emu = emulator.Emulator(link_path=str(tmp_path / "tty")).start()
     core = harness.RosCore(log_dir=str(tmp_path))
@@ -326,7 +338,7 @@ def test_roscore_dies_while_driving(tmp_path) -> None:
                             and emu.last_command().left_rpm == 250, 30.0), log()
         core.stop()                                           # the master dies
         t_dead = time.monotonic()
-        time.sleep(2.0)
+        assert emu.wait_for(lambda: len(emu.commands_since(t_dead)) >= 20, 5.0), log()
         assert node.poll() is None, log()
         frames = [r for r in emu.received if r.time >= t_dead]
         gaps = [b.time - a.time for a, b in zip(frames, frames[1:])]

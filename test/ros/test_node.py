@@ -10,9 +10,7 @@ from typing import List, Optional
 
 import pytest
 
-from helpers import ROOT, cmd, frames_since, sides_since, up, wait_until
-from mctrl_node.core import protocol as p
-from mctrl_node.sim import emulator
+from helpers import ROOT, cmd, frames_since, holds_for, sides_since, up, wait_until
 
 FORWARD_100 = "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"
 STOP = "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"
@@ -81,7 +79,7 @@ def test_pub_once_moves_briefly_then_the_timeout_stops(roscore, emu, start_node,
     assert emu.wait_for(lambda: frames_since(emu, t_cmd)[-1] == STOP, 3.0)
     t_stop = next(r.time for r in emu.received if r.time > t_cmd and r.command.is_stop)
     assert 0.4 <= t_stop - t_cmd <= 1.0          # ~cmd_timeout 0.5 s, generous bound
-    time.sleep(0.3)
+    assert emu.wait_for(lambda: len(emu.commands_since(t_stop)) >= 4, 3.0)
     assert set(frames_since(emu, t_stop)) == {STOP}
 
 
@@ -93,8 +91,8 @@ def test_pub_rate_10_drives_continuously(roscore, emu, start_node) -> None:
         assert emu.wait_for(lambda: emu.last_command() is not None
                             and emu.last_command().left_rpm == 100, 20.0)
         t0 = time.monotonic()
-        time.sleep(1.5)
-        assert set(sides_since(emu, t0)) == {(100, 100)}   # never a stop in between
+        assert holds_for(lambda: set(sides_since(emu, t0)) <= {(100, 100)}, 1.5)  # no stop
+        assert set(sides_since(emu, t0)) == {(100, 100)}
         assert emu.firmware.watchdog_trips == 0
     finally:
         os.killpg(pub.pid, signal.SIGINT)
@@ -113,7 +111,7 @@ def test_new_command_goes_to_the_wire_at_once(roscore, emu, start_node, ctrl) ->
         assert emu.wait_for(lambda: (rpm, rpm) in sides_since(emu, t0), 2.0)
         t_wire = next(r.time for r in emu.received if r.time >= t0 and r.command.left_rpm == rpm)
         lat.append(t_wire - t0)
-        time.sleep(0.02)
+        time.sleep(0.02)   # pacing: the commander's next command 20 ms on
     lat.sort()
     # far below the 1 s keepalive period: sent on arrival, not at the next tick
     assert lat[len(lat) // 2] < 0.3, lat
@@ -139,9 +137,8 @@ def test_keepalive_without_any_command(roscore, emu, start_node) -> None:
     node = start_node(emu.path, "115200", "1", "1")
     up(node, emu)
     t0 = time.monotonic()
-    time.sleep(1.2)
+    assert emu.wait_for(lambda: len(emu.commands_since(t0)) >= 12, 5.0)   # ~10 Hz
     times = [r.time for r in emu.received if r.time >= t0]
-    assert len(times) >= 6                                  # ~10 Hz
     assert max(b - a for a, b in zip(times, times[1:])) < 0.5   # under the watchdog
     assert set(frames_since(emu, t0)) == {STOP}
 
@@ -169,7 +166,8 @@ def test_clamping_one_side_messages_and_bad_addresses(roscore, emu, start_node, 
     cmd(ctrl, (105, 999), (0, 999))                          # unknown addresses only
     assert wait_until(lambda: "ignoring address" in node.log(), 3.0)
     cmd(ctrl)                                                # empty driver list
-    time.sleep(0.4)
+    t3 = time.monotonic()
+    assert emu.wait_for(lambda: len(emu.commands_since(t3)) >= 4, 3.0)
     assert set(sides_since(emu, t2)) == {(3500, 10)}
     assert "cmd_timeout is 0" in node.log()
 
@@ -200,9 +198,11 @@ def test_feedback_is_published_one_message_per_frame(roscore, emu, start_node, r
         assert wait_until(lambda: len(got) > 5, 10.0)
         with lock:
             n0, f0 = len(got), emu.frames_sent
-        time.sleep(1.0)
+        assert wait_until(lambda: emu.frames_sent >= f0 + 20, 5.0)
+        f1 = emu.frames_sent
+        assert wait_until(lambda: len(got) >= n0 + (f1 - f0) - 2, 5.0)
         with lock:
-            n1, f1 = len(got), emu.frames_sent
+            n1 = len(got)
             last = got[-1]
         assert abs((n1 - n0) - (f1 - f0)) <= 2          # one message per feedback frame
         assert [e.devadd for e in last.cnt] == [100, 101, 102, 103]
@@ -216,9 +216,12 @@ def test_feedback_is_published_one_message_per_frame(roscore, emu, start_node, r
             got.clear()
         emu.faults.corrupt_next(5, "checksum")
         emu.inject(b"\x88\xBB\x2D" + b"\x00" * 60)
-        time.sleep(0.6)
-        with lock:
-            assert all([c.encounter for c in m.cnt] == [123, 2 ** 32 - 1, 42, 7] for m in got)
+
+        def all_true() -> bool:
+            with lock:
+                return all([c.encounter for c in m.cnt] == [123, 2 ** 32 - 1, 42, 7]
+                           for m in got)
+        assert holds_for(all_true, 0.6)
     finally:
         sub.unregister()
 
@@ -239,10 +242,9 @@ def test_stop_frame_on_exit_while_driving(roscore, emu, start_node, ctrl, sig) -
     up(node, emu, ctrl)
     t0 = time.monotonic()
     cmd(ctrl, (100, 700), (101, 700))
-    assert emu.wait_for(lambda: (700, 700) in sides_since(emu, t0), 3.0)
-    time.sleep(0.3)
+    assert emu.wait_for(lambda: sides_since(emu, t0).count((700, 700)) >= 3, 3.0)  # driving
     assert node.stop(sig) == 0, node.log()
-    time.sleep(0.2)
+    assert emu.wait_for(lambda: emu.last_command().is_stop, 2.0)
     frames = sides_since(emu, t0)
     assert frames[-1] == (0, 0) and emu.last_command().is_stop
     last_run = max(i for i, f in enumerate(frames) if f == (700, 700))
@@ -270,7 +272,7 @@ def test_reconnect_keeps_the_wheels_at_zero_until_a_fresh_command(roscore, emu, 
     cmd(ctrl, (100, 400), (101, 400))
     assert emu.wait_for(lambda: (400, 400) in sides_since(emu, t0), 3.0)
     emu.unplug()
-    time.sleep(1.0)
+    time.sleep(1.0)   # pacing: the adapter stays out for 1 s
     emu.replug()
     t_back = time.monotonic()
     assert emu.wait_for(lambda: len(emu.commands_since(t_back)) >= 5, 5.0), node.log()

@@ -11,7 +11,7 @@ import sys
 import threading
 import time
 import xml.etree.ElementTree as ET
-from typing import Dict, List, Tuple
+from typing import Any, Dict, List, Tuple
 
 import pytest
 
@@ -74,7 +74,7 @@ def test_a_prefixed_chassis_gets_a_model_whose_root_is_the_nodes_base_frame(rosc
     robot = ET.fromstring(params["/robot1/robot_description"])
     base = params["/robot1/MCtrlNode/base_frame"]
     assert base == "robot1/base_link"
-    assert [l.get("name") for l in robot.iter("link")][:2] == [base, "robot1/base_footprint"]
+    assert [k.get("name") for k in robot.iter("link")][:2] == [base, "robot1/base_footprint"]
     assert {j.get("name") for j in robot.iter("joint")} >= set(
         params["/robot1/MCtrlNode/joint_names"])
 
@@ -85,7 +85,7 @@ class Collect:
     def __init__(self, rospy) -> None:
         from sensor_msgs.msg import JointState
         from tf2_msgs.msg import TFMessage
-        self.tf: Dict[int, Dict[str, object]] = {}
+        self.tf: Dict[int, Dict[str, Any]] = {}
         self.joints: Dict[int, Dict[str, float]] = {}
         self._lock = threading.Lock()
         self.subs = [rospy.Subscriber("/tf", TFMessage, self._on_tf, queue_size=200),
@@ -102,7 +102,7 @@ class Collect:
         with self._lock:
             self.joints[msg.header.stamp.to_nsec()] = dict(zip(msg.name, msg.position))
 
-    def matched(self) -> List[Tuple[Dict[str, float], Dict[str, object]]]:
+    def matched(self) -> List[Tuple[Dict[str, float], Dict[str, Any]]]:
         with self._lock:
             return [(self.joints[k], self.tf[k]) for k in sorted(self.tf)
                     if k in self.joints and len(self.tf[k]) == 4]
@@ -133,7 +133,7 @@ def test_tf_has_the_wheels_at_the_models_offsets_turning_as_the_encoders_count(
         end = time.monotonic() + 2.5
         while time.monotonic() < end:                       # forward, then a left turn
             cmd_vel.publish(twist(0.4, 0.0 if time.monotonic() < end - 1.0 else 1.0))
-            time.sleep(0.05)
+            time.sleep(0.05)   # pacing: a commander at 20 Hz
         cmd_vel.publish(twist(0.0, 0.0))
         assert wait_until(seen.standing, 5.0), "the wheels did not stop"   # all of it is in
     finally:
@@ -199,7 +199,7 @@ def test_make_view_shows_the_chassis_driving_in_rviz_until_ctrl_c(tmp_path) -> N
             assert wait_until(lambda: moved(shots[-1], body(display.pixels())), 30.0,
                               step=1.0), "the robot did not move in RViz"
             if os.environ.get("MCTRL_VIEW_SHOT"):     # the docs' picture: after most of a lap
-                time.sleep(tour.LAP_SECONDS * 0.8)
+                time.sleep(tour.LAP_SECONDS * 0.8)   # pacing: most of a lap on
             image = display.pixels()
         finally:
             os.killpg(proc.pid, signal.SIGINT)                # Ctrl-C in its terminal
@@ -226,6 +226,7 @@ def moved(a: Tuple[int, float, float], b: Tuple[int, float, float]) -> bool:
 def test_the_node_says_when_robot_description_disagrees_with_its_odometry(
         roscore, emu, start_node, separation: float, warned: bool) -> None:
     import xmlrpc.client
+
     from helpers import up
     master = xmlrpc.client.ServerProxy(roscore.uri)
     model = description.urdf(Settings(wheel_separation=separation))

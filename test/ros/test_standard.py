@@ -8,15 +8,24 @@ import subprocess
 import sys
 import threading
 import time
-from typing import Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
 
 import pytest
 
-from helpers import ROOT, wait_until
-from mctrl_node.core import kinematics, protocol as p
-from mctrl_node.sim import emulator
-from helpers import NodeProcess, StalledSubscriber, sides_since, twist, up
-from mctrl_node.sim import harness
+from helpers import (
+    ROOT,
+    NodeProcess,
+    StalledSubscriber,
+    holds_for,
+    send_until,
+    sides_since,
+    twist,
+    up,
+    wait_until,
+)
+from mctrl_node.core import kinematics
+from mctrl_node.core import protocol as p
+from mctrl_node.sim import emulator, harness
 
 GEO = kinematics.Geometry()
 
@@ -51,7 +60,7 @@ def drive_for(pub, v: float, w: float, seconds: float, rate: float = 20.0) -> No
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         pub.publish(twist(v, w))
-        time.sleep(1.0 / rate)
+        time.sleep(1.0 / rate)   # pacing: a commander at ``rate`` Hz
 
 
 def yaw(q) -> float:
@@ -97,8 +106,11 @@ def square_run(rosclient, roscore, tmp_path_factory, cmd_vel):
             drive_for(cmd_vel, 0.0, 1.0, math.pi / 2)
             drive_for(cmd_vel, 0.0, 0.0, 0.6)
         assert wait_until(lambda: emu.firmware.rpm == [0.0, 0.0], 5.0)
-        time.sleep(0.5)
-        return {"pose": emu.firmware.pose, "encoders": emu.firmware.encoders, "odom": odom.last, "bag": bag,
+        # odometry has the last of the travel once its encoders report standing still
+        assert wait_until(lambda: odom.last.twist.twist.linear.x == 0.0
+                          and odom.last.twist.twist.angular.z == 0.0, 5.0)
+        return {"pose": emu.firmware.pose, "encoders": emu.firmware.encoders,
+                "odom": odom.last, "bag": bag,
                 "start": start, "tmp": tmp}
     finally:
         if odom is not None:
@@ -117,7 +129,8 @@ PUBLISHERS, SUBSCRIBERS = 0, 1
 def graph(roscore, topic: str, kind: int) -> List[str]:
     """The nodes the master lists as publishers or subscribers of ``topic``."""
     import xmlrpc.client
-    state = xmlrpc.client.ServerProxy(roscore.uri).getSystemState("/mctrl_test")[2]
+    master: Any = xmlrpc.client.ServerProxy(roscore.uri)
+    state = master.getSystemState("/mctrl_test")[2]
     return [n for name, nodes in state[kind] if name == topic for n in nodes]
 
 
@@ -218,9 +231,9 @@ def test_saturation_keeps_the_ratio_of_the_sides(roscore, emu, start_node, cmd_v
     t0 = time.monotonic()
     cmd_vel.publish(twist(v, w))
     assert emu.wait_for(lambda: any(s != (0, 0) for s in sides_since(emu, t0)), 3.0)
-    l, r = next(s for s in sides_since(emu, t0) if s != (0, 0))
-    assert max(abs(l), abs(r)) == 3000
-    assert abs(l / r - want_l / want_r) <= 0.01 * abs(want_l / want_r)
+    left, right = next(s for s in sides_since(emu, t0) if s != (0, 0))
+    assert max(abs(left), abs(right)) == 3000
+    assert abs(left / right - want_l / want_r) <= 0.01 * abs(want_l / want_r)
 
 
 def test_velocity_limits_keep_the_arc(roscore, emu, start_node, cmd_vel) -> None:
@@ -231,9 +244,9 @@ def test_velocity_limits_keep_the_arc(roscore, emu, start_node, cmd_vel) -> None
     t0 = time.monotonic()
     cmd_vel.publish(twist(1.0, 1.0))             # linear is 2x over, angular 1x: scale 0.5
     assert emu.wait_for(lambda: any(s != (0, 0) for s in sides_since(emu, t0)), 3.0)
-    l, r = next(s for s in sides_since(emu, t0) if s != (0, 0))
+    left, right = next(s for s in sides_since(emu, t0) if s != (0, 0))
     want = GEO.rpm_for(0.5, 0.5)
-    assert abs(l - want[0]) <= 1 and abs(r - want[1]) <= 1
+    assert abs(left - want[0]) <= 1 and abs(right - want[1]) <= 1
 
 
 def test_acceleration_limit_holds(roscore, emu, start_node, cmd_vel) -> None:
@@ -262,7 +275,7 @@ def test_non_finite_cmd_vel_is_rejected(roscore, emu, start_node, cmd_vel) -> No
     t_cmd = time.monotonic()
     for bad in (float("nan"), float("inf"), -float("inf")):
         cmd_vel.publish(twist(bad, 0.0))
-        time.sleep(0.1)
+        time.sleep(0.1)   # pacing: a commander at 10 Hz
     assert wait_until(lambda: "rejected a non-finite command" in node.log(), 3.0)
     # they did not count as commands: the timeout of the good one still stops the robot
     assert emu.wait_for(lambda: emu.last_command().is_stop, 2.0)
@@ -277,7 +290,6 @@ def test_the_most_recent_source_drives(roscore, emu, start_node, cmd_vel, roscli
                       "_cmd_timeout:=0")
     up(node, emu, cmd_vel)
     assert wait_until(lambda: ctrl.get_num_connections() > 0, 10.0)
-    time.sleep(0.2)
     t0 = time.monotonic()
     ctrl.publish(DriverVelocity(driver=[DriverNode(add=100, VRPM=111),
                                         DriverNode(add=101, VRPM=222)]))
@@ -313,12 +325,13 @@ def test_set_motors_enabled_and_idle_free(roscore, emu, start_node, cmd_vel) -> 
     t1 = time.monotonic()
     assert emu.wait_for(lambda: emu.last_command().left_rpm == 0, 2.0)
     cmd_vel.publish(twist(0.4, 0.0))             # ignored while disabled
-    time.sleep(0.4)
+    t_sent = time.monotonic()
+    assert emu.wait_for(lambda: len(emu.commands_since(t_sent)) >= 4, 3.0)
     assert all(c.left_state == p.MOTOR_FREE and c.left_rpm == 0
                for c in emu.commands_since(t1 + 0.1))
     call(roscore, "/MCtrlNode/set_motors_enabled", "true")
     t2 = time.monotonic()
-    time.sleep(0.4)
+    assert emu.wait_for(lambda: len(emu.commands_since(t2)) >= 4, 3.0)
     assert set(sides_since(emu, t2)) == {(0, 0)}   # no stale command resumes
     cmd_vel.publish(twist(0.2, 0.0))
     assert emu.wait_for(lambda: emu.last_command().left_rpm > 0, 3.0)
@@ -354,7 +367,7 @@ def test_unknown_parameters_are_warned(roscore, emu, start_node) -> None:
 class Diag:
     def __init__(self, rosclient) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
-        self.latest: Dict[str, object] = {}
+        self.latest: Dict[str, Tuple[float, Any]] = {}
         self._lock = threading.Lock()
         self.sub = rosclient.Subscriber("/diagnostics", DiagnosticArray, self._cb, queue_size=50)
 
@@ -426,8 +439,7 @@ def test_state_topics_and_diagnostic_levels(roscore, emu, start_node, rosclient)
         assert wait_until(lambda: diag.level("BMS and sensors") == 1, 4.0)
         assert wait_until(lambda: not subs["battery"].last.present, 3.0)
         subs["temperature"].clear()
-        time.sleep(1.5)
-        assert subs["temperature"].last is None               # sensor lost: not published
+        assert holds_for(lambda: subs["temperature"].last is None, 1.5)   # sensor lost
         assert not subs["battery"].last.present and math.isnan(subs["battery"].last.voltage)
     finally:
         for s in subs.values():
@@ -439,8 +451,9 @@ def test_a_subscriber_that_stops_reading_stalls_nothing(roscore, emu, start_node
                                                          rosclient) -> None:
     """A paused ``rostopic echo /odom | less``: its messages are missed (and counted),
     every other topic flows on from the same thread."""
-    from dgvmsg.msg import EncounterV
     from nav_msgs.msg import Odometry
+
+    from dgvmsg.msg import EncounterV
     diag = Diag(rosclient)
     enc = Latest(rosclient, "/DriverEncounterS", EncounterV)
     stalled = None
@@ -521,13 +534,9 @@ def test_two_chassis_in_two_namespaces(roscore, tmp_path, rosclient) -> None:
             assert e.wait_for(lambda: len(e.received) > 0, 30.0)
         pub = rosclient.Publisher("/robot1/cmd_vel", Twist, queue_size=1)
         assert wait_until(lambda: pub.get_num_connections() > 0, 15.0)
-        time.sleep(0.3)
         t0 = time.monotonic()
-        end = t0 + 1.0
-        while time.monotonic() < end:
-            pub.publish(twist(0.3, 0.0))
-            time.sleep(0.05)
-        assert any(c.left_rpm > 0 for c in emus[0].commands_since(t0))
+        assert send_until(lambda: pub.publish(twist(0.3, 0.0)),
+                          lambda: any(c.left_rpm > 0 for c in emus[0].commands_since(t0)))
         assert all(c.left_rpm == 0 for c in emus[1].commands_since(t0))
         o2 = rosclient.wait_for_message("/robot2/odom", Odometry, 10.0)
         assert o2.header.frame_id == "robot2/odom" and o2.child_frame_id == "robot2/base_link"

@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import Any, Dict
+from typing import Any, Dict, cast
 
 import yaml
 from rosbags.rosbag1 import Reader as Reader1
-from rosbags.rosbag2 import StoragePlugin, Writer as Writer2
-from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+from rosbags.rosbag2 import StoragePlugin
+from rosbags.rosbag2 import Writer as Writer2
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from helpers import ROOT
 
@@ -50,7 +51,7 @@ class Converter:
             return [self(o) for o in obj]
         if not dataclasses.is_dataclass(obj):
             return obj
-        kind = obj.__msgtype__
+        kind = cast(Any, obj).__msgtype__   # a rosbags message class's type name
         rule = self.rules.get(kind, {})
         values = {rule.get(f.name, f.name): self(getattr(obj, f.name))
                   for f in dataclasses.fields(obj) if f.name != "__msgtype__"}

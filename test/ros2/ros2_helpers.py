@@ -5,13 +5,8 @@ import threading
 import time
 from typing import Any, List
 
-from helpers import wait_until
+from helpers import cmd, send_until, wait_until
 from mctrl_node.sim import emulator
-
-
-def cmd(pub, *pairs) -> None:
-    from dgvmsg.msg import DriverNode, DriverVelocity
-    pub.publish(DriverVelocity(driver=[DriverNode(add=a, vrpm=v) for a, v in pairs]))
 
 
 class Recorder:
@@ -27,6 +22,10 @@ class Recorder:
         with self._lock:
             self.messages.append(msg)
 
+    def clear(self) -> None:
+        with self._lock:
+            self.messages.clear()
+
     def snapshot(self) -> List[Any]:
         with self._lock:
             return list(self.messages)
@@ -40,15 +39,6 @@ class Recorder:
         self._rcl.node.destroy_subscription(self.sub)
 
 
-def up(node, emu: emulator.Emulator, pub=None, timeout: float = 20.0) -> None:
-    """Wait until the node writes to the port and logs that it runs (and, given a
-    publisher, until the node's subscription has matched it)."""
-    assert emu.wait_for(lambda: len(emu.received) > 0, timeout), node.log()
-    assert wait_until(lambda: "keepalive" in node.log(), timeout), node.log()
-    if pub is not None:
-        assert wait_until(lambda: pub.get_subscription_count() > 0, timeout), node.log()
-
-
 def command_publisher(rcl, topic: str = "/CtrlCmd"):
     from dgvmsg.msg import DriverVelocity
     from mctrl_node.ros2 import qos
@@ -58,20 +48,19 @@ def command_publisher(rcl, topic: str = "/CtrlCmd"):
 def drive_until(emu: emulator.Emulator, pub, rpm: int, timeout: float = 10.0) -> float:
     """Command (rpm, rpm) every 50 ms until the wire carries it; when it first did."""
     t0 = time.monotonic()
-    end = t0 + timeout
-    while time.monotonic() < end:
-        cmd(pub, (100, rpm), (101, rpm))
-        hit = [r.time for r in emu.received if r.time >= t0 and r.command.left_rpm == rpm]
-        if hit:
-            return hit[0]
-        time.sleep(0.05)
-    raise AssertionError("the wire never carried {} RPM".format(rpm))
+
+    def hits() -> List[float]:
+        return [r.time for r in emu.received if r.time >= t0 and r.command.left_rpm == rpm]
+    assert send_until(lambda: cmd(pub, (100, rpm), (101, rpm)), hits, timeout), \
+        "the wire never carried {} RPM".format(rpm)
+    return hits()[0]
 
 
 def twist_publisher(node, stamped: bool, topic: str = "/cmd_vel"):
     """A cmd_vel publisher of either type (on a node of its own participant: DDS refuses
     two types on one topic within one)."""
     from geometry_msgs.msg import Twist, TwistStamped
+
     from mctrl_node.ros2 import qos
     return node.create_publisher(TwistStamped if stamped else Twist, topic, qos.COMMAND)
 

@@ -10,11 +10,20 @@ from typing import List, Tuple
 
 import pytest
 
-from helpers import ROOT, diff, encounter_lines, inject_all, wait_until
-from mctrl_node.core import protocol as p
-from ros2_helpers import Recorder, command_publisher, drive_until, up
-
 from bags2 import STORAGES, convert, store  # noqa: E402  (after helpers: sys.path)
+from helpers import (
+    ROOT,
+    cmd,
+    diff,
+    encounter_lines,
+    holds_for,
+    inject_all,
+    matched_both_ways,
+    send_until,
+    up,
+)
+from mctrl_node.core import protocol as p
+from ros2_helpers import Recorder, command_publisher, drive_until
 
 
 def read2(path: Path) -> List[Tuple[str, bytes]]:
@@ -28,8 +37,8 @@ def read2(path: Path) -> List[Tuple[str, bytes]]:
                                       ("ctrlcmd_inverted.bag", ("-1", "1"))])
 def test_ctrlcmd_bag_produces_its_wire_frames(rcl, emu, start_node2, tmp_path, storage, bag,
                                               dirs) -> None:
-    from std_msgs.msg import String
     from rclpy.serialization import deserialize_message
+    from std_msgs.msg import String
     items = read2(convert(bag, tmp_path / "in", storage))
     pub = command_publisher(rcl)
     node = start_node2(emu.path, "115200", *dirs, "--ros-args", "-p", "cmd_timeout:=0.0")
@@ -43,7 +52,7 @@ def test_ctrlcmd_bag_produces_its_wire_frames(rcl, emu, start_node2, tmp_path, s
         t0 = time.monotonic()
         pub.publish(raw_cmd)                 # the bag's CDR bytes as they are
         emu.wait_for(lambda: _last(emu, t0) == want, 3.0)
-        time.sleep(0.15)
+        holds_for(lambda: _last(emu, t0) == want, 0.15)   # nothing else may show up
         seen: List[str] = []
         for c in emu.commands_since(t0):
             h = p.hexdump(c.encode())
@@ -65,9 +74,10 @@ def _last(emu, t0: float) -> str:
 
 @pytest.mark.parametrize("storage", sorted(STORAGES))
 def test_feedback_bag_produces_its_messages(rcl, emu, start_node2, tmp_path, storage) -> None:
-    from dgvmsg.msg import EncounterV
     from rclpy.serialization import deserialize_message
     from std_msgs.msg import String
+
+    from dgvmsg.msg import EncounterV
     items = read2(convert("feedback.bag", tmp_path / "in", storage))
     chunks = [bytes.fromhex(deserialize_message(raw, String).data)
               for topic, raw in items if topic == "/wire/feedback"]
@@ -78,9 +88,9 @@ def test_feedback_bag_produces_its_messages(rcl, emu, start_node2, tmp_path, sto
     node = start_node2(emu.path, "115200", "1", "1")
     try:
         up(node, emu)
-        assert wait_until(lambda: rec.sub.get_publisher_count() > 0, 10.0)
-        time.sleep(0.5)
-        inject_all(emu, chunks, lambda: len(rec.snapshot()) >= len(want))
+        matched_both_ways(emu, lambda: len(rec.snapshot()))
+        rec.clear()
+        inject_all(emu, chunks, lambda: len(rec.snapshot()), len(want))
     finally:
         rec.close()
     got_lines = encounter_lines(rec.snapshot(), "driv_status")
@@ -138,11 +148,8 @@ def test_a_recorded_ros2_bag_reads_back_and_plots(rcl, emu, start_node2, tmp_pat
     try:
         up(node, emu, pub)
         drive_until(emu, pub, 800)
-        end = time.monotonic() + 1.5
-        while time.monotonic() < end:
-            drive_until(emu, pub, 800)
-            time.sleep(0.1)
-        assert wait_until(lambda: rec.count > 30, 10.0)
+        assert send_until(lambda: cmd(pub, (100, 800), (101, 800)), lambda: rec.count > 30,
+                          10.0, period=0.1)     # driving while the recorder records
     finally:
         rec.close()
     from rosbags.highlevel import AnyReader

@@ -6,9 +6,19 @@ import threading
 import time
 from typing import List, Tuple
 
-from helpers import node_rss_kib, seeded_stream, sides_since, unplug_while_driving, wait_until
+from helpers import (
+    cmd,
+    matched_both_ways,
+    node_rss_kib,
+    seeded_stream,
+    send_until,
+    sides_since,
+    unplug_while_driving,
+    up,
+    wait_until,
+)
 from mctrl_node.core import protocol as p
-from ros2_helpers import Recorder, cmd, command_publisher, drive_until, up
+from ros2_helpers import Recorder, command_publisher, drive_until
 
 STREAM, STREAM_FRAMES = seeded_stream(frames=300, size=512 * 1024)
 
@@ -45,19 +55,21 @@ def test_garbage_and_chunks_give_exactly_the_embedded_frames(rcl, emu, start_nod
         with lock:
             got.append(tuple(e.encounter for e in m.cnt) + tuple(e.driv_status for e in m.cnt))
     emu.faults.silent = True
-    from mctrl_node.ros2 import qos
     from rclpy.qos import QoSProfile
+
+    from mctrl_node.ros2 import qos
     sub = rcl.node.create_subscription(EncounterV, "/DriverEncounterS", on_msg,
                                        QoSProfile(depth=5000, reliability=qos.STATE.reliability))
     diag = Diag(rcl)
     try:
         node = start_node2(emu.path, "115200", "1", "1")
         up(node, emu)
-        assert wait_until(lambda: sub.get_publisher_count() > 0, 10.0)
-        time.sleep(0.5)
-        for i in range(0, len(STREAM), 997):        # odd chunks, ~500 kB/s
+        probes = matched_both_ways(emu, lambda: len(got))
+        with lock:
+            got.clear()
+        for i in range(0, len(STREAM), 997):        # odd chunks
             emu.inject(STREAM[i:i + 997])
-            time.sleep(0.002)
+            time.sleep(0.002)   # pacing: ~500 kB/s, a burst at a time
         assert wait_until(lambda: len(got) >= len(STREAM_FRAMES), 30.0), len(got)
         want = [fb.encoders + tuple(int(b) for b in fb.driver_lost) for fb in STREAM_FRAMES]
         with lock:
@@ -65,7 +77,7 @@ def test_garbage_and_chunks_give_exactly_the_embedded_frames(rcl, emu, start_nod
         ref = p.FeedbackParser()
         ref.feed(STREAM)
         assert wait_until(lambda: diag.value("serial link", "feedback frames")
-                          == str(len(STREAM_FRAMES)), 5.0)
+                          == str(len(STREAM_FRAMES) + probes), 5.0)
         assert diag.value("serial link", "checksum errors") == str(ref.stats.checksum_errors)
         assert diag.value("serial link", "resyncs") == str(ref.stats.resyncs)
     finally:
@@ -131,7 +143,7 @@ def test_command_flood_and_a_busy_executor_leave_the_keepalive_alone(rcl, emu,
         if i % 10 == 0:
             pub.publish(big)
         i += 1
-        time.sleep(0.001)
+        time.sleep(0.001)   # pacing: a flooding commander, ~1000 messages/s
     pub.publish(big)
     assert emu.wait_for(lambda: sides_since(emu, t0)[-1] == (777, 888), 5.0)  # latest wins
     times = [r.time for r in emu.received if r.time >= t0]
@@ -143,12 +155,13 @@ def test_command_flood_and_a_busy_executor_leave_the_keepalive_alone(rcl, emu,
 
 def test_a_subscriber_that_stops_reading_stalls_nothing(rcl, emu, start_node2) -> None:
     import rclpy
-    from dgvmsg.msg import EncounterV
     from nav_msgs.msg import Odometry
+
+    from dgvmsg.msg import EncounterV
     stalled_ctx = rclpy.Context()
     rclpy.init(context=stalled_ctx)
     stalled = rclpy.create_node("stalled_reader", context=stalled_ctx)
-    stalled.create_subscription(Odometry, "/odom", lambda m: time.sleep(3600), 10)  # never spun
+    stalled.create_subscription(Odometry, "/odom", lambda m: None, 10)  # never spun
     live = Recorder(rcl, EncounterV, "/DriverEncounterS")
     try:
         node = start_node2(emu.path, "115200", "1", "1")
@@ -165,6 +178,7 @@ def test_a_subscriber_that_stops_reading_stalls_nothing(rcl, emu, start_node2) -
 
 def test_non_finite_cmd_vel_is_rejected(rcl, emu, start_node2) -> None:
     from geometry_msgs.msg import Twist
+
     from mctrl_node.ros2 import qos
     vel = rcl.node.create_publisher(Twist, "/cmd_vel", qos.COMMAND)
     node = start_node2(emu.path, "115200", "1", "1", "--ros-args",
@@ -173,18 +187,15 @@ def test_non_finite_cmd_vel_is_rejected(rcl, emu, start_node2) -> None:
     good = Twist()
     good.linear.x = 0.3
     t0 = time.monotonic()
-    end = t0 + 5.0
-    while not any(left > 0 for left, _ in sides_since(emu, t0)) and time.monotonic() < end:
-        vel.publish(good)
-        time.sleep(0.05)
-    assert any(left > 0 for left, _ in sides_since(emu, t0))
+    assert send_until(lambda: vel.publish(good),
+                      lambda: any(left > 0 for left, _ in sides_since(emu, t0)))
     bad = Twist()
     bad.linear.x = math.nan
     bad.angular.z = math.inf
     t1 = time.monotonic()
     for _ in range(5):
         vel.publish(bad)
-        time.sleep(0.05)
+        time.sleep(0.05)   # pacing: five bad commands from a commander at 20 Hz
     assert emu.wait_for(lambda: emu.last_command().is_stop, 2.0)   # the timeout, not NaN
     assert wait_until(lambda: "non-finite" in node.log(), 3.0)
     assert all(abs(left) <= 3500 for left, _ in sides_since(emu, t1))

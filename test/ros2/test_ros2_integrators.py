@@ -10,10 +10,9 @@ import time
 import pytest
 import yaml
 
-from helpers import ROOT, wait_until
+from helpers import ROOT, holds_for, send_until, up, wait_until
 from mctrl_node.sim import emulator
-from ros2_helpers import (Recorder, command_publisher, drive_until, send_twist,
-                          twist_publisher, up)
+from ros2_helpers import Recorder, command_publisher, drive_until, send_twist, twist_publisher
 
 CONFIG = os.path.join(ROOT, "config", "mctrl.ros2.yaml")
 IN_OPEN = 0x20
@@ -180,13 +179,8 @@ def test_a_qos_override_that_would_block_the_reader_is_refused(emu) -> None:
 
 def drives(emu, node, pub, **stamp) -> bool:
     t0 = time.monotonic()
-    end = t0 + 3.0
-    while time.monotonic() < end:
-        send_twist(node, pub, 0.3, **stamp)
-        if any(c.left_rpm > 0 for c in emu.commands_since(t0)):
-            return True
-        time.sleep(0.05)     # pacing: a commander at 20 Hz
-    return False
+    return send_until(lambda: send_twist(node, pub, 0.3, **stamp),
+                      lambda: any(c.left_rpm > 0 for c in emu.commands_since(t0)), 3.0)
 
 
 def test_stamped_commands_drive_and_stale_ones_do_not(emu, participant, start_node2) -> None:
@@ -207,8 +201,8 @@ def test_a_publisher_of_the_other_type_is_named_once(rcl, emu, participant,
     stamped = twist_publisher(participant, stamped=True)
     assert wait_until(lambda: "enable_stamped_cmd_vel:=true" in node.log(), 5.0), node.log()
     assert "/mctrl_commander sends geometry_msgs/msg/TwistStamped" in node.log()
-    time.sleep(2.5)   # pacing: two more diagnostics periods, in which nothing more is said
-    assert node.log().count("enable_stamped_cmd_vel:=true") == 1, node.log()
+    # two more diagnostics periods, in which nothing more is said
+    assert holds_for(lambda: node.log().count("enable_stamped_cmd_vel:=true") == 1, 2.5)
     participant.destroy_publisher(stamped)
 
 

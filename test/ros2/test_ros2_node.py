@@ -7,9 +7,9 @@ import time
 
 import pytest
 
-from helpers import frames_since, sides_since, wait_until
+from helpers import cmd, frames_since, holds_for, send_until, sides_since, up, wait_until
 from mctrl_node.core import protocol as p
-from ros2_helpers import Recorder, cmd, command_publisher, drive_until, up
+from ros2_helpers import Recorder, command_publisher, drive_until
 
 FORWARD_100 = "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"
 STOP = "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"
@@ -34,9 +34,10 @@ def test_keepalive_at_10_hz_without_any_command(emu, start_node2) -> None:
     node = start_node2(emu.path, "115200", "1", "1")
     up(node, emu)
     t0 = time.monotonic()
-    time.sleep(2.0)
-    got = sides_since(emu, t0)
-    assert 15 <= len(got) <= 25 and set(got) == {(0, 0)}
+    assert emu.wait_for(lambda: len(emu.commands_since(t0)) >= 20, 5.0)
+    frames = [r for r in emu.received if r.time >= t0][:20]
+    assert {(r.command.left_rpm, r.command.right_rpm) for r in frames} == {(0, 0)}
+    assert 1.5 <= frames[-1].time - frames[0].time <= 2.5     # 20 frames at 10 Hz
     assert emu.firmware.watchdog_trips == 0
 
 
@@ -47,18 +48,16 @@ def test_sides_and_direction_arguments(rcl, emu, start_node2, dirs, wire) -> Non
     node = start_node2(emu.path, "115200", *dirs)
     up(node, emu, pub)
     t0 = time.monotonic()
-    end = t0 + 5.0
-    while wire not in sides_since(emu, t0) and time.monotonic() < end:
-        cmd(pub, (100, 300), (101, -200))
-        time.sleep(0.05)
-    assert wire in sides_since(emu, t0)
+    assert send_until(lambda: cmd(pub, (100, 300), (101, -200)),
+                      lambda: wire in sides_since(emu, t0))
 
 
 def test_feedback_reaches_every_topic(rcl, emu, start_node2) -> None:
-    from dgvmsg.msg import EncounterV
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import BatteryState, JointState, RelativeHumidity, Temperature
     from tf2_msgs.msg import TFMessage
+
+    from dgvmsg.msg import EncounterV
     topics = {"/DriverEncounterS": EncounterV, "/odom": Odometry,
               "/joint_states": JointState, "/battery": BatteryState, "/tf": TFMessage,
               "/temperature": Temperature, "/humidity": RelativeHumidity}
@@ -98,9 +97,10 @@ def test_feedback_reaches_every_topic(rcl, emu, start_node2) -> None:
 
 def test_flags_are_transient_local_and_sensors_reach_best_effort(rcl, emu,
                                                                 start_node2) -> None:
-    from dgvmsg.msg import EncounterV
     from rclpy.qos import qos_profile_sensor_data
     from std_msgs.msg import Bool
+
+    from dgvmsg.msg import EncounterV
     node = start_node2(emu.path, "115200", "1", "1")
     up(node, emu)
     enc = Recorder(rcl, EncounterV, "/DriverEncounterS", qos_profile_sensor_data)
@@ -135,8 +135,7 @@ def test_stop_frame_last_on_every_exit_signal(rcl, emu, start_node2) -> None:
         assert frames[last_drive + 1:] and set(frames[last_drive + 1:]) == {(0, 0)}
         assert emu.last_command().is_stop
         n = len(emu.received)
-        time.sleep(0.3)
-        assert len(emu.received) == n            # nothing after the stop frame
+        assert holds_for(lambda: len(emu.received) == n, 0.3)   # nothing after the stop
         assert "stop frame sent" in node.log()
 
 
@@ -183,8 +182,9 @@ def test_warns_when_rc_takes_over_or_a_driver_is_lost(emu, start_node2) -> None:
 
 def test_two_chassis_in_two_namespaces(rcl, tmp_path, start_node2) -> None:
     """What mctrl.launch.xml's namespace:= and frame_prefix:= set, on the command line."""
-    from mctrl_node.sim import emulator
     from nav_msgs.msg import Odometry
+
+    from mctrl_node.sim import emulator
     emus = [emulator.Emulator(link_path=str(tmp_path / "tty{}".format(i))).start()
             for i in (1, 2)]
     try:

@@ -5,8 +5,8 @@ from __future__ import annotations
 import os
 import time
 
-from helpers import ROOT, sides_since, wait_until
-from ros2_helpers import Recorder, cmd, command_publisher, drive_until, up
+from helpers import ROOT, cmd, send_until, sides_since, up, wait_until
+from ros2_helpers import Recorder, command_publisher, drive_until
 
 PARAMS_FILE = os.path.join(ROOT, "config", "mctrl.ros2.yaml")
 
@@ -36,8 +36,9 @@ def describe(rcl, *names: str):
 
 
 def test_every_parameter_is_declared_with_a_descriptor(rcl, emu, start_node2) -> None:
-    from mctrl_node.core import settings
     from rcl_interfaces.srv import ListParameters
+
+    from mctrl_node.core import settings
     node = start_node2(emu.path, "115200", "1", "1", "--ros-args", "--params-file", PARAMS_FILE)
     up(node, emu)
     listed = call(rcl, ListParameters, "/MCtrlNode/list_parameters",
@@ -58,11 +59,9 @@ def test_live_parameters_change_and_bad_values_are_refused(rcl, emu, start_node2
     up(node, emu, pub)
     assert set_param(rcl, "max_rpm", 500).successful
     t0 = time.monotonic()
-    end = t0 + 5.0
-    while (500, 500) not in sides_since(emu, t0) and time.monotonic() < end:
-        cmd(pub, (100, 3000), (101, 3000))
-        time.sleep(0.05)
-    assert (500, 500) in sides_since(emu, t0) and (3000, 3000) not in sides_since(emu, t0)
+    assert send_until(lambda: cmd(pub, (100, 3000), (101, 3000)),
+                      lambda: (500, 500) in sides_since(emu, t0))
+    assert (3000, 3000) not in sides_since(emu, t0)
     bad = set_param(rcl, "cmd_timeout", -1.0)
     assert not bad.successful and "cmd_timeout" in bad.reason and "range" in bad.reason
     wrong = set_param(rcl, "cmd_timeout", 1)        # an integer for a double
@@ -84,11 +83,8 @@ def test_params_file_and_positional_arguments(rcl, emu, start_node2, tmp_path) -
     node = start_node2(emu.path, "115200", "1", "1", "--ros-args", "--params-file", str(f))
     up(node, emu, pub)                        # the positional port wins over the file's
     t0 = time.monotonic()
-    end = t0 + 5.0
-    while (300, 300) not in sides_since(emu, t0) and time.monotonic() < end:
-        cmd(pub, (100, 1000), (101, 1000))
-        time.sleep(0.05)
-    assert (300, 300) in sides_since(emu, t0)  # the file's max_rpm; positional LEFT_DIR 1
+    assert send_until(lambda: cmd(pub, (100, 1000), (101, 1000)),   # the file's max_rpm;
+                      lambda: (300, 300) in sides_since(emu, t0))   # positional LEFT_DIR 1
 
 
 def test_unknown_parameter_is_warned(emu, start_node2) -> None:
@@ -98,9 +94,10 @@ def test_unknown_parameter_is_warned(emu, start_node2) -> None:
 
 
 def test_set_motors_enabled_and_reset_odometry(rcl, emu, start_node2) -> None:
-    from mctrl_node.core import protocol as p
     from nav_msgs.msg import Odometry
     from std_srvs.srv import Empty, SetBool
+
+    from mctrl_node.core import protocol as p
     pub = command_publisher(rcl)
     node = start_node2(emu.path, "115200", "1", "1")
     up(node, emu, pub)

@@ -44,7 +44,7 @@ def test_encoders_integrate_wheel_travel(emu: emulator.Emulator) -> None:
         t0 = time.monotonic()
         while time.monotonic() - t0 < 1.0:
             ser.write(p.encode_command(1000, -1000))
-            time.sleep(0.05)
+            time.sleep(0.05)   # pacing: a commander at 20 Hz for 1 s
         ser.write(p.stop_frame())
         assert emu.wait_for(lambda: emu.firmware.rpm == [0.0, 0.0], 2.0)
     # 1000 RPM / 16 / 60 * pi * 260 mm = 850.8 mm/s, for ~1 s (ramp 6000 RPM/s eats ~0.08 s)
@@ -52,7 +52,7 @@ def test_encoders_integrate_wheel_travel(emu: emulator.Emulator) -> None:
     assert lf == lb and rf == rb
     assert 700 < lf < 950, lf
     assert p.encoder_delta(rf, 0) == -lf or abs(p.encoder_delta(rf, 0) + lf) <= 2
-    assert emu.firmware.pose.theta < 0                         # left forward, right back: turns right
+    assert emu.firmware.pose.theta < 0         # left forward, right back: turns right
 
 
 def test_watchdog_stops_after_500_ms_of_silence(emu: emulator.Emulator) -> None:
@@ -88,8 +88,7 @@ def test_fault_injection(emu: emulator.Emulator) -> None:
         assert st.checksum_errors == 2 and st.length_errors == 1
         assert st.length_values == {0x30: 1}
         emu.faults.silent = True
-        time.sleep(0.1)
-        ser.reset_input_buffer()
+        read_frames(ser, parser, 0.1)       # drain what was on its way before the silence
         assert read_frames(ser, parser, 0.3) == []
         emu.faults.silent = False
         assert len(read_frames(ser, parser, 0.3)) >= 3

@@ -2,15 +2,17 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import pytest
 
-from mctrl_node.core import chassis, protocol as p
+from mctrl_node.core import chassis
+from mctrl_node.core import protocol as p
 from mctrl_node.sim import faults as f
 from mctrl_node.sim.firmware import ACCEL_RPM_S, COAST_RPM_S, Firmware
 
 
-def run_cmd(left: int, right: int, **kw: int) -> p.Command:
+def run_cmd(left: int, right: int, **kw: Any) -> p.Command:
     return p.decode_command(p.encode_command(left, right, **kw))
 
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+from typing import Callable
 
 import pytest
 
@@ -45,8 +46,8 @@ def test_compare_collapses_keepalive_repeats() -> None:
     assert collapse([stop, stop, go, go, go, stop]) == [
         (0, 0, 0, 0), (1, 100, 1, 100), (0, 0, 0, 0)]
     assert "the same sequence of 2 distinct" in compare([stop, go, go], [stop, stop, go])
-    assert "differ at distinct command 2" in compare([stop, go], [stop, stop, stop, p.decode_command(
-        p.encode_command(100, 90))])
+    other = p.decode_command(p.encode_command(100, 90))
+    assert "differ at distinct command 2" in compare([stop, go], [stop, stop, stop, other])
     assert "agree as far as both go" in compare([stop, go], [stop, stop])
 
 
@@ -57,12 +58,14 @@ def test_the_emulator_plays_a_capture_on_its_pty(tmp_path) -> None:
     try:
         ser = serial.Serial(emu.path, 115200, timeout=0.1)
         parser = p.FeedbackParser()
-        frames = []
+        frames: list = []
+
+        def read_until(done: Callable[[], bool]) -> bool:
+            frames.extend(parser.feed(ser.read(4096)))
+            return done()
         replay.start(emulator.time.monotonic())
-        assert wait_until(lambda: frames.extend(parser.feed(ser.read(4096))) or replay.done.is_set(),
-                          10.0)
-        assert wait_until(lambda: frames.extend(parser.feed(ser.read(4096))) or
-                          len(frames) >= 119, 2.0)
+        assert wait_until(lambda: read_until(replay.done.is_set), 10.0)
+        assert wait_until(lambda: read_until(lambda: len(frames) >= 119), 2.0)
         ser.close()
     finally:
         emu.stop()

@@ -11,7 +11,7 @@ from typing import Iterator, List
 
 import pytest
 
-from helpers import ROOT, wait_until
+from helpers import ROOT, holds_for, wait_until
 from mctrl_node.core import protocol as p
 from mctrl_node.sim import emulator
 from mctrl_node.tools.panel_model import DEADMAN, DriveControl
@@ -151,8 +151,7 @@ def test_every_way_out_leaves_a_braked_stop_last(emu, panel, way: str) -> None:
     last = emu.last_command()
     assert last is not None and last.is_stop and last.left_state == p.MOTOR_STOP
     n = len(emu.received)
-    time.sleep(0.3)                                   # nothing is written after the stop
-    assert len(emu.received) == n
+    assert holds_for(lambda: len(emu.received) == n, 0.3)   # nothing after the stop
 
 
 def test_a_small_terminal_gets_one_line_and_resizing_redraws(emu, tmp_path) -> None:

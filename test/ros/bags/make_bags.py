@@ -25,7 +25,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[2]))
 
 from rosbags.rosbag1 import Writer  # noqa: E402
-from rosbags.typesys import Stores, get_typestore, get_types_from_msg  # noqa: E402
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore  # noqa: E402
 
 from mctrl_node.core import protocol  # noqa: E402
 
@@ -72,7 +72,7 @@ def write_ctrl(path: Path, store, left_dir: int) -> None:
         c_cmd = w.add_connection("/CtrlCmd", "dgvmsg/msg/DriverVelocity", typestore=store)
         c_exp = w.add_connection("/expected/wire", "std_msgs/msg/String", typestore=store)
         t = 1_000_000_000
-        for what, entries, expect in COMMANDS:
+        for _what, entries, expect in COMMANDS:
             msg = DriverVelocity(driver=[DriverNode(name="", add=a, VRPM=v, Vspeed=0.0)
                                          for a, v in entries])
             w.write(c_cmd, t, store.serialize_ros1(msg, "dgvmsg/msg/DriverVelocity"))
@@ -80,7 +80,6 @@ def write_ctrl(path: Path, store, left_dir: int) -> None:
             w.write(c_exp, t + 1, store.serialize_ros1(String(data=text),
                                                        "std_msgs/msg/String"))
             t += 100_000_000
-        del what
 
 
 def feedback_scenario() -> Tuple[List[bytes], List[List[Tuple[int, int, int]]]]:
