@@ -93,9 +93,16 @@ class SideBase:
         self._lock = threading.Lock()
         self.pub: Any = None
         self.subs: List[Any] = []
-        #: How many subscribers a publisher has, and publishers a subscriber, in this ROS.
-        self.subscribers: Callable[[Any], int] = lambda _e: 0
-        self.publishers: Callable[[Any], int] = lambda _e: 0
+
+    @staticmethod
+    def subscribers(pub: Any) -> int:
+        """How many subscribers ``pub`` has, in this side's ROS."""
+        raise NotImplementedError
+
+    @staticmethod
+    def publishers(sub: Any) -> int:
+        """How many publishers ``sub`` has, in this side's ROS."""
+        raise NotImplementedError
 
     def _on_fb(self, msg, name: str) -> None:
         t = time.monotonic()
@@ -142,7 +149,14 @@ class Side(SideBase):
         # every feature on: one subscriber on the node's odometry
         self.subs.append(rospy.Subscriber("/node/odom", Odometry, lambda _m: None,
                                           queue_size=10))
-        self.subscribers = self.publishers = lambda e: e.get_num_connections()
+
+    @staticmethod
+    def subscribers(pub: Any) -> int:
+        return pub.get_num_connections()
+
+    @staticmethod
+    def publishers(sub: Any) -> int:
+        return sub.get_num_connections()
 
     def close(self) -> None:
         for s in self.subs:
