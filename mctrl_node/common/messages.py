@@ -8,9 +8,9 @@ refuses an int there.
 from __future__ import annotations
 
 import math
-from typing import Any, List, Sequence, Tuple
+from typing import Any, List, Optional, Sequence, Tuple
 
-from ..core import protocol
+from ..core import chassis, protocol
 from ..core.odometry import OdomState
 from ..core.settings import Settings
 
@@ -29,6 +29,29 @@ TECHNOLOGY = {
 FLAGS: Tuple[Tuple[str, str], ...] = (("bumper/front", "front_bumper"),
                                       ("bumper/rear", "rear_bumper"),
                                       ("rc_override", "rc_active"))
+
+
+def new_encounters(encounter_v: type, encounter: type, frame_id: str) -> Any:
+    """dgvmsg/EncounterV with one Encounter per wheel (100 LF, 101 RF, 102 LB, 103 RB)."""
+    out = encounter_v(cnt=[encounter(devadd=addr) for addr in chassis.WHEEL_ADDRS])
+    for e in out.cnt:
+        e.header.frame_id = frame_id
+    return out
+
+
+def encounters(m: Any, fb: protocol.Feedback, stamp: Any, status_field: str,
+               seq: Optional[int]) -> Any:
+    """The vendor's DriverEncounterS refilled from one frame: raw counts, a driver's
+    status 1 when it is lost. ``status_field`` is DrivStatus (ROS 1) or driv_status
+    (ROS 2); ``seq`` the frame count for ROS 1's header.seq (None: ROS 2 has none)."""
+    for e, count, down in zip(m.cnt, fb.encoders, fb.driver_lost):
+        if seq is not None:
+            e.header.seq = seq
+        e.header.stamp = stamp
+        e.now = stamp
+        e.encounter = count
+        setattr(e, status_field, 1 if down else 0)
+    return m
 
 
 def diagonal(values: Sequence[float]) -> List[float]:

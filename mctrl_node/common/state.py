@@ -19,7 +19,7 @@ from . import messages
 
 
 class MessageTypes(NamedTuple):
-    """The message classes of one ROS generation."""
+    """The message classes of one ROS generation, and how its dgvmsg names a field."""
 
     Odometry: type
     TransformStamped: type
@@ -29,9 +29,16 @@ class MessageTypes(NamedTuple):
     Temperature: type
     RelativeHumidity: type
     Bool: type
+    EncounterV: type
+    Encounter: type
+    #: Encounter's driver status field: DrivStatus (ROS 1), driv_status (ROS 2).
+    status_field: str
+    #: The header has a seq (ROS 1).
+    header_seq: bool
 
 
 #: Topic names, as the nodes create them (``/tf`` absent when ``publish_tf`` is false).
+ENCOUNTERS = "DriverEncounterS"
 ODOM, JOINTS, TF, BATTERY = "odom", "joint_states", "/tf", "battery"
 TEMPERATURE, HUMIDITY = "temperature", "humidity"
 
@@ -50,14 +57,29 @@ class StateFeed:
         self._tf_msg = types.TFMessage(
             transforms=[messages.new_transform(types.TransformStamped(), s)])
         self._odom_msg = messages.new_odometry(types.Odometry(), s)
+        self._encounter_msg = messages.new_encounters(types.EncounterV, types.Encounter,
+                                                      s.frame_id)
+        self._frames = 0
         self._last_status: Optional[float] = None
         self._reset = False
+
+    def missed(self) -> int:
+        """Messages that subscribers not reading missed (where the generation counts)."""
+        return 0
 
     def reset_odometry(self) -> None:
         """Zero the pose at the next frame (applied in the reader thread, no lock needed)."""
         self._reset = True
 
     def on_frame(self, fb: protocol.Feedback, t: float, stamp: Any) -> None:
+        self._frames += 1
+        pub = self._listened(ENCOUNTERS)
+        if pub is not None:
+            # One message, refilled per frame: publish() serializes it at once, and
+            # building five message objects per frame was most of this topic's cost.
+            pub.publish(messages.encounters(
+                self._encounter_msg, fb, stamp, self.types.status_field,
+                self._frames if self.types.header_seq else None))
         if self._reset:
             self._reset = False
             self.odometry.reset()

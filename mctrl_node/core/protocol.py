@@ -288,9 +288,6 @@ class ParserStats:
         self.length_errors = 0
         self.length_values: Dict[int, int] = {}
 
-    def as_dict(self) -> Dict[str, object]:
-        return {name: getattr(self, name) for name in self.__slots__}
-
 
 T = TypeVar("T")
 

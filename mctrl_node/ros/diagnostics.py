@@ -1,20 +1,14 @@
 """/diagnostics through diagnostic_updater: the statuses of ``common.status``, published
 on the schedule of ``common.schedule`` (every ``~diagnostic_period``, and at once when
-the serial link's level changes)."""
+the serial link's level changes: the node calls ``publish``)."""
 from __future__ import annotations
 
-from typing import Callable, Optional
+from typing import Callable
 
 import diagnostic_updater
 import rospy
 
-from ..common.schedule import Schedule
 from ..common.status import Status, Tasks
-from ..core import protocol
-from ..core.command import Drive
-from ..core.link import SerialLink
-from ..core.odometry import Odometry
-from ..core.settings import Settings
 
 
 class _Updater(diagnostic_updater.Updater):
@@ -44,23 +38,16 @@ def wrapped(fill: Callable[[Status], Status], name: str):
 
 
 class Diagnostics:
-    """The statuses on /diagnostics, from the schedule's thread."""
+    """``publish()`` puts the statuses on /diagnostics (called on the schedule's thread)."""
 
-    def __init__(self, s: Settings, link: SerialLink, drive: Drive,
-                 odometry: Odometry,
-                 feedback: Callable[[], Optional[protocol.Feedback]],
-                 missed: Callable[[], int] = lambda: 0) -> None:
-        self.tasks = Tasks(s, link, drive, odometry, feedback, missed)
-        period = float(rospy.get_param("~diagnostic_period", 1.0))
-        self.schedule = Schedule(self.tasks, period, s.feedback_timeout, self._publish)
-        self.updater = _Updater(self.schedule.period)
-        self.updater.setHardwareID("F407 motion controller on {}".format(s.port))
+    def __init__(self, tasks: Tasks, period: float) -> None:
+        self.tasks = tasks
+        self.updater = _Updater(period)
+        self.updater.setHardwareID("F407 motion controller on {}".format(tasks.s.port))
         for name, fill in self.tasks.by_name():
             self.updater.add(name, wrapped(fill, name))
-        self.start, self.stop = self.schedule.start, self.schedule.stop
-        self.poke, self.on_frame = self.schedule.poke, self.schedule.on_frame
 
-    def _publish(self) -> None:
+    def publish(self) -> None:
         try:
             self.updater.force_update()
         except (OSError, rospy.ROSException) as err:   # the master is gone: keep going

@@ -13,9 +13,9 @@ import rosgraph
 import rospy
 import serial
 
+from ..common import startup
 from ..common.parameters import private_words
 from ..core import settings
-from ..core.link import LinkError, open_port
 from ..core.settings import NODE_NAME, UsageError
 
 
@@ -72,9 +72,4 @@ def claim_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Optional[seria
         port, baud = early_port(full_argv, args)
     except UsageError:
         return None   # reported with the other parameters after init_node
-    try:
-        return open_port(port, baud)
-    except LinkError as err:
-        if err.busy:
-            raise
-        return None   # missing or not permitted: the link says why and retries
+    return startup.claim(port, baud)

@@ -15,23 +15,29 @@ from sensor_msgs.msg import BatteryState, JointState, RelativeHumidity, Temperat
 from std_msgs.msg import Bool
 from tf2_msgs.msg import TFMessage
 
+from dgvmsg.msg import Encounter, EncounterV
+
 from ..common import messages, state
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from .publish import DirectPublisher
 
 TYPES = state.MessageTypes(Odometry, TransformStamped, TFMessage, JointState, BatteryState,
-                           Temperature, RelativeHumidity, Bool)
+                           Temperature, RelativeHumidity, Bool, EncounterV, Encounter,
+                           status_field="DrivStatus", header_seq=True)
 
 
 class StatePublisher(state.StateFeed):
-    """Publishes odom (+TF), joint_states, battery, bumpers, rc_override and climate."""
+    """Publishes DriverEncounterS, odom (+TF), joint_states, battery, bumpers,
+    rc_override and climate."""
 
     def __init__(self, s: Settings, odometry: EncoderOdometry) -> None:
         # Per-frame topics: written from the reader's thread (see .publish). /tf is what
         # tf2_ros.TransformBroadcaster does (one TFMessage), without its queue thread.
-        topics: Dict[str, Any] = {state.ODOM: DirectPublisher(state.ODOM, Odometry),
-                                  state.JOINTS: DirectPublisher(state.JOINTS, JointState)}
+        topics: Dict[str, Any] = {
+            state.ENCOUNTERS: DirectPublisher(state.ENCOUNTERS, EncounterV),
+            state.ODOM: DirectPublisher(state.ODOM, Odometry),
+            state.JOINTS: DirectPublisher(state.JOINTS, JointState)}
         if s.publish_tf:
             topics[state.TF] = DirectPublisher(state.TF, TFMessage)
         self._direct = list(topics.values())

@@ -1,6 +1,6 @@
-"""/diagnostics on ROS 2: the statuses of ``common.status`` as a DiagnosticArray, on the
-schedule of ``common.schedule`` (diagnostic_updater has no wheel here, and its ROS 1
-form names each status ``node: status`` with a hardware id, as this does)."""
+"""/diagnostics on ROS 2: the statuses of ``common.status`` as a DiagnosticArray, called
+on the schedule of ``common.schedule`` (diagnostic_updater has no wheel here, and its
+ROS 1 form names each status ``node: status`` with a hardware id, as this does)."""
 from __future__ import annotations
 
 from typing import Callable, Optional
@@ -8,7 +8,6 @@ from typing import Callable, Optional
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 
-from ..common.schedule import Schedule
 from ..common.status import Status, Tasks
 from . import qos
 
@@ -20,11 +19,11 @@ def to_message(st: Status, node_name: str, hardware_id: str) -> DiagnosticStatus
 
 
 class Diagnostics:
-    """Publishes the tasks on /diagnostics from the schedule's thread, then runs ``tick``
-    there (the node's slow checks ride on this wakeup instead of one of their own)."""
+    """``publish()`` puts the tasks on /diagnostics, then runs ``tick`` (called on the
+    schedule's thread: the node's slow checks ride on its wakeup, not one of their own)."""
 
-    def __init__(self, node: Node, tasks: Tasks, period: float,
-                 now: Callable[[], object], tick: Optional[Callable[[], None]] = None) -> None:
+    def __init__(self, node: Node, tasks: Tasks, now: Callable[[], object],
+                 tick: Optional[Callable[[], None]] = None) -> None:
         self.tasks = tasks
         self._tick = tick
         self._name = node.get_name()
@@ -33,11 +32,8 @@ class Diagnostics:
         self._pub = node.create_publisher(DiagnosticArray, "/diagnostics", qos.own(qos.STATE),
                                           event_callbacks=qos.NO_EVENTS,
                                           qos_overriding_options=qos.overridable())
-        self.schedule = Schedule(tasks, period, tasks.s.feedback_timeout, self._publish)
-        self.start, self.stop = self.schedule.start, self.schedule.stop
-        self.poke, self.on_frame = self.schedule.poke, self.schedule.on_frame
 
-    def _publish(self) -> None:
+    def publish(self) -> None:
         msg = DiagnosticArray(status=[to_message(st, self._name, self._hardware_id)
                                       for st in self.tasks.all()])
         msg.header.stamp = self._now()

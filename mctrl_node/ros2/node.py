@@ -2,19 +2,17 @@
 
 ``ros2 run MCtrlNode MCtrlNode [PORT [BAUD [LEFT_DIR [RIGHT_DIR]]]] [--ros-args ...]``.
 The same topics, services, parameters and safety as the ROS 1 node (docs/ros2.md):
-the core's keepalive thread writes the frames, the executor only brings commands in,
-and every way out writes a braked stop frame last.
+what both generations do is ``common.node``'s; this module holds what is rclpy's: the
+executor on a thread of its own, signals to the main thread, declared parameters.
 """
 from __future__ import annotations
 
 import gc
 import logging
-import platform
 import signal
 import sys
 import threading
-import time
-from typing import Any, Callable, List, Optional
+from typing import Any, List, Optional
 
 import rclpy
 import rclpy.parameter
@@ -30,13 +28,13 @@ from std_srvs.srv import Empty, SetBool
 
 from dgvmsg.msg import DriverVelocity
 
-from ..common import intake, parameters
-from ..common.driver import DriverCore, open_capture
+from ..common import parameters, startup
+from ..common.node import DriverNode
+from ..common.state import StateFeed
 from ..common.status import Tasks
-from ..core import protocol
 from ..core.capture import CaptureWriter
-from ..core.link import LinkError, open_port
-from ..core.settings import USAGE_ROS2, Settings, UsageError, make_settings, positional
+from ..core.link import LinkError
+from ..core.settings import USAGE_ROS2, Settings, UsageError, make_settings
 from . import params, qos
 from .diagnostics import Diagnostics
 from .state import StatePublisher
@@ -69,185 +67,111 @@ class ToRclpy(logging.Handler):
             self._logger.debug(text)
 
 
-def link_logger(node: Node) -> logging.Logger:
-    log = logging.getLogger("mctrl.link")
-    log.setLevel(logging.INFO)
-    log.propagate = False
-    log.handlers = [ToRclpy(node.get_logger())]
-    return log
+class Driver(DriverNode):
+    """``common.node.DriverNode`` on one rclpy node: its log, clock, topics, services
+    and live parameters."""
 
-
-class Driver:
-    """Binds the link, the keepalive writer and the state publishers to one rclpy node."""
+    PRIVATE = "~/"
 
     def __init__(self, node: Node, s: Settings, opened: Optional[serial.Serial],
                  capture: Optional[CaptureWriter]) -> None:
         self.node = node
-        self.settings = s
         self.log = node.get_logger()
-        # Frames (stops until a command comes) go out from here on: the chassis hears
-        # from us before the publishers below are set up.
-        self.core = c = DriverCore(s, self._on_frame, self._on_connection, self.log.warning,
-                                   link_logger(node), opened, capture)
-        self.drive, self.link, self.writer = c.drive, c.link, c.writer
-        self.intake, self.odometry = c.intake, c.odometry
-        self.throttle = intake.Throttle()
-        self.feedback: Optional[protocol.Feedback] = None
-        self._shut = False
         self._clock = node.get_clock()
-        self._poke_diagnostics: Callable[[], None] = lambda: None   # until they exist
         self.stamped = bool(node.get_parameter(parameters.STAMPED_CMD_VEL).value)
         self.type_watch = CommandTypeWatch(
             node, CMD_VEL, TwistStamped if self.stamped else Twist,
             "Set {}:={}".format(parameters.STAMPED_CMD_VEL, str(not self.stamped).lower()))
-        try:
-            self.state = StatePublisher(node, s, self.odometry)
-            self.diagnostics = Diagnostics(
-                node, Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
-                            lambda: 0),
-                float(node.get_parameter("diagnostic_period").value), self._now,
-                self._on_diagnostics)
-            self._poke_diagnostics = self.diagnostics.poke
-        except (InvalidQosOverridesError, InvalidParameterTypeException):
-            self.core.close()      # a stop frame, the port released: the node will not run
-            raise
-        self.live = params.LiveParameters(node, lambda: self.settings, self._apply)
+        super().__init__(s, opened, capture)
+        self.live = params.LiveParameters(node, lambda: self.settings, self.apply_settings)
 
-    def start(self) -> None:
-        for text in intake.settings_warnings(self.settings):
-            self.log.warning(text)
-        self.link.start()
+    def info(self, text: str) -> None:
+        self.log.info(text)
+
+    def warn(self, text: str) -> None:
+        self.log.warning(text)
+
+    def link_logger(self) -> logging.Logger:
+        log = logging.getLogger("mctrl.link")
+        log.setLevel(logging.INFO)
+        log.propagate = False
+        log.handlers = [ToRclpy(self.log)]
+        return log
+
+    def now(self) -> Any:
+        return self._clock.now().to_msg()
+
+    def make_state(self) -> StateFeed:
+        return StatePublisher(self.node, self.settings, self.odometry)
+
+    def make_diagnostics(self, tasks: Tasks) -> Any:
+        return Diagnostics(self.node, tasks, self.now, self._on_diagnostics).publish
+
+    def diagnostic_period(self) -> float:
+        return float(self.node.get_parameter("diagnostic_period").value)
+
+    def subscribe(self) -> None:
         n = self.node
-        n.create_subscription(DriverVelocity, "CtrlCmd", self._on_cmd, qos.COMMAND)
+        n.create_subscription(DriverVelocity, "CtrlCmd",
+                              lambda m: self.on_ctrlcmd([(d.add, d.vrpm) for d in m.driver]),
+                              qos.COMMAND)
         if self.stamped:
             n.create_subscription(TwistStamped, CMD_VEL, self._on_cmd_vel_stamped, qos.COMMAND)
         else:
-            n.create_subscription(Twist, CMD_VEL, self._on_cmd_vel, qos.COMMAND)
+            n.create_subscription(Twist, CMD_VEL,
+                                  lambda m: self.on_cmd_vel(m.linear.x, m.angular.z),
+                                  qos.COMMAND)
         n.create_service(SetBool, "~/set_motors_enabled", self._on_set_enabled)
         n.create_service(Empty, "~/reset_odometry", self._on_reset_odometry)
-        self.diagnostics.start()
-        self.log.info(intake.started_line(self.settings, platform.python_version()))
-
-    def _now(self) -> Any:
-        return self._clock.now().to_msg()
-
-    def _warn(self, warnings: List[intake.Warning]) -> None:
-        for text in self.throttle.due(warnings):
-            self.log.warning(text)
-
-    # --- ROS -> wire -------------------------------------------------------------------
-    def _on_cmd(self, msg: DriverVelocity) -> None:
-        self._warn(self.intake.ctrlcmd([(d.add, d.vrpm) for d in msg.driver],
-                                       time.monotonic()))
-
-    def _on_cmd_vel(self, msg: Twist) -> None:
-        self._warn(self.intake.cmd_vel(msg.linear.x, msg.angular.z, time.monotonic()))
 
     def _on_cmd_vel_stamped(self, msg: TwistStamped) -> None:
         stamp = msg.header.stamp
         age = None
         if stamp.sec or stamp.nanosec:    # a zero stamp is "now", as diff_drive_controller
             age = (self._clock.now().nanoseconds - stamp.sec * NS - stamp.nanosec) / NS
-        t = msg.twist
-        self._warn(self.intake.cmd_vel(t.linear.x, t.angular.z, time.monotonic(), age))
+        self.on_cmd_vel(msg.twist.linear.x, msg.twist.angular.z, age)
 
     def _on_diagnostics(self) -> None:
         """Once per diagnostics period, on its thread: the graph checks."""
         for text in self.type_watch.check():
-            self.log.warning(text)
+            self.warn(text)
 
     def _on_set_enabled(self, req: Any, resp: Any) -> Any:
-        resp.message = self.intake.set_enabled(bool(req.data), time.monotonic())
+        resp.message = self.set_motors_enabled(bool(req.data))
         resp.success = True
-        self.log.info("~/set_motors_enabled: " + resp.message)
         return resp
 
     def _on_reset_odometry(self, _req: Any, resp: Any) -> Any:
-        self.state.reset_odometry()
-        self.log.info("~/reset_odometry: pose reset to zero")
+        self.reset_odometry()
         return resp
-
-    def _apply(self, new: Settings) -> None:
-        """A live parameter changed (already checked)."""
-        self.settings = new
-        self.drive.set_limits(new.max_rpm, new.cmd_timeout, intake.limits_of(new))
-        self.writer.poke()
-        self.log.info("parameters changed: max_rpm {}, cmd_timeout {} s, cmd_vel limits "
-                      "{}".format(new.max_rpm, new.cmd_timeout, intake.limits_of(new)))
-
-    def _on_connection(self, up: bool) -> None:
-        if up:
-            self.writer.poke()   # first frame at once: a stop, until a fresh command
-        self._poke_diagnostics()
-
-    # --- wire -> ROS -------------------------------------------------------------------
-    def _on_frame(self, fb: protocol.Feedback, t: float) -> None:
-        prev = self.feedback
-        self.feedback = fb
-        self.state.on_frame(fb, t, self._now())
-        self.diagnostics.on_frame()
-        self._warn(intake.feedback_warnings(prev, fb))
-
-    # --- exit --------------------------------------------------------------------------
-    def shutdown(self) -> None:
-        """Write a stop frame and flush it; no thread writes after it."""
-        if self._shut:
-            return
-        self._shut = True
-        sent = self.core.close()
-        self.diagnostics.stop()
-        if sent:
-            self.log.info("stop frame sent, serial port closed")
-
-
-def claim_port(values: dict) -> Optional[serial.Serial]:
-    """Open the port before the node exists: when another driver holds it, fail now."""
-    try:
-        s = make_settings(values, {})
-    except UsageError:
-        return None   # reported with the declared parameters
-    try:
-        return open_port(s.port, s.baud)
-    except LinkError as err:
-        if err.busy:
-            raise
-        return None   # missing or not permitted: the link says why and retries
-
-
-def fail(text: str, status: int) -> int:
-    print("MCtrlNode: " + text, file=sys.stderr)
-    return status
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    for stream in (sys.stdout, sys.stderr):
-        if hasattr(stream, "reconfigure"):
-            stream.reconfigure(line_buffering=True)
+    startup.line_buffered()
     full = list(sys.argv if argv is None else argv)
     user, ros = parameters.split(full)
     if user[:1] in (["-h"], ["--help"]):
         print(USAGE)
         return 0
     try:
-        given = positional([full[0]] + user)
-        make_settings({}, given)          # the command line first, before any ROS
+        given = startup.command_line([full[0]] + user)   # before any ROS
         early = parameters.RosArguments(ros).parameters()
     except UsageError as err:
-        return fail("{}. {}".format(err, USAGE), 2)
+        return startup.fail("{}. {}".format(err, USAGE), 2)
     # Signals go to the main thread's sigwait only (threads started from now on inherit
     # the mask): rclpy's executor sleeps in C, where a Python handler would not run.
     signal.pthread_sigmask(signal.SIG_BLOCK, EXIT_SIGNALS)
     try:
-        opened = claim_port(dict(early, **given))
+        opened = claim(dict(early, **given))
     except LinkError as err:
-        return fail("{}; not starting a second driver on it.".format(err), 1)
+        return startup.fail(startup.BUSY.format(err), 1)
     try:
         rclpy.init(args=full, signal_handler_options=SignalHandlerOptions.NO)
     except (_rclpy.RCLError, _rclpy.UnknownROSArgsError) as err:
         if opened is not None:
             opened.close()
         reason = str(err).split(", at /")[0].rstrip(".")   # rcl's source line is no help
-        return fail("bad ROS arguments: {}. {}".format(reason, USAGE), 2)
+        return startup.fail("bad ROS arguments: {}. {}".format(reason, USAGE), 2)
     try:
         return run(given, early, opened)
     finally:
@@ -255,9 +179,13 @@ def main(argv: Optional[List[str]] = None) -> int:
             rclpy.shutdown()
 
 
-def node_settings(node: Node, given: dict) -> Settings:
-    values = params.declare(node)
-    return make_settings(values, given)
+def claim(values: dict) -> Optional[serial.Serial]:
+    """The port the parameters name, claimed before the node exists."""
+    try:
+        s = make_settings(values, {})
+    except UsageError:
+        return None   # reported with the declared parameters
+    return startup.claim(s.port, s.baud)
 
 
 def warn_undeclared(node: Node, early: dict) -> None:
@@ -278,37 +206,33 @@ def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
     """The node: declare and check the parameters, then spin until a signal."""
     node = rclpy.create_node(parameters.NODE_NAME, parameter_overrides=[
         rclpy.parameter.Parameter(k, value=v) for k, v in typed(given).items()])
+    log = node.get_logger()
     try:
-        settings = node_settings(node, given)
+        settings = make_settings(params.declare(node), given)
     except UsageError as err:
-        node.get_logger().fatal(str(err))
-        if opened is not None:
-            opened.close()
-        return fail("{}. {}".format(err, USAGE), 2)
-    sys.setswitchinterval(0.001)   # the keepalive writer's turn at the GIL (see ros.node)
-    try:
-        capture = open_capture(settings, node.get_logger().info)
-    except OSError as err:
-        return fail("cannot write the capture file {}: {} (check the capture parameter)"
-                    .format(settings.capture, err.strerror or err), 1)
-    try:
-        driver = Driver(node, settings, opened, capture)
-    except (InvalidQosOverridesError, InvalidParameterTypeException) as err:
-        return fail("bad QoS override: {}. {}".format(err, USAGE), 2)
-    warn_undeclared(node, early)
+        return startup.bad_settings(err, USAGE, opened, log.fatal)
     spinner = Spinner(node)
-    try:
-        driver.start()
+
+    def make(s: Settings, port: Optional[serial.Serial],
+             capture: Optional[CaptureWriter]) -> Driver:
+        driver = Driver(node, s, port, capture)
+        warn_undeclared(node, early)
+        return driver
+
+    def wait(_driver: DriverNode) -> None:
         spinner.start()
         # A full collection walks the 34k objects of rclpy and the messages (5 ms warm,
         # holding the GIL): idle keepalive gaps reached 115-126 ms; frozen, 101 ms at most.
         gc.freeze()
         signal.sigwait(EXIT_SIGNALS)
+
+    try:
+        return startup.serve(settings, opened, make, wait, log.info, log.fatal)
+    except (InvalidQosOverridesError, InvalidParameterTypeException) as err:
+        return startup.fail("bad QoS override: {}. {}".format(err, USAGE), 2)
     finally:
-        driver.shutdown()
         spinner.stop()
         node.destroy_node()
-    return 0
 
 
 def typed(given: dict) -> dict:

@@ -1,11 +1,10 @@
-"""Standard state from the feedback frames on ROS 2: DriverEncounterS, and what
-``common.state`` publishes (odometry, /tf, joints, battery, flags, climate) on rclpy
-publishers. Fed from the link's reader thread, one call per valid feedback frame."""
+"""Standard state from the feedback frames on ROS 2: what ``common.state`` publishes
+(DriverEncounterS, odometry, /tf, joints, battery, flags, climate) on rclpy publishers.
+Fed from the link's reader thread, one call per valid feedback frame."""
 from __future__ import annotations
 
 from typing import Any, Dict
 
-from builtin_interfaces.msg import Time
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
@@ -16,16 +15,17 @@ from tf2_msgs.msg import TFMessage
 from dgvmsg.msg import Encounter, EncounterV
 
 from ..common import messages, state
-from ..core import chassis, protocol
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from . import qos
 
 TYPES = state.MessageTypes(Odometry, TransformStamped, TFMessage, JointState, BatteryState,
-                           Temperature, RelativeHumidity, Bool)
+                           Temperature, RelativeHumidity, Bool, EncounterV, Encounter,
+                           status_field="driv_status", header_seq=False)
 #: Each topic's message class and QoS.
-TOPICS = ((state.ODOM, Odometry, qos.STATE), (state.JOINTS, JointState, qos.STATE),
-          (state.BATTERY, BatteryState, qos.STATE), (state.TEMPERATURE, Temperature, qos.STATE),
+TOPICS = ((state.ENCOUNTERS, EncounterV, qos.STATE), (state.ODOM, Odometry, qos.STATE),
+          (state.JOINTS, JointState, qos.STATE), (state.BATTERY, BatteryState, qos.STATE),
+          (state.TEMPERATURE, Temperature, qos.STATE),
           (state.HUMIDITY, RelativeHumidity, qos.STATE))
 
 
@@ -43,22 +43,3 @@ class StatePublisher(state.StateFeed):
         if s.publish_tf:
             topics[state.TF] = pub(TFMessage, state.TF, qos.TF)
         super().__init__(s, odometry, TYPES, topics, lambda p: p.get_subscription_count() > 0)
-        self._encounters = pub(EncounterV, "DriverEncounterS", qos.STATE)
-        self._encounter_msg = EncounterV(cnt=[Encounter(devadd=a) for a in chassis.WHEEL_ADDRS])
-        for e in self._encounter_msg.cnt:
-            e.header.frame_id = s.frame_id
-
-    def on_frame(self, fb: protocol.Feedback, t: float, stamp: Time) -> None:
-        if self._encounters.get_subscription_count():
-            self._encounters.publish(self._encounter_message(fb, stamp))
-        super().on_frame(fb, t, stamp)
-
-    def _encounter_message(self, fb: protocol.Feedback, stamp: Time) -> EncounterV:
-        # One message, refilled per frame: publish() serializes it at once.
-        out = self._encounter_msg
-        for e, count, down in zip(out.cnt, fb.encoders, fb.driver_lost):
-            e.header.stamp = stamp
-            e.now = stamp
-            e.encounter = count
-            e.driv_status = 1 if down else 0
-        return out

@@ -5,6 +5,8 @@ import threading
 from typing import List
 
 from helpers import wait_until
+from mctrl_node.common.schedule import Schedule
+from mctrl_node.common.status import Tasks
 from mctrl_node.core.command import Drive
 from mctrl_node.core.link import SerialLink
 from mctrl_node.core.odometry import Odometry
@@ -25,16 +27,17 @@ def test_the_diagnostics_thread_publishes_and_stops(rosclient, tmp_path) -> None
         with lock:
             got.extend(st.message for st in m.status if st.name.endswith(": serial link"))
     sub = rosclient.Subscriber("/diagnostics", DiagnosticArray, on_diag, queue_size=20)
-    diag = Diagnostics(s, link, drive, Odometry(drive.geometry), lambda: None)
+    tasks = Tasks(s, link, drive, Odometry(drive.geometry), lambda: None, lambda: 0)
+    schedule = Schedule(tasks, 1.0, s.feedback_timeout, Diagnostics(tasks, 1.0).publish)
     try:
-        diag.start()
+        schedule.start()
         assert wait_until(lambda: any("not open" in m for m in got), 10.0)
         n = len(got)
-        diag.poke()                                 # a wake with nothing changed
+        schedule.poke()                             # a wake with nothing changed
         assert wait_until(lambda: len(got) > n, 5.0)   # and it publishes on
     finally:
-        diag.stop()
+        schedule.stop()
         sub.unregister()
-    thread = diag.schedule._thread
+    thread = schedule._thread
     assert thread is not None and not thread.is_alive()
-    assert diag.schedule.level == 2
+    assert schedule.level == 2
