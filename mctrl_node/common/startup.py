@@ -23,7 +23,8 @@ from .driver import open_capture
 from .node import DriverNode
 
 #: The GIL changes hands every 5 ms by default: the keepalive writer waiting that long
-#: behind another thread, beside two CPU hogs, left gaps of 120-148 ms (1 ms: <= 105 ms).
+#: behind another thread stretched its gaps beside two CPU hogs
+#: (docs/performance.md, "Measured choices").
 SWITCH_INTERVAL = 0.001
 
 

@@ -3,9 +3,9 @@ flags on a change, battery and climate every ``status_period``.
 
 ROS-free: each node hands in its publishers by topic name, the message classes of its
 ROS (the same names and fields on both) and how to ask a publisher whether anybody
-listens. Messages are built only for topics somebody listens to: at 20..221 frames/s
-building them is most of a node's CPU. One odometry and one TF message are refilled per
-frame (publish() serializes at once).
+listens. Messages are built only for topics somebody listens to: building them is most
+of a node's CPU (docs/performance.md, "Measured choices"). One odometry, one TF and one
+DriverEncounterS message are refilled per frame (publish() serializes at once).
 """
 from __future__ import annotations
 

@@ -2,8 +2,8 @@
 
 rospy's ``queue_size`` gives every subscriber connection a thread of its own, and every
 ``publish()`` hands the message to it: a thread switch and two GIL transfers per topic
-per frame, which at 50..221 frames/s were most of the node's CPU. A DirectPublisher
-serializes and writes in the caller's thread instead. Plain ``queue_size=None``
+per frame, most of the node's CPU (docs/performance.md, "Measured choices"). A
+DirectPublisher serializes and writes in the caller's thread instead. Plain ``queue_size=None``
 publishing would block the caller on a subscriber that stops reading (a paused
 ``rostopic echo | less``), so one ``poll`` first asks every subscriber's socket whether
 it can take more: a subscriber that cannot misses the message, as a full rospy queue

@@ -221,8 +221,8 @@ def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
 
     def wait(_driver: DriverNode) -> None:
         spinner.start()
-        # A full collection walks the 34k objects of rclpy and the messages (5 ms warm,
-        # holding the GIL): idle keepalive gaps reached 115-126 ms; frozen, 101 ms at most.
+        # A full collection walks rclpy's and the messages' objects holding the GIL, long
+        # enough to stretch a keepalive gap (docs/performance.md, "Measured choices").
         gc.freeze()
         signal.sigwait(EXIT_SIGNALS)
 

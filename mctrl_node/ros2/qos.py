@@ -31,8 +31,8 @@ COMMAND = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
 
 #: Publishers without rclpy's default event handler (a warning when a subscriber asks for
 #: an incompatible QoS; the subscriber's side warns too). Each handler joins the
-#: executor's wait set at every wakeup: with the node's 14 publishers, 494 -> 306 us of
-#: CPU per command (bench: the executor thread's share per command).
+#: executor's wait set at every wakeup: a third of the executor's CPU per command
+#: (docs/performance.md, "Measured choices").
 NO_EVENTS = PublisherEventCallbacks(use_default_callbacks=False)
 
 
