@@ -14,14 +14,14 @@ lint:
 	@bash dev/lint.sh
 
 demo: setup
-	@$(RUN) python3 -m mctrl_node.sim.demo
+	@$(RUN) python3 -m mctrl_node.ros.demo
 
 sim: setup
-	@$(RUN) python3 -m mctrl_node.sim.demo --hold
+	@$(RUN) python3 -m mctrl_node.ros.demo --hold
 
 # The emulated chassis driving in RViz (needs a display): view.launch on a private roscore.
 view: setup
-	@$(RUN) python3 -m mctrl_node.sim.view
+	@$(RUN) python3 -m mctrl_node.ros.view
 
 test: setup
 	@$(RUN) $(PYTEST) test

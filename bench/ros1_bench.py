@@ -30,6 +30,7 @@ sys.path.insert(0, os.path.join(ROOT, "bench"))
 from drivers import Driver, build_twin, ros1_command, thread_shares  # noqa: E402
 from mctrl_node.core import chassis  # noqa: E402
 from mctrl_node.core import protocol as p  # noqa: E402
+from mctrl_node.ros.roscore import RosCore  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table  # noqa: E402
 
@@ -271,7 +272,7 @@ def thread_names(pid: int) -> Dict[str, str]:
     return out
 
 
-def run_side(core: harness.RosCore, workdir: str, rospy, args: argparse.Namespace,
+def run_side(core: RosCore, workdir: str, rospy, args: argparse.Namespace,
              twin: Optional[str]) -> Dict:
     names = ["node", "floor"] + (["twin"] if twin else [])
     drivers = [Driver(n, ros1_command(n, twin), core.env(), workdir) for n in names]
@@ -329,7 +330,7 @@ def bench_keepalive(node_cmd: Callable[[str], List[str]], env: Dict[str, str], w
     return res
 
 
-def bench_startup(core: harness.RosCore, workdir: str, runs: int) -> Dict[str, Dict]:
+def bench_startup(core: RosCore, workdir: str, runs: int) -> Dict[str, Dict]:
     """rosrun -> first control frame; beside it the floor of any rospy driver: rosrun of
     a trivial Python tool, and importing rospy with the message modules."""
     node = []
@@ -350,7 +351,7 @@ def bench_startup(core: harness.RosCore, workdir: str, runs: int) -> Dict[str, D
             "import_rospy": summary(_timed(["/usr/bin/python3", "-c", imports], core, runs))}
 
 
-def _timed(cmd: List[str], core: harness.RosCore, runs: int) -> List[float]:
+def _timed(cmd: List[str], core: RosCore, runs: int) -> List[float]:
     out = []
     for _ in range(runs):
         t0 = time.monotonic()
@@ -392,7 +393,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     results: Dict = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S")}
     print("bench: parser ...", flush=True)
     results["parser"] = bench_parser()
-    core = harness.RosCore(log_dir=workdir).start()
+    core = RosCore(log_dir=workdir).start()
     try:
         os.environ.update(core.env())
         twin, why = build_twin(workdir)

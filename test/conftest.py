@@ -12,12 +12,13 @@ from typing import Callable, Dict, Iterator, List, Optional
 import pytest
 
 from helpers import ROOT, NodeProcess  # noqa: F401  (ROOT: the repository on sys.path)
+from mctrl_node.ros.roscore import RosCore
 from mctrl_node.sim import emulator, harness
 
 #: One ROS generation per run: `make test` (ROS 1) leaves test/ros2 to `make test-ros2`,
 #: which runs test/ros2 and the ROS-free folders in the ROS 2 venv (dev/ros2env).
 ROS2 = os.environ.get("ROS_VERSION") == "2"
-collect_ignore = ["ros", "bench", "sim/test_demo.py", "test_package.py", "test_conftest.py"] \
+collect_ignore = ["ros", "bench", "test_package.py", "test_conftest.py"] \
     if ROS2 else ["ros2"]
 
 
@@ -33,8 +34,8 @@ def _interrupt(signum: int, _frame: object) -> None:
 
 
 @pytest.fixture(scope="session")
-def roscore(tmp_path_factory: pytest.TempPathFactory) -> Iterator[harness.RosCore]:
-    core = harness.RosCore(log_dir=str(tmp_path_factory.mktemp("roscore")))
+def roscore(tmp_path_factory: pytest.TempPathFactory) -> Iterator[RosCore]:
+    core = RosCore(log_dir=str(tmp_path_factory.mktemp("roscore")))
     core.start()
     saved = dict(os.environ)
     os.environ.update(core.env())
@@ -45,7 +46,7 @@ def roscore(tmp_path_factory: pytest.TempPathFactory) -> Iterator[harness.RosCor
 
 
 @pytest.fixture(scope="session")
-def rosclient(roscore: harness.RosCore):
+def rosclient(roscore: RosCore):
     """This test process as a rospy node (one per process, so session-wide)."""
     import rospy
     rospy.init_node("mctrl_test", anonymous=True, disable_signals=True)
@@ -61,7 +62,7 @@ def emu(tmp_path) -> Iterator[emulator.Emulator]:
 
 
 @pytest.fixture
-def start_node(roscore: harness.RosCore, tmp_path) -> Iterator[Callable[..., NodeProcess]]:
+def start_node(roscore: RosCore, tmp_path) -> Iterator[Callable[..., NodeProcess]]:
     started: List[NodeProcess] = []
 
     def start(*args: str, env: Optional[Dict[str, str]] = None) -> NodeProcess:

@@ -6,16 +6,16 @@ an rclpy client, on this machine's own DDS domain (dev/ros2env sets it).
 """
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 import threading
 from typing import Any, List, Optional
 
 from ..core import chassis
+from ..core.settings import NODE_NAME
 from ..sim import demo
 
-PACKAGE = "MCtrlNode"
+PACKAGE = NODE_NAME
 
 
 def params_file() -> str:
@@ -99,11 +99,7 @@ class Ros2:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--hold", action="store_true",
-                   help="keep running until Ctrl-C (make sim-ros2)")
-    args = p.parse_args(argv)
-    return demo.run(args.hold, Ros2)
+    return demo.main(argv, Ros2, __doc__, "sim-ros2")
 
 
 if __name__ == "__main__":

@@ -1,9 +1,11 @@
-"""``make demo`` / ``make sim``: the node driving an emulated controller, no hardware.
+"""The demo's run, the same on both generations: the node driving an emulated
+controller, no hardware, while a live table shows what it does.
 
-Starts a private roscore on a free loopback port, the emulator on a pty, and the node
-exactly as the vendor documents it (``rosrun MCtrlNode MCtrlNode <tty> 115200 1 1``),
-then drives a short script over ``/CtrlCmd`` while printing a live table. ``--hold``
-leaves everything running until Ctrl-C for trying the vendor's rostopic commands.
+A generation's side (``ros.demo.Ros1``: a private roscore and rosrun; ``ros2.demo.Ros2``)
+starts ROS and the node's command line; ``run`` starts the emulator and the node,
+drives a short script over ``/CtrlCmd``, compares odometry with the emulator's true
+pose, and stops the node (the last frame on the wire is a stop). ``--hold`` leaves
+everything running until Ctrl-C.
 """
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ import threading
 import time
 from typing import Any, Callable, List, Optional, TextIO, Tuple
 
-from ..core import chassis, protocol
+from ..core import protocol
 from . import emulator, harness
 
 #: (seconds, left RPM, right RPM, what)
@@ -93,101 +95,16 @@ class Monitor:
             return float(len([t for t in self._times if now - t <= 1.0]))
 
 
-def command(pub, left: int, right: int) -> None:
-    from dgvmsg.msg import DriverNode, DriverVelocity
-    pub.publish(DriverVelocity(driver=[DriverNode(add=chassis.ADDR_LEFT, VRPM=left),
-                                       DriverNode(add=chassis.ADDR_RIGHT, VRPM=right)]))
-
-
 #: The clone this module runs from, when it runs from one (not from an install space).
 SOURCE_TREE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-PACKAGE = "MCtrlNode"
-
-
-def config_path() -> str:
-    """config/mctrl.yaml of the MCtrlNode package that ROS finds (an install space too),
-    as ``$(find MCtrlNode)/config/mctrl.yaml`` in launch/mctrl.launch."""
-    import rospkg
-    try:
-        return os.path.join(rospkg.RosPack().get_path(PACKAGE), "config", "mctrl.yaml")
-    except rospkg.ResourceNotFound:
-        return os.path.join(SOURCE_TREE, "config", "mctrl.yaml")
-
-
-def load_config(core: harness.RosCore) -> None:
-    """The node's parameters from config/mctrl.yaml, as launch/mctrl.launch loads them."""
-    config = config_path()
-    out = subprocess.run(["rosparam", "load", config, "/" + PACKAGE], env=core.env(),
-                         capture_output=True, text=True, timeout=30)
-    if out.returncode != 0:
-        raise RuntimeError("rosparam load {} failed: {}".format(config, out.stderr.strip()))
-
-
-def environment_hint() -> str:
-    """How to get this ROS environment in another shell."""
-    rosenv = os.path.join(SOURCE_TREE, "dev", "rosenv")
-    if os.path.exists(rosenv):
-        return "source " + rosenv
-    return "source the setup.bash of the workspace MCtrlNode is in"
 
 
 def _interrupt(signum: int, _frame: object) -> None:
     raise KeyboardInterrupt
 
 
-class Ros1:
-    """The demo's ROS 1 side: a private roscore, rosrun, a rospy client."""
-
-    name = "demo"
-
-    def __init__(self, workdir: str) -> None:
-        self.core = harness.RosCore(log_dir=workdir)
-        self.pub = None
-
-    def start(self) -> None:
-        print("demo: starting roscore on {}".format(self.core.uri), flush=True)
-        self.core.start()
-        os.environ.update(self.core.env())
-        load_config(self.core)
-
-    def node_command(self, tty: str) -> List[str]:
-        return ["rosrun", "MCtrlNode", "MCtrlNode", tty, "115200", "1", "1"]
-
-    def env(self) -> dict:
-        return self.core.env()
-
-    def client(self) -> "Monitor":
-        import rospy
-        rospy.init_node("mctrl_demo", anonymous=True, disable_signals=True)
-        from nav_msgs.msg import Odometry
-
-        from dgvmsg.msg import DriverVelocity, EncounterV
-        self.pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
-        mon = Monitor()
-        rospy.Subscriber("/DriverEncounterS", EncounterV, mon.on_encounters, queue_size=50)
-        rospy.Subscriber("/odom", Odometry, mon.on_odom, queue_size=5)
-        return mon
-
-    def connected(self) -> bool:
-        return self.pub is not None and self.pub.get_num_connections() > 0
-
-    def send(self, left: int, right: int) -> None:
-        command(self.pub, left, right)
-
-    def hold_hint(self) -> str:
-        return ("  export ROS_MASTER_URI={} ROS_IP=127.0.0.1\n"
-                "  {}\n"
-                "  rostopic echo /DriverEncounterS\n"
-                "  rostopic pub -r 10 /CtrlCmd dgvmsg/DriverVelocity \"driver:\n"
-                "  - add: 100\n    VRPM: 100\n  - add: 101\n    VRPM: 100\n  \"\n").format(
-                    self.core.uri, environment_hint())
-
-    def stop(self) -> None:
-        self.core.stop()
-
-
-def run(hold: bool, side_of: Callable[[str], Any] = Ros1) -> int:
-    """The demo on one ROS generation (``side_of(workdir)``: Ros1, or ros2.demo's)."""
+def run(hold: bool, side_of: Callable[[str], Any]) -> int:
+    """The demo on one ROS generation (``side_of(workdir)``: ros.demo's or ros2.demo's)."""
     # Ctrl-C, SIGTERM and a closed terminal all end in the same clean-up below, even when
     # a non-interactive shell started us with SIGINT ignored.
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
@@ -270,12 +187,10 @@ def hold_until_interrupt(side: Any, emu: emulator.Emulator, table: Table, mon: A
         time.sleep(0.25)
 
 
-def main(argv: Optional[List[str]] = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--hold", action="store_true", help="keep running until Ctrl-C (make sim)")
-    args = p.parse_args(argv)
-    return run(args.hold)
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+def main(argv: Optional[List[str]], side_of: Callable[[str], Any], doc: str,
+         target: str) -> int:
+    """A generation's demo command: ``--hold`` keeps it running (make ``target``)."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("--hold", action="store_true",
+                   help="keep running until Ctrl-C (make {})".format(target))
+    return run(p.parse_args(argv).hold, side_of)

@@ -29,6 +29,7 @@ from helpers import (
     wait_until,
 )
 from mctrl_node.core import protocol as p
+from mctrl_node.ros.roscore import RosCore
 from mctrl_node.sim import emulator, harness
 
 SOAK = os.environ.get("MCTRL_SOAK") == "1"
@@ -324,7 +325,7 @@ def test_command_flood_latest_wins_and_nothing_grows(roscore, emu, start_node,
 # --- 12: the roscore dies while driving ---------------------------------------------------
 def test_roscore_dies_while_driving(tmp_path) -> None:
     emu = emulator.Emulator(link_path=str(tmp_path / "tty")).start()
-    core = harness.RosCore(log_dir=str(tmp_path))
+    core = RosCore(log_dir=str(tmp_path))
     core.start()
     env = core.env()
     node = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"],

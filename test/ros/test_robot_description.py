@@ -187,7 +187,7 @@ def test_make_view_shows_the_chassis_driving_in_rviz_until_ctrl_c(tmp_path) -> N
         env = dict(os.environ, DISPLAY=display.name, LIBGL_ALWAYS_SOFTWARE="1")
         env.pop("ROS_MASTER_URI", None)                   # make view brings its own
         log = str(tmp_path / "view.log")
-        proc = harness.spawn([sys.executable, "-m", "mctrl_node.sim.view"], env, log)
+        proc = harness.spawn([sys.executable, "-m", "mctrl_node.ros.view"], env, log)
         try:
             shots = []
 
@@ -247,7 +247,7 @@ def test_the_node_says_when_robot_description_disagrees_with_its_odometry(
 
 def test_make_view_without_a_display_says_so_in_one_line() -> None:
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    out = subprocess.run([sys.executable, "-m", "mctrl_node.sim.view"], env=env,
+    out = subprocess.run([sys.executable, "-m", "mctrl_node.ros.view"], env=env,
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 2 and out.stdout == ""
     assert out.stderr.count("\n") == 1 and "no display (DISPLAY is not set)" in out.stderr

@@ -14,7 +14,7 @@ import sys
 import tempfile
 from typing import List, Optional
 
-from . import harness
+from .roscore import RosCore
 
 
 def problem() -> Optional[str]:
@@ -32,7 +32,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     if why:
         print(why, file=sys.stderr)
         return 2
-    core = harness.RosCore(log_dir=tempfile.mkdtemp(prefix="mctrl-view-"))
+    core = RosCore(log_dir=tempfile.mkdtemp(prefix="mctrl-view-"))
     print("view: starting roscore on {}".format(core.uri), flush=True)
     core.start()
     link = os.path.join(core.home, "ttyMCTRL")
