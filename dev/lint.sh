@@ -32,4 +32,10 @@ status=0
 # where it expects a value fails at once, as an assert before each use would.
 "$venv/bin/mypy" --no-strict-optional test --exclude '^test/ros2/conftest\.py$' || status=1
 "$venv/bin/mypy" --no-strict-optional test/ros2/conftest.py || status=1
-if [ "$status" -eq 0 ]; then say "ruff and mypy: clean"; else die "fix what is listed above"; fi
+# Commit subjects of 72 characters at most, from the commit that made it the rule on.
+rule_from=0feeb78
+if git -C "$repo" cat-file -e "$rule_from^{commit}" 2>/dev/null; then
+  long=$(git -C "$repo" log --format='%s' "$rule_from..HEAD" | awk 'length($0) > 72')
+  [ -z "$long" ] || { echo "$long"; say "commit subjects over 72 characters (above)"; status=1; }
+fi
+if [ "$status" -eq 0 ]; then say "ruff, mypy, commit subjects: clean"; else die "fix what is listed above"; fi
