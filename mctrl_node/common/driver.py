@@ -37,8 +37,11 @@ class DriverCore:
         if opened is not None:
             if opened.port == s.port and opened.baudrate == s.baud:
                 self.link.adopt(opened)
-            else:
+            else:   # the early reader and ROS disagreed: never keep a port not ours
                 opened.close()
+                warn("the port claimed at start ({} at {} baud) is not the one the "
+                     "parameters name ({} at {} baud): released it; please report the "
+                     "command line".format(opened.port, opened.baudrate, s.port, s.baud))
         self.writer = KeepaliveWriter(self.drive, self.link.write,
                                       lambda: self.link.connected_since, rate=s.rate,
                                       min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))

@@ -1,0 +1,29 @@
+"""The core assembled for a node: a claimed port that is not the parameters' own is
+released at once and said, never driven."""
+from __future__ import annotations
+
+import logging
+import os
+from typing import List
+
+import serial
+
+from mctrl_node.common.driver import DriverCore
+from mctrl_node.core.settings import make_settings
+
+
+def test_a_claimed_port_other_than_the_parameters_is_released(tmp_path) -> None:
+    master, slave = os.openpty()
+    said: List[str] = []
+    opened = serial.Serial(os.ttyname(slave), 115200, timeout=0)
+    s = make_settings({"port": str(tmp_path / "ttyOURS")}, {})
+    core = DriverCore(s, lambda fb, t: None, lambda up: None, said.append,
+                      logging.getLogger("test.driver"), opened)
+    try:
+        assert not opened.is_open
+        assert len(said) == 1 and "not the one the parameters name" in said[0]
+        assert os.ttyname(slave) in said[0] and str(tmp_path / "ttyOURS") in said[0]
+    finally:
+        core.close()
+        os.close(master)
+        os.close(slave)
