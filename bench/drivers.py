@@ -51,6 +51,22 @@ def build_twin(out_dir: str) -> Tuple[Optional[str], str]:
     return binary, ""
 
 
+#: Another clone of this repository (a git worktree of an earlier commit), whose node runs
+#: beside this one as driver "base" under the same load: what a change costs, paired.
+BASELINE = os.environ.get("MCTRL_BENCH_BASELINE", "")
+
+
+def with_baseline(names: List[str]) -> List[str]:
+    """The drivers' names, "base" added when MCTRL_BENCH_BASELINE names a clone."""
+    return names + (["base"] if BASELINE else [])
+
+
+def baseline_node(tty: str) -> List[str]:
+    """The baseline clone's node, started from its scripts/ as a clone runs it."""
+    return [sys.executable, os.path.join(BASELINE, "scripts", "MCtrlNode"), tty, "115200",
+            "1", "1"]
+
+
 def ros1_command(name: str, twin: Optional[str] = None) -> Callable[[str], List[str]]:
     """The ROS 1 drivers, each in namespace ``/<name>`` on the one global /CtrlCmd."""
     remap = ["__ns:=/" + name, "CtrlCmd:=/CtrlCmd"]
@@ -58,6 +74,8 @@ def ros1_command(name: str, twin: Optional[str] = None) -> Callable[[str], List[
     def command(tty: str) -> List[str]:
         if name == "node":
             return ["rosrun", "MCtrlNode", "MCtrlNode", tty, "115200", "1", "1"] + remap
+        if name == "base":
+            return baseline_node(tty) + remap
         if name == "floor":
             return [sys.executable, os.path.join(ROOT, "bench", "rospy_floor.py"), tty] + remap
         assert twin is not None
@@ -72,6 +90,8 @@ def ros2_command(name: str) -> Callable[[str], List[str]]:
     def command(tty: str) -> List[str]:
         if name == "node":
             return ["MCtrlNode", tty, "115200", "1", "1"] + remap
+        if name == "base":
+            return baseline_node(tty) + remap
         return [sys.executable, os.path.join(ROOT, "bench", "rclpy_floor.py"), tty] + remap
     return command
 

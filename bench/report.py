@@ -32,6 +32,25 @@ def latency_rows(lat: Dict[str, Dict]) -> List[Row]:
     return rows
 
 
+def baseline_rows(lat: Dict[str, Dict], cpus: Dict[str, Dict[str, Dict]]) -> List[Row]:
+    """This clone's node against the baseline clone's, paired in the same run (present
+    when MCTRL_BENCH_BASELINE named one): the cost of a change. No goal: read the ratio
+    against the run-to-run drift of node/floor."""
+    if "base" not in lat:
+        return []
+    rows: List[Row] = []
+    for kind in ("command", "feedback"):
+        node, base = lat["node"][kind], lat["base"][kind]
+        rows.append(("{} latency vs baseline".format(kind), "node " + ms(node), "base " + ms(base),
+                     "p50 {:.2f}x, p99 {:.2f}x".format(ratio(node["p50"], base["p50"]),
+                                                      ratio(node["p99"], base["p99"])), None))
+    for name, cpu in cpus.items():
+        node, base = cpu["node"]["cpu_percent"], cpu["base"]["cpu_percent"]
+        rows.append(("CPU vs baseline, " + name, "node {:.2f} %".format(node),
+                     "base {:.2f} %".format(base), "{:.2f}x".format(ratio(node, base)), None))
+    return rows
+
+
 def cpu_rows(name: str, cpu: Dict[str, Dict]) -> List[Row]:
     node, floor = cpu["node"]["cpu_percent"], cpu["floor"]["cpu_percent"]
     rows: List[Row] = [("CPU, " + name, "node {:.2f} %".format(node),
@@ -96,6 +115,13 @@ def table(r: Dict) -> List[str]:
         "rosrun trivial tool p50 {:.2f} s; import rospy+msgs p50 {:.2f} s".format(
             start["rosrun_trivial"]["p50"], start["import_rospy"]["p50"]),
         "p50 <= 0.6 s", start["node"]["p50"] <= 0.6))
+    if "base" in start:
+        rows.append(("start-up vs baseline (direct)", "node p50 {:.2f} s".format(
+            start["node_direct"]["p50"]), "base p50 {:.2f} s".format(start["base"]["p50"]),
+            "{:.2f}x".format(ratio(start["node_direct"]["p50"], start["base"]["p50"])), None))
+    rows += baseline_rows(side["latency"], {
+        "10/50 Hz": side["cpu_10hz_cmd_50hz_fb"], "line rate": side["cpu_line_rate_fb"],
+        "10/50 Hz, odom unsubscribed": side["cpu_10hz_cmd_50hz_fb_no_odom"]})
     out = render(rows)
     out.append("twin: " + str(r["twin"]))
     for key in ("cpu_10hz_cmd_50hz_fb", "cpu_line_rate_fb", "cpu_10hz_cmd_50hz_fb_no_odom"):
@@ -162,6 +188,8 @@ def table2(r: Dict, ros1: Optional[Dict]) -> List[str]:
                   "ROS 1 {:.2f} ms ({:.2f}x)".format(p1 * 1e3, ratio(p99, p1)), "", None),
                  ("vs ROS 1 node: RSS", "ROS 2 {:.1f} MiB".format(rss),
                   "ROS 1 {:.1f} MiB".format(r1), "", None)]
+    rows += baseline_rows(lat, {"10/50 Hz": cpu,
+                                "10/50 Hz, odom unsubscribed": s["cpu_10hz_cmd_50hz_fb_no_odom"]})
     out = render(rows)
     for who in ("node", "floor"):
         names = s.get("{}_thread_names".format(who), {})

@@ -27,7 +27,15 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
-from drivers import Driver, build_twin, ros1_command, thread_shares  # noqa: E402
+from drivers import (  # noqa: E402
+    BASELINE,
+    Driver,
+    baseline_node,
+    build_twin,
+    ros1_command,
+    thread_shares,
+    with_baseline,
+)
 from mctrl_node.core import chassis  # noqa: E402
 from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.ros.roscore import RosCore  # noqa: E402
@@ -35,6 +43,8 @@ from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table  # noqa: E402
 
 LINE_FPS = p.BAUD_DEFAULT / (p.FEEDBACK_LEN * p.BITS_PER_BYTE)     # 221.5 frames/s
+#: The drivers that are MCtrlNode (this clone's, and a baseline clone's).
+NODES = ("node", "base")
 
 
 def pct(values: List[float], q: float) -> float:
@@ -147,9 +157,10 @@ class Side(SideBase):
         self.subs = [rospy.Subscriber("/{}/DriverEncounterS".format(d.name), EncounterV,
                                       self._on_fb, callback_args=d.name, queue_size=500,
                                       tcp_nodelay=True) for d in drivers]
-        # every feature on: one subscriber on the node's odometry
-        self.subs.append(rospy.Subscriber("/node/odom", Odometry, lambda _m: None,
-                                          queue_size=10))
+        # every feature on: one subscriber on each node's odometry
+        self.odom = [rospy.Subscriber("/{}/odom".format(d.name), Odometry, lambda _m: None,
+                                      queue_size=10) for d in drivers if d.name in NODES]
+        self.subs += self.odom
 
     @staticmethod
     def subscribers(pub: Any) -> int:
@@ -274,7 +285,7 @@ def thread_names(pid: int) -> Dict[str, str]:
 
 def run_side(core: RosCore, workdir: str, rospy, args: argparse.Namespace,
              twin: Optional[str]) -> Dict:
-    names = ["node", "floor"] + (["twin"] if twin else [])
+    names = with_baseline(["node", "floor"] + (["twin"] if twin else []))
     drivers = [Driver(n, ros1_command(n, twin), core.env(), workdir) for n in names]
     side = Side(rospy, drivers)
     try:
@@ -286,7 +297,9 @@ def run_side(core: RosCore, workdir: str, rospy, args: argparse.Namespace,
         out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
         out["cpu_line_rate_fb"] = bench_cpu(side, 0.0, LINE_FPS, args.cpu_seconds)
         # what the odometry topic costs: the same load with nobody on /node/odom
-        side.subs.pop().unregister()
+        for sub in side.odom:
+            side.subs.remove(sub)
+            sub.unregister()
         time.sleep(1.0)
         out["cpu_10hz_cmd_50hz_fb_no_odom"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
         out["node_thread_names"] = thread_names(drivers[0].pid)
@@ -333,22 +346,40 @@ def bench_keepalive(node_cmd: Callable[[str], List[str]], env: Dict[str, str], w
 def bench_startup(core: RosCore, workdir: str, runs: int) -> Dict[str, Dict]:
     """rosrun -> first control frame; beside it the floor of any rospy driver: rosrun of
     a trivial Python tool, and importing rospy with the message modules."""
-    node = []
+    starts: Dict[str, Callable[[str], List[str]]] = {
+        "node": lambda tty: ["rosrun", "MCtrlNode", "MCtrlNode", tty, "115200", "1", "1"]}
+    if BASELINE:   # paired, run by run: this clone's scripts/MCtrlNode and the baseline's
+        starts["node_direct"] = lambda tty: [sys.executable, os.path.join(
+            ROOT, "scripts", "MCtrlNode"), tty, "115200", "1", "1"]
+        starts["base"] = baseline_node
+    times: Dict[str, List[float]] = {name: [] for name in starts}
     for i in range(runs):
-        emu = emulator.Emulator().start()
-        emu.faults.silent = True
-        t0 = time.monotonic()
-        proc = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"],
-                             core.env(), os.path.join(workdir, "startup{}.log".format(i)))
-        if emu.wait_for(lambda: len(emu.received) > 0, 30.0):
-            node.append(emu.received[0].time - t0)
-        harness.stop_process(proc, signal.SIGINT, timeout=15)
-        emu.stop()
+        for name, start in starts.items():
+            t = first_frame_after_start(start, core.env(),
+                                        os.path.join(workdir, "startup-{}{}.log".format(name, i)))
+            if t is not None:
+                times[name].append(t)
     imports = "import rospy, dgvmsg.msg, geometry_msgs.msg, std_srvs.srv, nav_msgs.msg"
-    return {"node": summary(node),
-            "rosrun_trivial": summary(_timed(["rosrun", "MCtrlNode", "mctrl-tool", "encode",
-                                               "--rpm", "0", "0"], core, runs)),
-            "import_rospy": summary(_timed(["/usr/bin/python3", "-c", imports], core, runs))}
+    out = {name: summary(t) for name, t in times.items()}
+    out.update(rosrun_trivial=summary(_timed(["rosrun", "MCtrlNode", "mctrl-tool", "encode",
+                                              "--rpm", "0", "0"], core, runs)),
+               import_rospy=summary(_timed(["/usr/bin/python3", "-c", imports], core, runs)))
+    return out
+
+
+def first_frame_after_start(start: Callable[[str], List[str]], env: Dict[str, str],
+                            log: str) -> Optional[float]:
+    """Seconds from starting a driver on a silent emulator to its first control frame."""
+    emu = emulator.Emulator().start()
+    emu.faults.silent = True
+    try:
+        t0 = time.monotonic()
+        proc = harness.spawn(start(emu.path), env, log)
+        got = emu.wait_for(lambda: len(emu.received) > 0, 30.0)
+        harness.stop_process(proc, signal.SIGINT, timeout=15)
+        return emu.received[0].time - t0 if got else None
+    finally:
+        emu.stop()
 
 
 def _timed(cmd: List[str], core: RosCore, runs: int) -> List[float]:

@@ -21,6 +21,7 @@ sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
 from ros1_bench import (  # noqa: E402
+    NODES,
     SideBase,
     arguments,
     bench_cpu,
@@ -32,7 +33,7 @@ from ros1_bench import (  # noqa: E402
     thread_names,
 )
 
-from drivers import Driver, ros2_command  # noqa: E402
+from drivers import Driver, ros2_command, with_baseline  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table2  # noqa: E402
 
@@ -55,8 +56,10 @@ class Side2(SideBase):
         self.subs = [self.node.create_subscription(
             EncounterV, "/{}/DriverEncounterS".format(d.name),
             lambda m, n=d.name: self._on_fb(m, n), 500) for d in drivers]
-        self.subs.append(self.node.create_subscription(Odometry, "/node/odom",
-                                                       lambda _m: None, 10))
+        self.odom = [self.node.create_subscription(Odometry, "/{}/odom".format(d.name),
+                                                   lambda _m: None, 10)
+                     for d in drivers if d.name in NODES]
+        self.subs += self.odom
         self._executor = SingleThreadedExecutor()
         self._executor.add_node(self.node)
         self._thread = threading.Thread(target=self._executor.spin, daemon=True)
@@ -97,7 +100,8 @@ def bench_startup2(workdir: str, runs: int) -> Dict[str, Dict]:
 
 
 def run(args: argparse.Namespace, workdir: str) -> Dict:
-    drivers = [Driver(n, ros2_command(n), dict(os.environ), workdir) for n in ("node", "floor")]
+    drivers = [Driver(n, ros2_command(n), dict(os.environ), workdir)
+               for n in with_baseline(["node", "floor"])]
     side = Side2(drivers)
     out: Dict = {}
     try:
@@ -108,7 +112,9 @@ def run(args: argparse.Namespace, workdir: str) -> Dict:
         out["latency"] = bench_latency(side, args.commands, args.rate)
         out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
         # what the odometry topic costs: the same load with nobody on /node/odom
-        side.node.destroy_subscription(side.subs.pop())
+        for sub in side.odom:
+            side.subs.remove(sub)
+            side.node.destroy_subscription(sub)
         time.sleep(1.0)
         out["cpu_10hz_cmd_50hz_fb_no_odom"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
         out["node_thread_names"] = thread_names(drivers[0].pid)

@@ -37,3 +37,21 @@ def test_a_short_ros2_bench_reports_every_figure(tmp_path) -> None:
     for d in ("node", "floor"):
         assert r["latency"][d]["command"]["n"] > 50 and r["latency"][d]["feedback"]["n"] > 50
     assert r["startup"]["node"]["n"] == 1 and r["keepalive_cpu_hog"]["n"] > 0
+
+
+def test_a_baseline_clone_runs_beside_the_node_paired(tmp_path) -> None:
+    """MCTRL_BENCH_BASELINE: another clone's node under the same load (here this clone's
+    own scripts/, as a git worktree of an earlier commit would be)."""
+    env = dict(os.environ, MCTRL_BENCH_BASELINE=ROOT)
+    res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "ros2_bench.py"),
+                          "--commands", "60", "--cpu-seconds", "2", "--keepalive-seconds", "1",
+                          "--startup-runs", "1", "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=300, env=env)
+    assert res.returncode == 0, res.stdout + res.stderr
+    for row in ("command latency vs baseline", "CPU vs baseline, 10/50 Hz",
+                "CPU vs baseline, 10/50 Hz, odom unsubscribed"):
+        assert row in res.stdout, row
+    with open(str(tmp_path / "latest2.json")) as f:
+        r = json.load(f)["ros2"]
+    assert set(r["cpu_10hz_cmd_50hz_fb"]) == {"node", "floor", "base"}
+    assert r["cpu_10hz_cmd_50hz_fb"]["base"]["cpu_percent"] > 0
