@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 import platform
 import time
-from typing import Any, Iterable, List, Optional, Tuple
+from typing import Any, Callable, Iterable, List, Optional, Tuple
 
 import serial
 
@@ -44,13 +44,15 @@ class DriverNode:
         self.throttle = intake.Throttle()
         self.feedback: Optional[protocol.Feedback] = None
         self._shut = False
-        self.schedule: Optional[Schedule] = None
+        self.tasks = Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
+                           self.missed)
+        # Not started until start(); a poke before then (the port closing on a failed
+        # start) only sets its event.
+        self.schedule = Schedule(self.tasks, self.diagnostic_period(), s.feedback_timeout,
+                                 lambda: self._publish_diagnostics())
         try:
             self.state = self.make_state()
-            self.tasks = Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
-                               self.missed)
-            self.schedule = Schedule(self.tasks, self.diagnostic_period(), s.feedback_timeout,
-                                     self.make_diagnostics(self.tasks))
+            self._publish_diagnostics: Callable[[], None] = self.make_diagnostics(self.tasks)
         except Exception:
             self.core.close()      # a stop frame, the port released: the node will not run
             raise
@@ -74,7 +76,7 @@ class DriverNode:
         """The per-frame publishers (DriverEncounterS, odom, TF, ...)."""
         raise NotImplementedError
 
-    def make_diagnostics(self, tasks: Tasks) -> Any:
+    def make_diagnostics(self, tasks: Tasks) -> Callable[[], None]:
         """What publishes the statuses on /diagnostics: called on the schedule's thread."""
         raise NotImplementedError
 
@@ -106,7 +108,6 @@ class DriverNode:
         self.before_start()
         self.link.start()
         self.subscribe()
-        assert self.schedule is not None
         self.schedule.start()
         self.info(intake.started_line(self.settings, platform.python_version()))
 
@@ -145,8 +146,7 @@ class DriverNode:
     def _on_connection(self, up: bool) -> None:
         if up:
             self.writer.poke()   # first frame at once: a stop, until a fresh command
-        if self.schedule is not None:
-            self.schedule.poke()
+        self.schedule.poke()
 
     # --- wire -> ROS ---------------------------------------------------------------------
     def _on_frame(self, fb: protocol.Feedback, t: float) -> None:
@@ -154,8 +154,7 @@ class DriverNode:
         self.feedback = fb
         if not self.publish_frame(fb, t):
             return
-        if self.schedule is not None:
-            self.schedule.on_frame()
+        self.schedule.on_frame()
         self.say(intake.feedback_warnings(prev, fb))
 
     def publish_frame(self, fb: protocol.Feedback, t: float) -> bool:
@@ -170,8 +169,7 @@ class DriverNode:
             return
         self._shut = True
         sent = self.core.close()
-        if self.schedule is not None:
-            self.schedule.stop()
+        self.schedule.stop()
         self.after_stop()
         if sent:
             self.goodbye("stop frame sent, serial port closed")

@@ -26,6 +26,8 @@ from .node import DriverNode
 #: behind another thread stretched its gaps beside two CPU hogs
 #: (docs/performance.md, "Measured choices").
 SWITCH_INTERVAL = 0.001
+#: Step 2's exit, status 1: another driver holds the port.
+BUSY = "{}; not starting a second driver on it."
 
 
 def line_buffered() -> None:
@@ -59,9 +61,6 @@ def claim(port: str, baud: int) -> Optional[serial.Serial]:
         if err.busy:
             raise
         return None
-
-
-BUSY = "{}; not starting a second driver on it."
 
 
 def serve(settings: Settings, opened: Optional[serial.Serial],

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import logging
 import sys
-from typing import Any, List, Optional
+from typing import Any, Callable, List, Optional
 
 import rospy
 import serial
@@ -61,7 +61,7 @@ class MCtrlNode(DriverNode):
         from .state import StatePublisher  # after the first frame: the message modules
         return StatePublisher(self.settings, self.odometry)  # take tens of ms to import
 
-    def make_diagnostics(self, tasks: Tasks) -> Any:
+    def make_diagnostics(self, tasks: Tasks) -> Callable[[], None]:
         from .diagnostics import Diagnostics
         return Diagnostics(tasks, self.diagnostic_period()).publish
 

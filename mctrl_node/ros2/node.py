@@ -12,7 +12,7 @@ import logging
 import signal
 import sys
 import threading
-from typing import Any, List, Optional
+from typing import Any, Callable, List, Optional
 
 import rclpy
 import rclpy.parameter
@@ -104,7 +104,7 @@ class Driver(DriverNode):
     def make_state(self) -> StateFeed:
         return StatePublisher(self.node, self.settings, self.odometry)
 
-    def make_diagnostics(self, tasks: Tasks) -> Any:
+    def make_diagnostics(self, tasks: Tasks) -> Callable[[], None]:
         return Diagnostics(self.node, tasks, self.now, self._on_diagnostics).publish
 
     def diagnostic_period(self) -> float:
