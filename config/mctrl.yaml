@@ -70,6 +70,8 @@ frame_id: base_link
 odom_frame: odom
 # child frame of odom and the TF
 base_frame: base_link
+# publish odom (false: diff_drive_controller or an EKF owns odometry)
+publish_odom: true
 # broadcast odom -> base_link (false: an EKF owns TF)
 publish_tf: true
 # odom pose covariance diagonal: x y z roll pitch yaw

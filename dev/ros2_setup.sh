@@ -26,7 +26,8 @@ export PATH="/usr/bin:/bin:$PATH"
 mkdir -p "$top"
 # What the node, the build and the tests need, by the wheels' names without ros-DISTRO-.
 ROS_WHEELS="rclpy rmw-fastrtps-cpp rmw-implementation std-msgs geometry-msgs nav-msgs
-  sensor-msgs diagnostic-msgs std-srvs builtin-interfaces rcl-interfaces ament-package
+  sensor-msgs diagnostic-msgs std-srvs builtin-interfaces rcl-interfaces rcl-lifecycle
+  lifecycle-msgs ament-package
   ament-cmake ament-cmake-python ament-cmake-include-directories ament-cmake-ros
   ament-cmake-gmock ament-cmake-gtest gmock-vendor gtest-vendor ament-cmake-pytest
   ament-cmake-vendor-package ament-lint ament-cmake-libraries ament-cmake-export-targets

@@ -9,11 +9,11 @@ from __future__ import annotations
 import math
 import threading
 import time
-from typing import Callable, Dict, Iterable, List, Optional, Tuple
+from typing import Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
-from ..core import chassis, ctrlcmd, description, kinematics, protocol
+from ..core import chassis, ctrlcmd, description, joints, kinematics, protocol
 from ..core.capture import CaptureWriter
-from ..core.command import Drive
+from ..core.command import SOURCE_JOINTS, Drive
 from ..core.keepalive import KeepaliveWriter
 from ..core.settings import Settings
 
@@ -86,6 +86,21 @@ class Intake:
             self.writer.poke()
             return []
         return [("disabled", "cmd_vel " + DISABLED)]
+
+    def joint_commands(self, names: Sequence[str], velocities: Sequence[float],
+                       joint_names: Sequence[str], now: float) -> List[Warning]:
+        """One wheel velocity command (rad/s per joint, a ros2_control hardware
+        interface's): as the body velocity it means, so cmd_vel's limits, ramp and
+        timeout hold for it too."""
+        got = joints.read(names, velocities, joint_names)
+        if got.rejected:
+            return got.warnings
+        g = self.drive.geometry
+        v, w = g.twist_for(*(joints.motor_rpm(side, g.gear_ratio) for side in got.sides))
+        if self.drive.set_body_velocity(v, w, now, SOURCE_JOINTS):
+            self.writer.poke()
+            return got.warnings
+        return got.warnings + [("disabled", "joint_commands " + DISABLED)]
 
     def set_enabled(self, enabled: bool, now: float) -> str:
         """What ~set_motors_enabled does; the text is its answer and its log line."""

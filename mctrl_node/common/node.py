@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 import platform
 import time
-from typing import Any, Callable, Iterable, List, Optional, Tuple
+from typing import Any, Callable, Iterable, List, Optional, Sequence, Tuple
 
 import serial
 
@@ -31,6 +31,8 @@ class DriverNode:
 
     #: How the node's private names are written in its log (``~name``, ``~/name``).
     PRIVATE = "~"
+    #: After a command's topic, while a managed node is not active.
+    INACTIVE = " not obeyed: the node is inactive, its motors braked (activate it)"
 
     def __init__(self, s: Settings, opened: Optional[serial.Serial],
                  capture: Optional[CaptureWriter]) -> None:
@@ -43,6 +45,8 @@ class DriverNode:
         self.intake, self.odometry = c.intake, c.odometry
         self.throttle = intake.Throttle()
         self.feedback: Optional[protocol.Feedback] = None
+        #: Commands are obeyed (an unmanaged node always; a managed one when active).
+        self.active = True
         self._shut = False
         self.tasks = Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
                            self.missed)
@@ -119,11 +123,29 @@ class DriverNode:
     # --- ROS -> wire ---------------------------------------------------------------------
     def on_ctrlcmd(self, entries: Iterable[Tuple[int, int]]) -> None:
         """The (add, rpm) pairs of one CtrlCmd message."""
+        if not self.active:
+            return self.say([("inactive", "CtrlCmd" + self.INACTIVE)])
         self.say(self.intake.ctrlcmd(entries, time.monotonic()))
 
     def on_cmd_vel(self, v: float, w: float, age: Optional[float] = None) -> None:
         """``linear.x`` and ``angular.z`` of one cmd_vel; ``age`` of a stamped one."""
+        if not self.active:
+            return self.say([("inactive", "cmd_vel" + self.INACTIVE)])
         self.say(self.intake.cmd_vel(v, w, time.monotonic(), age))
+
+    def on_joint_commands(self, names: Sequence[str], velocities: Sequence[float]) -> None:
+        """``name`` and ``velocity`` (rad/s) of one JointState wheel command."""
+        if not self.active:
+            return self.say([("inactive", "joint_commands" + self.INACTIVE)])
+        self.say(self.intake.joint_commands(names, velocities, self.settings.joint_names,
+                                            time.monotonic()))
+
+    def set_active(self, active: bool) -> None:
+        """A managed node's activate / deactivate: inactive, the keepalive sends braked
+        stop frames (the next one at once) and commands are not obeyed."""
+        self.active = active
+        self.drive.set_held(not active)
+        self.writer.poke()
 
     def set_motors_enabled(self, enabled: bool) -> str:
         """~set_motors_enabled: its answer, also logged."""

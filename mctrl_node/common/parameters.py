@@ -48,6 +48,8 @@ RCLPY_OWN = ("use_sim_time", "start_type_description_service")
 #: Not in the settings table: the diagnostics period (on ROS 1, diagnostic_updater's).
 DIAGNOSTIC_PERIOD = ("diagnostic_period", 1.0, "s", "period of /diagnostics")
 STAMPED_CMD_VEL = "enable_stamped_cmd_vel"
+#: The ROS 2 node as a lifecycle node (docs/ros2.md "Managed node"), read at start.
+MANAGED = "managed"
 #: The distributions whose nav2 publishes a plain Twist by default; later ones stamp it.
 UNSTAMPED_DISTROS = ("foxy", "galactic", "humble", "iron", "jazzy")
 #: rclpy's major version from Kilted on (Jazzy's is 7), for a set-up without ROS_DISTRO.
@@ -72,7 +74,9 @@ def ros2_only() -> List[Tuple[str, Any, str, str]]:
     the table's: (name, default, unit, doc)."""
     return [DIAGNOSTIC_PERIOD,
             (STAMPED_CMD_VEL, stamped_by_default(), "",
-             "cmd_vel is geometry_msgs/TwistStamped (nav2's default from Kilted on)")]
+             "cmd_vel is geometry_msgs/TwistStamped (nav2's default from Kilted on)"),
+            (MANAGED, False, "", "a lifecycle node: the port opens on configure, commands "
+             "are obeyed only while active")]
 
 
 def split(argv: Sequence[str]) -> Tuple[List[str], List[str]]:

@@ -30,6 +30,16 @@ SWITCH_INTERVAL = 0.001
 BUSY = "{}; not starting a second driver on it."
 
 
+class Refused(Exception):
+    """A start (or a managed node's configure) that cannot go on: the sentence for the
+    user and the exit status it means."""
+
+    def __init__(self, text: str, status: int) -> None:
+        super().__init__(text)
+        self.text = text
+        self.status = status
+
+
 def line_buffered() -> None:
     """Log lines reach a pipe or a file (a launcher, systemd, a test) as they are written."""
     for stream in (sys.stdout, sys.stderr):
@@ -63,6 +73,27 @@ def claim(port: str, baud: int) -> Optional[serial.Serial]:
         return None
 
 
+def claim_or_refuse(port: str, baud: int) -> Optional[serial.Serial]:
+    """``claim``, with another driver on the port as Refused (status 1)."""
+    try:
+        return claim(port, baud)
+    except LinkError as err:
+        raise Refused(BUSY.format(err), 1) from err
+
+
+def capture_for(settings: Settings, opened: Optional[serial.Serial],
+                say: Callable[[str], None]) -> Optional[CaptureWriter]:
+    """The capture file, or Refused (status 1, the port released) when it cannot be
+    written."""
+    try:
+        return open_capture(settings, say)
+    except OSError as err:
+        if opened is not None:
+            opened.close()
+        raise Refused("cannot write the capture file {}: {} (check the capture "
+                      "parameter)".format(settings.capture, err.strerror or err), 1) from err
+
+
 def serve(settings: Settings, opened: Optional[serial.Serial],
           make: Callable[[Settings, Optional[serial.Serial], Optional[CaptureWriter]],
                          DriverNode],
@@ -72,14 +103,10 @@ def serve(settings: Settings, opened: Optional[serial.Serial],
     then shut it down (the stop frame last, whatever ended it)."""
     sys.setswitchinterval(SWITCH_INTERVAL)
     try:
-        capture = open_capture(settings, say)
-    except OSError as err:
-        if opened is not None:
-            opened.close()
-        text = "cannot write the capture file {}: {} (check the capture parameter)".format(
-            settings.capture, err.strerror or err)
-        fatal(text)
-        return fail(text, 1)
+        capture = capture_for(settings, opened, say)
+    except Refused as err:
+        fatal(err.text)
+        return fail(err.text, err.status)
     node = make(settings, opened, capture)
     try:
         node.start()

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Any, Callable, Dict, NamedTuple, Optional
 
-from ..core import protocol
+from ..core import joints, protocol
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.odometry import OdomState
 from ..core.settings import Settings
@@ -37,9 +37,10 @@ class MessageTypes(NamedTuple):
     header_seq: bool
 
 
-#: Topic names, as the nodes create them (``/tf`` absent when ``publish_tf`` is false).
+#: Topic names, as the nodes create them (``odom`` and ``/tf`` absent when ``publish_odom``
+#: and ``publish_tf`` are false).
 ENCOUNTERS = "DriverEncounterS"
-ODOM, JOINTS, TF, BATTERY = "odom", "joint_states", "/tf", "battery"
+ODOM, JOINTS, TF, BATTERY = "odom", joints.STATE_TOPIC, "/tf", "battery"
 TEMPERATURE, HUMIDITY = "temperature", "humidity"
 
 

@@ -214,7 +214,9 @@ class Tasks:
     def commands(self, stat: Status) -> Status:
         d, now = self.drive, time.monotonic()
         holding = d.timed_out(now)
-        if not d.enabled:
+        if d.held:
+            stat.summary(OK, "inactive (managed node): braked, commands not obeyed")
+        elif not d.enabled:
             stat.summary(WARN, "motors disabled (coasting): commands ignored")
         elif holding:
             stat.summary(OK, "command timeout holds the robot at 0 (last source {})"
@@ -226,6 +228,7 @@ class Tasks:
         last = d.last_command_time()
         stat.add("source", d.source)
         stat.add("motors enabled", d.enabled)
+        stat.add("held inactive", d.held)
         stat.add("timeout holding", holding)
         stat.add("command timeout (s)", d.cmd_timeout)
         stat.add("time since last command (s)",

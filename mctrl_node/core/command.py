@@ -16,6 +16,9 @@ from .ramp import AccelerationRamp
 SOURCE_NONE = "none"
 SOURCE_CTRLCMD = "CtrlCmd"
 SOURCE_CMD_VEL = "cmd_vel"
+SOURCE_JOINTS = "joint_commands"
+#: The sources that store a body velocity (limited and ramped alike).
+VELOCITY_SOURCES = (SOURCE_CMD_VEL, SOURCE_JOINTS)
 IDLE_MODES = {"brake": protocol.MOTOR_STOP, "free": protocol.MOTOR_FREE}
 NEVER = float("-inf")
 
@@ -62,6 +65,7 @@ class Drive:
         self._stamp: Optional[float] = None
         self._enabled = True
         self._enabled_since = NEVER
+        self._held = False
         self._stop = protocol.stop_frame(front_bumper, rear_bumper)
         self._idle = self._encode(0, 0, self.idle_state)
         self._free = self._encode(0, 0, protocol.MOTOR_FREE)
@@ -89,9 +93,11 @@ class Drive:
             self._accept(SOURCE_CTRLCMD, stamp)
         return True
 
-    def set_body_velocity(self, v: float, w: float, stamp: float) -> bool:
-        """Store a body velocity command (m/s, rad/s). False (ignored) if it is not finite
-        or the motors are disabled."""
+    def set_body_velocity(self, v: float, w: float, stamp: float,
+                          source: str = SOURCE_CMD_VEL) -> bool:
+        """Store a body velocity command (m/s, rad/s) from ``source`` (cmd_vel, or wheel
+        velocities turned into one). False (ignored) if it is not finite or the motors
+        are disabled."""
         if not (math.isfinite(v) and math.isfinite(w)):
             return False
         with self._lock:
@@ -99,7 +105,7 @@ class Drive:
                 return False
             self._velocity = kinematics.limit_velocity(v, w, self.ramp.limits)
             self._velocity_stamp = stamp
-            self._accept(SOURCE_CMD_VEL, stamp)
+            self._accept(source, stamp)
         return True
 
     def _accept(self, source: str, stamp: float) -> None:
@@ -114,6 +120,16 @@ class Drive:
             if enabled and not self._enabled:
                 self._enabled_since = stamp
             self._enabled = enabled
+
+    def set_held(self, held: bool) -> None:
+        """Held (a managed node not active): braked stop frames, whatever idle_mode and
+        the motors switch, and the stored command forgotten, so that nothing from before
+        drives when it is released."""
+        with self._lock:
+            self._held = held
+            self._sides = (SideCommand(0, NEVER), SideCommand(0, NEVER))
+            self._velocity, self._velocity_stamp = (0.0, 0.0), NEVER
+            self._source, self._stamp = SOURCE_NONE, None
 
     def set_limits(self, max_rpm: int, cmd_timeout: float, limits: kinematics.Limits) -> None:
         """New RPM limit, command timeout and cmd_vel limits, from the next frame on (a
@@ -133,8 +149,12 @@ class Drive:
         return self._enabled
 
     @property
+    def held(self) -> bool:
+        return self._held
+
+    @property
     def source(self) -> str:
-        """Which topic drives: CtrlCmd, cmd_vel or none."""
+        """Which topic drives: CtrlCmd, cmd_vel, joint_commands or none."""
         return self._source
 
     def last_command_time(self) -> Optional[float]:
@@ -165,7 +185,7 @@ class Drive:
         since = max(since, self._enabled_since)
         with self._lock:
             live = self._enabled and self._stamp is not None and not self.timed_out(now)
-            if live and self._source == SOURCE_CMD_VEL and self._velocity_stamp >= since:
+            if live and self._source in VELOCITY_SOURCES and self._velocity_stamp >= since:
                 v, w = self.ramp.step(self._velocity, now, self._velocity_stamp)
                 left, right = kinematics.saturate(*self.geometry.rpm_for(v, w), self.max_rpm)
                 return int(round(left)), int(round(right))
@@ -177,6 +197,8 @@ class Drive:
 
     def frame(self, now: float, connected_since: Optional[float]) -> bytes:
         """The control frame to send at ``now``."""
+        if self._held:
+            return self._stop
         if not self._enabled:
             return self._free
         left, right = self.sides(now, connected_since)

@@ -19,6 +19,7 @@ import xml.etree.ElementTree as ET
 from typing import Dict, List, NamedTuple, Optional, Tuple
 
 from . import chassis
+from .control import hardware_block
 from .settings import Settings
 
 MODEL_NAME = "fourdriver"
@@ -63,9 +64,10 @@ def wheels(s: Settings, frame_prefix: str = "") -> List[Wheel]:
     return out
 
 
-def urdf(s: Settings, frame_prefix: str = "") -> str:
+def urdf(s: Settings, frame_prefix: str = "", control: Optional[str] = None) -> str:
     """The model as URDF text. ``frame_prefix`` goes before every link but the root,
-    which is ``s.base_frame`` as the node names it (give both the same prefix)."""
+    which is ``s.base_frame`` as the node names it (give both the same prefix).
+    ``control``: with the ``<ros2_control>`` block for a node in that namespace."""
     robot = ET.Element("robot", name=MODEL_NAME)
     for name, rgba in (("body", BODY_RGBA), ("tyre", WHEEL_RGBA), ("mark", MARK_RGBA)):
         ET.SubElement(ET.SubElement(robot, "material", name=name), "color", rgba=rgba)
@@ -88,6 +90,8 @@ def urdf(s: Settings, frame_prefix: str = "") -> str:
                size=_xyz(mark))
         joint = _joint(robot, w.joint, "continuous", s.base_frame, w.link, w.xyz)
         ET.SubElement(joint, "axis", xyz="0 1 0")
+    if control is not None:
+        hardware_block(robot, s, control)
     _indent(robot)
     return ('<?xml version="1.0"?>\n<!-- {} chassis, made by mctrl-tool urdf from the '
             'MCtrlNode parameters -->\n'.format(MODEL_NAME)

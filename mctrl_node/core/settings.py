@@ -216,6 +216,8 @@ class Settings:
     frame_id: str = param("base_link", frame_name, "", "header.frame_id of DriverEncounterS")
     odom_frame: str = param("odom", frame_name, "", "frame of odom and parent of the TF")
     base_frame: str = param("base_link", frame_name, "", "child frame of odom and the TF")
+    publish_odom: bool = param(True, flag, "", "publish odom (false: diff_drive_controller "
+                               "or an EKF owns odometry)")
     publish_tf: bool = param(True, flag, "", "broadcast odom -> base_link (false: an EKF owns TF)")
     pose_covariance_diagonal: Tuple[float, ...] = param(
         [0.001, 0.001, 1e6, 1e6, 1e6, 0.01], floats(6), "",

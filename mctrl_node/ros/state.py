@@ -36,8 +36,9 @@ class StatePublisher(state.StateFeed):
         # tf2_ros.TransformBroadcaster does (one TFMessage), without its queue thread.
         topics: Dict[str, Any] = {
             state.ENCOUNTERS: DirectPublisher(state.ENCOUNTERS, EncounterV),
-            state.ODOM: DirectPublisher(state.ODOM, Odometry),
             state.JOINTS: DirectPublisher(state.JOINTS, JointState)}
+        if s.publish_odom:
+            topics[state.ODOM] = DirectPublisher(state.ODOM, Odometry)
         if s.publish_tf:
             topics[state.TF] = DirectPublisher(state.TF, TFMessage)
         self._direct = list(topics.values())

@@ -24,6 +24,7 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos_overriding_options import InvalidQosOverridesError
 from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import JointState
 from std_srvs.srv import Empty, SetBool
 
 from dgvmsg.msg import DriverVelocity
@@ -32,6 +33,7 @@ from ..common import parameters, startup
 from ..common.node import DriverNode
 from ..common.state import StateFeed
 from ..common.status import Tasks
+from ..core import joints
 from ..core.capture import CaptureWriter
 from ..core.link import LinkError
 from ..core.settings import USAGE_ROS2, Settings, UsageError, make_settings
@@ -83,6 +85,8 @@ class Driver(DriverNode):
             node, CMD_VEL, TwistStamped if self.stamped else Twist,
             "Set {}:={}".format(parameters.STAMPED_CMD_VEL, str(not self.stamped).lower()))
         super().__init__(s, opened, capture)
+        self.INACTIVE = (" not obeyed: the node is inactive, its motors braked (ros2 "
+                         "lifecycle set {} activate)".format(node.get_fully_qualified_name()))
         self.live = params.LiveParameters(node, lambda: self.settings, self.apply_settings)
 
     def info(self, text: str) -> None:
@@ -121,8 +125,14 @@ class Driver(DriverNode):
             n.create_subscription(Twist, CMD_VEL,
                                   lambda m: self.on_cmd_vel(m.linear.x, m.angular.z),
                                   qos.COMMAND)
+        n.create_subscription(JointState, joints.COMMAND_TOPIC,
+                              lambda m: self.on_joint_commands(m.name, m.velocity),
+                              qos.COMMAND)
         n.create_service(SetBool, "~/set_motors_enabled", self._on_set_enabled)
         n.create_service(Empty, "~/reset_odometry", self._on_reset_odometry)
+
+    def after_stop(self) -> None:
+        self.live.close()
 
     def _on_cmd_vel_stamped(self, msg: TwistStamped) -> None:
         stamp = msg.header.stamp
@@ -156,13 +166,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         given = startup.command_line([full[0]] + user)   # before any ROS
         early = parameters.RosArguments(ros).parameters()
+        managed = is_managed(early)
     except UsageError as err:
         return startup.fail("{}. {}".format(err, USAGE), 2)
     # Signals go to the main thread's sigwait only (threads started from now on inherit
     # the mask): rclpy's executor sleeps in C, where a Python handler would not run.
     signal.pthread_sigmask(signal.SIG_BLOCK, EXIT_SIGNALS)
     try:
-        opened = claim(dict(early, **given))
+        opened = None if managed else claim(dict(early, **given))   # managed: on configure
     except LinkError as err:
         return startup.fail(startup.BUSY.format(err), 1)
     try:
@@ -173,10 +184,19 @@ def main(argv: Optional[List[str]] = None) -> int:
         reason = str(err).split(", at /")[0].rstrip(".")   # rcl's source line is no help
         return startup.fail("bad ROS arguments: {}. {}".format(reason, USAGE), 2)
     try:
-        return run(given, early, opened)
+        return run_managed(given, early) if managed else run(given, early, opened)
     finally:
         if rclpy.ok():
             rclpy.shutdown()
+
+
+def is_managed(early: dict) -> bool:
+    """The ``managed`` parameter as given at start (read-only: it decides the node's kind)."""
+    value = early.get(parameters.MANAGED, False)
+    if not isinstance(value, bool):
+        raise UsageError("parameter {} must be true or false, got {!r}".format(
+            parameters.MANAGED, value))
+    return value
 
 
 def claim(values: dict) -> Optional[serial.Serial]:
@@ -204,8 +224,7 @@ def warn_undeclared(node: Node, early: dict) -> None:
 
 def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
     """The node: declare and check the parameters, then spin until a signal."""
-    node = rclpy.create_node(parameters.NODE_NAME, parameter_overrides=[
-        rclpy.parameter.Parameter(k, value=v) for k, v in typed(given).items()])
+    node = rclpy.create_node(parameters.NODE_NAME, parameter_overrides=overrides(given))
     log = node.get_logger()
     try:
         settings = make_settings(params.declare(node), given)
@@ -221,9 +240,7 @@ def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
 
     def wait(_driver: DriverNode) -> None:
         spinner.start()
-        # A full collection walks rclpy's and the messages' objects holding the GIL, long
-        # enough to stretch a keepalive gap (docs/performance.md, "Measured choices").
-        gc.freeze()
+        freeze()
         signal.sigwait(EXIT_SIGNALS)
 
     try:
@@ -235,10 +252,74 @@ def run(given: dict, early: dict, opened: Optional[serial.Serial]) -> int:
         node.destroy_node()
 
 
-def typed(given: dict) -> dict:
+def run_managed(given: dict, early: dict) -> int:
+    """The lifecycle node: unconfigured until told, each transition ``lifecycle.Chassis``'s;
+    a signal in any state ends it with the stop frame last."""
+    from rclpy.lifecycle import LifecycleNode
+
+    from . import lifecycle
+    node = LifecycleNode(parameters.NODE_NAME, parameter_overrides=overrides(given))
+    log = node.get_logger()
+    try:
+        params.declare(node)
+        refused = ""
+    except UsageError as err:      # the node still comes up: configure says why it fails
+        refused = str(err)
+        log.error("{}: configure will fail until the node is started with it fixed"
+                  .format(refused))
+
+    def make() -> Driver:
+        if refused:
+            raise startup.Refused(refused, 2)
+        try:
+            s = make_settings(params.values(node), given)
+        except UsageError as err:
+            raise startup.Refused(str(err), 2) from err
+        opened = startup.claim_or_refuse(s.port, s.baud)
+        capture = startup.capture_for(s, opened, log.info)
+        try:
+            driver = Driver(node, s, opened, capture)
+        except (InvalidQosOverridesError, InvalidParameterTypeException) as err:
+            raise startup.Refused("bad QoS override: {}".format(err), 2) from err
+        warn_undeclared(node, early)
+        return driver
+
+    chassis = lifecycle.Chassis(node, make)
+    node.add_managed_entity(chassis)
+    sys.setswitchinterval(startup.SWITCH_INTERVAL)
+    spinner = Spinner(node)
+    log.info("managed node: unconfigured, the port closed (ros2 lifecycle set {} "
+             "configure)".format(node.get_fully_qualified_name()))
+    try:
+        spinner.start()
+        freeze()
+        signal.sigwait(EXIT_SIGNALS)
+    finally:
+        chassis.end()              # the stop frame first, whatever the state
+        spinner.stop()
+        finalize(node)
+        node.destroy_node()
+    return 0
+
+
+def finalize(node: Any) -> None:
+    """Tell the graph the node is finalized, as rclcpp's lifecycle node does on exit."""
+    try:
+        node.trigger_shutdown()
+    except (_rclpy.RCLError, RuntimeError):
+        pass                       # finalized already
+
+
+def freeze() -> None:
+    """A full collection walks rclpy's and the messages' objects holding the GIL, long
+    enough to stretch a keepalive gap (docs/performance.md, "Measured choices")."""
+    gc.freeze()
+
+
+def overrides(given: dict) -> List[rclpy.parameter.Parameter]:
     """The positional arguments as parameter values of their declared types."""
     s = make_settings({}, given)
-    return {k: getattr(s, k) for k in given}
+    return [rclpy.parameter.Parameter(k, value=getattr(s, k)) for k in given]
 
 
 class Spinner:

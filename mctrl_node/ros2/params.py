@@ -87,6 +87,12 @@ def declare(node: Node) -> Dict[str, Any]:
     return values
 
 
+def values(node: Node) -> Dict[str, Any]:
+    """Every declared parameter's value now (a managed node reads them on configure)."""
+    return {name: plain(node.get_parameter(name).value)
+            for name, *_ in settings.describe() + ros2_only() if node.has_parameter(name)}
+
+
 class LiveParameters:
     """Checks a ``ros2 param set`` of the live parameters and hands the new settings to
     ``apply``; a bad value is refused with the check's reason."""
@@ -95,7 +101,12 @@ class LiveParameters:
                  apply: Callable[[Settings], None]) -> None:
         self._current = current
         self._apply = apply
+        self._node = node
         node.add_on_set_parameters_callback(self._on_set)
+
+    def close(self) -> None:
+        """No more changes handed on (a managed node's cleanup)."""
+        self._node.remove_on_set_parameters_callback(self._on_set)
 
     def _on_set(self, params: List[Any]) -> SetParametersResult:
         changes = {p.name: plain(p.value) for p in params if p.name in LIVE}

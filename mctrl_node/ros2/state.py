@@ -23,8 +23,7 @@ TYPES = state.MessageTypes(Odometry, TransformStamped, TFMessage, JointState, Ba
                            Temperature, RelativeHumidity, Bool, EncounterV, Encounter,
                            status_field="driv_status", header_seq=False)
 #: Each topic's message class and QoS.
-TOPICS = ((state.ENCOUNTERS, EncounterV, qos.STATE), (state.ODOM, Odometry, qos.STATE),
-          (state.JOINTS, JointState, qos.STATE), (state.BATTERY, BatteryState, qos.STATE),
+TOPICS = ((state.ENCOUNTERS, EncounterV, qos.STATE), (state.JOINTS, JointState, qos.STATE), (state.BATTERY, BatteryState, qos.STATE),
           (state.TEMPERATURE, Temperature, qos.STATE),
           (state.HUMIDITY, RelativeHumidity, qos.STATE))
 
@@ -40,6 +39,8 @@ class StatePublisher(state.StateFeed):
         topics: Dict[str, Any] = {name: pub(cls, name, profile) for name, cls, profile in TOPICS}
         topics.update({name: pub(Bool, name, qos.LATCHED, overridable=False)
                        for name, _ in messages.FLAGS})
+        if s.publish_odom:
+            topics[state.ODOM] = pub(Odometry, state.ODOM, qos.STATE)
         if s.publish_tf:
             topics[state.TF] = pub(TFMessage, state.TF, qos.TF)
         super().__init__(s, odometry, TYPES, topics, lambda p: p.get_subscription_count() > 0)

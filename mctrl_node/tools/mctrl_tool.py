@@ -240,22 +240,43 @@ def cmd_plot(args: argparse.Namespace, out: TextIO) -> int:
 def cmd_urdf(args: argparse.Namespace, out: TextIO) -> int:
     """The model from the parameters; with --check, where a URDF disagrees with them."""
     from ..core import description
+    settings = _settings(args)
+    if args.check is None:
+        control = namespace_of(args.node) if args.ros2_control else None
+        _emit(args, out, description.urdf(settings, args.frame_prefix, control))
+        return 0
+    return _check_urdf(args.check, settings, out)
+
+
+def cmd_controllers(args: argparse.Namespace, out: TextIO) -> int:
+    """The ros2_control controllers' parameter file from the node's parameters."""
+    from ..core import control
+    _emit(args, out, control.controllers_yaml(_settings(args)))
+    return 0
+
+
+def _settings(args: argparse.Namespace):
+    """The settings of --config's sections for --node, with NAME:=VALUE over them."""
     from ..core.settings import UsageError, make_settings
     from .params_file import ParamsError, overrides, read_params
     try:
         params = read_params(args.config, args.node) if args.config else {}
         params.update(overrides(args.set))
-        settings = make_settings(params, {})
+        return make_settings(params, {})
     except (ParamsError, UsageError) as err:
         raise ToolError(str(err)) from None
-    if args.check is None:
-        text = description.urdf(settings, args.frame_prefix)
-        if args.output:
-            _write(args.output, text)
-        else:
-            out.write(text)
-        return 0
-    return _check_urdf(args.check, settings, out)
+
+
+def _emit(args: argparse.Namespace, out: TextIO, text: str) -> None:
+    if args.output:
+        _write(args.output, text)
+    else:
+        out.write(text)
+
+
+def namespace_of(node: str) -> str:
+    """``/robot1`` for the node ``/robot1/MCtrlNode`` (or ``robot1/MCtrlNode``)."""
+    return "/" + node.strip("/").rpartition("/")[0]
 
 
 def _check_urdf(path: str, settings, out: TextIO) -> int:
@@ -288,6 +309,18 @@ def _rpm(text: str) -> int:
     except ValueError:
         raise argparse.ArgumentTypeError("RPM must be a whole number, got {!r}".format(text)) \
             from None
+
+
+def _parameter_options(sp: argparse.ArgumentParser) -> None:
+    """The options of the commands that read the node's parameters."""
+    sp.add_argument("set", nargs="*", metavar="NAME:=VALUE",
+                    help="a parameter over the file's, as the node's _NAME:=VALUE")
+    sp.add_argument("-c", "--config", metavar="FILE",
+                    help="the node's parameter file (config/mctrl.yaml or mctrl.ros2.yaml)")
+    sp.add_argument("--node", default="/" + NODE_NAME, metavar="NAME",
+                    help="the node's full name, whose sections of a ROS 2 file count, as "
+                    "rcl matches them (%(default)s; /robot1/MCtrlNode in a namespace)")
+    sp.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -340,19 +373,22 @@ def build_parser() -> argparse.ArgumentParser:
     ur = sub.add_parser("urdf", help="print the chassis model (URDF) made from the parameters",
                         description="Print the chassis model made from the node's parameters "
                         "(docs/description.md), or check a URDF's wheels against them.")
-    ur.add_argument("set", nargs="*", metavar="NAME:=VALUE",
-                    help="a parameter over the file's, as the node's _NAME:=VALUE")
-    ur.add_argument("-c", "--config", metavar="FILE",
-                    help="the node's parameter file (config/mctrl.yaml or mctrl.ros2.yaml)")
-    ur.add_argument("--node", default="/" + NODE_NAME, metavar="NAME",
-                    help="the node's full name, whose sections of a ROS 2 file count, as "
-                    "rcl matches them (%(default)s; /robot1/MCtrlNode in a namespace)")
+    _parameter_options(ur)
     ur.add_argument("--frame-prefix", default="", metavar="PREFIX",
                     help="before every link name but base_frame's, e.g. robot1/")
-    ur.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
+    ur.add_argument("--ros2-control", action="store_true",
+                    help="with the <ros2_control> block: the node as the hardware of "
+                    "diff_drive_controller (docs/ros2.md, ros2_control)")
     ur.add_argument("--check", metavar="URDF",
                     help="say where this URDF's wheels differ from the parameters (exit 1)")
     ur.set_defaults(fn=cmd_urdf)
+    co = sub.add_parser("controllers", help="print the ros2_control controllers' parameter "
+                        "file made from the parameters",
+                        description="Print the parameter file of controller_manager, "
+                        "diff_drive_controller and joint_state_broadcaster made from the "
+                        "node's parameters (config/diff_drive.ros2.yaml is the defaults').")
+    _parameter_options(co)
+    co.set_defaults(fn=cmd_controllers)
     return ap
 
 

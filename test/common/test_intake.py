@@ -10,8 +10,8 @@ from mctrl_node.core.keepalive import KeepaliveWriter
 from mctrl_node.core.settings import make_settings
 
 
-def make(frames: List[bytes]) -> intake.Intake:
-    s = make_settings({}, {})
+def make(frames: List[bytes], **params: float) -> intake.Intake:
+    s = make_settings(params, {})
     drive = intake.make_drive(s)
     def write(frame: bytes) -> bool:
         frames.append(frame)
@@ -64,3 +64,34 @@ def test_a_description_is_checked_against_the_odometrys_geometry() -> None:
     assert wide.count("0.300 m across, ~wheel_diameter is 0.260 m") == 4
     assert "\n" not in wide and "mctrl-tool urdf" in wide
     assert "is not XML" in intake.description_warning("<robot", s)
+
+
+def test_joint_commands_drive_each_side_at_its_motor_rpm() -> None:
+    frames: List[bytes] = []
+    it = make(frames, max_linear_acceleration=0.0, max_angular_acceleration=0.0)
+    names = make_settings({}, {}).joint_names
+    rad_s = 3.0                                    # 0.39 m/s at the wheel: within limits
+    want = round(rad_s * it.drive.geometry.gear_ratio * 60 / (2 * math.pi))
+    assert it.joint_commands(names, [rad_s, -rad_s, rad_s, -rad_s], names, 1.0) == []
+    assert len(frames) == 1                        # poked: written at once
+    assert it.drive.source == "joint_commands"
+    assert it.drive.sides(1.01, 0.0) == (want, -want)
+    assert it.drive.sides(1.6, 0.0) == (0, 0)      # cmd_timeout 0.5 s, as every command
+
+
+def test_joint_commands_keep_cmd_vel_s_limits_nan_and_motors_switch() -> None:
+    s = make_settings({}, {})
+    it = make([])
+    it.joint_commands(s.joint_names, [100.0] * 4, s.joint_names, 1.0)   # 13 m/s asked
+    for t in (1.1, 1.2, 1.3, 1.4):                 # the acceleration ramp holds it
+        v, _ = it.drive.geometry.twist_for(*it.drive.sides(t, 0.0))
+        assert v <= s.max_linear_acceleration * (t - 1.0) + 0.01
+    it = make([], max_linear_acceleration=0.0)
+    it.joint_commands(s.joint_names, [100.0] * 4, s.joint_names, 1.0)
+    v, _ = it.drive.geometry.twist_for(*it.drive.sides(1.1, 0.0))
+    assert abs(v - s.max_linear_velocity) < 0.01   # the velocity limit holds it
+    assert [k for k, _ in it.joint_commands(s.joint_names, [math.nan] * 4, s.joint_names,
+                                            1.2)] == ["nonfinite"]
+    it.set_enabled(False, 1.3)
+    assert [k for k, _ in it.joint_commands(s.joint_names, [1.0] * 4, s.joint_names,
+                                            1.4)] == ["disabled"]

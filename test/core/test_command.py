@@ -84,3 +84,17 @@ def test_the_ramp_starts_when_its_command_arrived() -> None:
     assert ramp.active and ramp.next_step() == pytest.approx(1.1 + RAMP_STEP)
     ramp.hold((0.0, 0.0), now=2.0)
     assert not ramp.active and ramp.next_step() is None
+
+
+def test_held_sends_braked_stops_and_forgets_the_command() -> None:
+    d = Drive(idle_mode="free")
+    d.set_wheel_rpm(300, 300, stamp=1.0)
+    d.set_held(True)
+    assert d.frame(1.1, 0.0) == d.stop_frame() == p.stop_frame()   # braked, not free
+    d.set_enabled(False, 1.15)
+    assert d.frame(1.2, 0.0) == p.stop_frame()                     # held wins over coast
+    d.set_enabled(True, 1.2)
+    d.set_held(False)
+    assert sides(d.frame(1.3, 0.0)) == (0, 0)                      # the 300 is gone
+    assert d.set_body_velocity(0.2, 0.0, 1.4, source="joint_commands")
+    assert d.source == "joint_commands" and sides(d.frame(1.5, 0.0))[0] > 0

@@ -36,14 +36,15 @@ def stop(proc, roscore) -> None:
         master.deleteParam("/mctrl_test", name)
 
 
-@pytest.mark.parametrize("prefix", ["", "robot1/"])
-def test_check_urdf_accepts_the_model(tmp_path, prefix: str) -> None:
+@pytest.mark.parametrize("prefix,control", [("", False), ("robot1/", False), ("", True)])
+def test_check_urdf_accepts_the_model(tmp_path, prefix: str, control: bool) -> None:
+    """The model, and the model with its <ros2_control> block (urdfdom reads past it)."""
     path = MODEL
-    if prefix:
-        path = str(tmp_path / "prefixed.urdf")
+    if prefix or control:
+        path = str(tmp_path / "made.urdf")
         s = Settings(base_frame=prefix + "base_link")
         with open(path, "w") as f:
-            f.write(description.urdf(s, prefix))
+            f.write(description.urdf(s, prefix, "/robot1" if control else None))
     out = subprocess.run(["check_urdf", path], capture_output=True, text=True, timeout=30)
     assert out.returncode == 0, out.stdout + out.stderr
     assert "root Link: {}base_link has 5 child(ren)".format(prefix) in out.stdout

@@ -80,3 +80,34 @@ def send_twist(node, pub, v: float, w: float = 0.0, age: float = 0.0, zero: bool
             msg.header.stamp = (node.get_clock().now() - Duration(seconds=age)).to_msg()
     twist.linear.x, twist.angular.z = v, w
     pub.publish(msg)
+
+
+class Lifecycle:
+    """A managed node's standard services, called as `ros2 lifecycle` calls them."""
+
+    def __init__(self, rcl, node: str = "/MCtrlNode") -> None:
+        from lifecycle_msgs.srv import ChangeState, GetState
+        self._change = rcl.node.create_client(ChangeState, node + "/change_state")
+        self._get = rcl.node.create_client(GetState, node + "/get_state")
+        self._rcl = rcl
+        assert self._change.wait_for_service(timeout_sec=20.0), "no " + node + "/change_state"
+
+    def _call(self, client, request, timeout: float = 15.0):
+        future = client.call_async(request)
+        assert wait_until(future.done, timeout), "no answer from " + client.srv_name
+        return future.result()
+
+    def set(self, label: str) -> bool:
+        """``ros2 lifecycle set NODE label``: did the transition succeed?"""
+        from lifecycle_msgs.srv import ChangeState
+        request = ChangeState.Request()
+        request.transition.label = label
+        return bool(self._call(self._change, request).success)
+
+    def state(self) -> str:
+        from lifecycle_msgs.srv import GetState
+        return str(self._call(self._get, GetState.Request()).current_state.label)
+
+    def close(self) -> None:
+        self._rcl.node.destroy_client(self._change)
+        self._rcl.node.destroy_client(self._get)
