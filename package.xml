@@ -2,7 +2,7 @@
 <package format="3">
   <!-- The name is not lower case (catkin warns): kept, launch files say pkg="MCtrlNode". -->
   <name>MCtrlNode</name>
-  <version>1.4.0</version>
+  <version>1.5.0</version>
   <description>
     Driver for the FourDriver four-wheel skid-steer chassis (STM32F407 motion controller
     on a serial port), for ROS 1 and ROS 2. A drop-in replacement for the vendor's

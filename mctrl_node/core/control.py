@@ -94,7 +94,7 @@ def controllers(s: Settings) -> Dict[str, Any]:
         "linear": {"x": limits(s.max_linear_velocity, s.max_linear_acceleration)},
         "angular": {"z": limits(s.max_angular_velocity, s.max_angular_acceleration)},
     }
-    manager = {"update_rate": UPDATE_RATE}
+    manager: Dict[str, Any] = {"update_rate": UPDATE_RATE}
     manager.update({name: {"type": kind} for name, kind in CONTROLLER_TYPES.items()})
     return {
         ANY_NAMESPACE + "controller_manager": {"ros__parameters": manager},

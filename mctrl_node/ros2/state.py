@@ -23,7 +23,8 @@ TYPES = state.MessageTypes(Odometry, TransformStamped, TFMessage, JointState, Ba
                            Temperature, RelativeHumidity, Bool, EncounterV, Encounter,
                            status_field="driv_status", header_seq=False)
 #: Each topic's message class and QoS.
-TOPICS = ((state.ENCOUNTERS, EncounterV, qos.STATE), (state.JOINTS, JointState, qos.STATE), (state.BATTERY, BatteryState, qos.STATE),
+TOPICS = ((state.ENCOUNTERS, EncounterV, qos.STATE), (state.JOINTS, JointState, qos.STATE),
+          (state.BATTERY, BatteryState, qos.STATE),
           (state.TEMPERATURE, Temperature, qos.STATE),
           (state.HUMIDITY, RelativeHumidity, qos.STATE))
 

@@ -4,7 +4,8 @@ No ROS needed. ``monitor`` shows the decoded feedback live, ``drive`` sends a sp
 100 ms and stops at the end or on Ctrl-C, ``stop`` sends one stop frame, ``decode``
 explains a frame field by field, ``encode`` prints a control frame, and ``plot`` draws
 a recorded bag (path, wheel speeds, battery) into one PNG; ``urdf`` prints the chassis
-model from a parameter file (or checks a URDF against one).
+model from a parameter file (or checks a URDF against one), ``controllers`` the
+ros2_control controllers' parameter file.
 """
 from __future__ import annotations
 
