@@ -2,9 +2,11 @@
 
 ``node`` is MCtrlNode with every feature on; ``floor`` is bench/rospy_floor.py, the lean rospy
 driver; ``twin`` is bench/roscpp_floor.cpp, the same in roscpp; on ROS 2, the rclpy node and
-bench/rclpy_floor.py. Each has its own emulated port and namespace; all subscribe to the one
-global /CtrlCmd, so a single publish reaches every driver in the same instant (paired
-samples).
+bench/rclpy_floor.py, and ``managed``, the ROS 2 node as a lifecycle node (activated).
+Each has its own emulated port and namespace. On ROS 2 all subscribe to the one global
+/CtrlCmd, so a single publish reaches every driver in the same instant (paired samples);
+on ROS 1 each has its own CtrlCmd, published to in turn (rospy writes to subscribers one
+after another: bench/ros1_bench.py ``Side``).
 """
 from __future__ import annotations
 
@@ -68,8 +70,9 @@ def baseline_node(tty: str) -> List[str]:
 
 
 def ros1_command(name: str, twin: Optional[str] = None) -> Callable[[str], List[str]]:
-    """The ROS 1 drivers, each in namespace ``/<name>`` on the one global /CtrlCmd."""
-    remap = ["__ns:=/" + name, "CtrlCmd:=/CtrlCmd"]
+    """The ROS 1 drivers, each in namespace ``/<name>`` (its CtrlCmd ``/<name>/CtrlCmd``:
+    the bench publishes to each in turn)."""
+    remap = ["__ns:=/" + name]
 
     def command(tty: str) -> List[str]:
         if name == "node":
@@ -90,6 +93,8 @@ def ros2_command(name: str) -> Callable[[str], List[str]]:
     def command(tty: str) -> List[str]:
         if name == "node":
             return ["MCtrlNode", tty, "115200", "1", "1"] + remap
+        if name == "managed":
+            return ["MCtrlNode", tty, "115200", "1", "1"] + remap + ["-p", "managed:=true"]
         if name == "base":
             return baseline_node(tty) + remap
         return [sys.executable, os.path.join(ROOT, "bench", "rclpy_floor.py"), tty] + remap

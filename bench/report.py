@@ -36,18 +36,26 @@ def baseline_rows(lat: Dict[str, Dict], cpus: Dict[str, Dict[str, Dict]]) -> Lis
     """This clone's node against the baseline clone's, paired in the same run (present
     when MCTRL_BENCH_BASELINE named one): the cost of a change. No goal: read the ratio
     against the run-to-run drift of node/floor."""
-    if "base" not in lat:
+    return pair_rows(lat, cpus, "base", "baseline")
+
+
+def pair_rows(lat: Dict[str, Dict], cpus: Dict[str, Dict[str, Dict]], other: str,
+              label: str, who: str = "node") -> List[Row]:
+    """``who`` against the driver ``other`` of the same run: latencies and CPU."""
+    if other not in lat:
         return []
     rows: List[Row] = []
     for kind in ("command", "feedback"):
-        node, base = lat["node"][kind], lat["base"][kind]
-        rows.append(("{} latency vs baseline".format(kind), "node " + ms(node), "base " + ms(base),
-                     "p50 {:.2f}x, p99 {:.2f}x".format(ratio(node["p50"], base["p50"]),
-                                                      ratio(node["p99"], base["p99"])), None))
+        mine, theirs = lat[who][kind], lat[other][kind]
+        rows.append(("{} latency vs {}".format(kind, label), who + " " + ms(mine),
+                     other + " " + ms(theirs), "p50 {:.2f}x, p99 {:.2f}x".format(
+                         ratio(mine["p50"], theirs["p50"]), ratio(mine["p99"], theirs["p99"])),
+                     None))
     for name, cpu in cpus.items():
-        node, base = cpu["node"]["cpu_percent"], cpu["base"]["cpu_percent"]
-        rows.append(("CPU vs baseline, " + name, "node {:.2f} %".format(node),
-                     "base {:.2f} %".format(base), "{:.2f}x".format(ratio(node, base)), None))
+        mine, theirs = cpu[who]["cpu_percent"], cpu[other]["cpu_percent"]
+        rows.append(("CPU vs {}, {}".format(label, name), "{} {:.2f} %".format(who, mine),
+                     "{} {:.2f} %".format(other, theirs), "{:.2f}x".format(ratio(mine, theirs)),
+                     None))
     return rows
 
 
@@ -188,8 +196,10 @@ def table2(r: Dict, ros1: Optional[Dict]) -> List[str]:
                   "ROS 1 {:.2f} ms ({:.2f}x)".format(p1 * 1e3, ratio(p99, p1)), "", None),
                  ("vs ROS 1 node: RSS", "ROS 2 {:.1f} MiB".format(rss),
                   "ROS 1 {:.1f} MiB".format(r1), "", None)]
-    rows += baseline_rows(lat, {"10/50 Hz": cpu,
-                                "10/50 Hz, odom unsubscribed": s["cpu_10hz_cmd_50hz_fb_no_odom"]})
+    windows = {"10/50 Hz": cpu, "10/50 Hz, odom unsubscribed": s["cpu_10hz_cmd_50hz_fb_no_odom"]}
+    rows += baseline_rows(lat, windows)
+    # the managed node, active, beside the unmanaged one: the lifecycle layer's cost
+    rows += pair_rows(lat, windows, "node", "unmanaged", who="managed")
     out = render(rows)
     for who in ("node", "floor"):
         names = s.get("{}_thread_names".format(who), {})
@@ -197,3 +207,68 @@ def table2(r: Dict, ros1: Optional[Dict]) -> List[str]:
     out.append("lost (commands / feedback): " + "; ".join(
         "{} {} / {}".format(k, v["lost_commands"], v["lost_feedback"]) for k, v in lat.items()))
     return out
+
+
+# --- the lean round's goals (docs/performance.md, "Goals") --------------------------------
+Goal = Tuple[str, float, float, str]      # figure, value, limit, unit ("x" or "MiB" ...)
+
+
+def ros1_goals(r: Dict) -> List[Goal]:
+    """The ROS 1 node against its floors, from ros1_bench.py's results."""
+    side = r["side"]
+    cpu, lat = side["cpu_10hz_cmd_50hz_fb"], side["latency"]
+    node_cpu = cpu["node"]["cpu_percent"]
+    out: List[Goal] = [
+        ("ROS 1 CPU 10/50 Hz vs rospy floor", ratio(node_cpu, cpu["floor"]["cpu_percent"]),
+         1.1, "x")]
+    if "twin" in cpu:
+        out.append(("ROS 1 CPU 10/50 Hz vs roscpp twin",
+                    ratio(node_cpu, cpu["twin"]["cpu_percent"]), 1.8, "x"))
+    for q in ("p50", "p99"):
+        out.append(("ROS 1 CtrlCmd->wire {} vs floor".format(q), ratio(
+            lat["node"]["command"][q], lat["floor"]["command"][q]), 1.0, "x"))
+    obeyed = r["startup"].get("obeyed")
+    if obeyed and obeyed["node"].get("n") and obeyed["floor"].get("n"):
+        out.append(("ROS 1 start -> 1st command obeyed vs floor", ratio(
+            obeyed["node"]["p50"], obeyed["floor"]["p50"]), 1.1, "x"))
+    out.append(("ROS 1 keepalive max beside 2 CPU hogs",
+                r["keepalive_cpu_hog"]["max"] * 1e3, 110.0, "ms"))
+    return out
+
+
+def ros2_goals(r: Dict, ros1: Optional[Dict]) -> List[Goal]:
+    """The ROS 2 node against its floor (and the ROS 1 node of the same bench)."""
+    s = r["ros2"]
+    with_odom, without = s["cpu_10hz_cmd_50hz_fb"], s["cpu_10hz_cmd_50hz_fb_no_odom"]
+    lat = s["latency"]
+    out: List[Goal] = [
+        ("ROS 2 CPU 10/50 Hz vs rclpy floor", ratio(without["node"]["cpu_percent"],
+                                                    without["floor"]["cpu_percent"]), 1.2, "x"),
+        ("ROS 2 CPU, odom subscribed, vs floor", ratio(with_odom["node"]["cpu_percent"],
+                                                       with_odom["floor"]["cpu_percent"]),
+         1.25, "x"),
+        ("ROS 2 RSS over rclpy floor", (with_odom["node"]["rss_kib"] -
+                                        with_odom["floor"]["rss_kib"]) / 1024, 10.0, "MiB"),
+        ("ROS 2 CtrlCmd->wire p99 vs floor", ratio(lat["node"]["command"]["p99"],
+                                                   lat["floor"]["command"]["p99"]), 1.1, "x"),
+        ("ROS 2 keepalive max beside 2 CPU hogs", s["keepalive_cpu_hog"]["max"] * 1e3,
+         110.0, "ms")]
+    if ros1 is not None:
+        c1 = ros1["side"]["cpu_10hz_cmd_50hz_fb"]["node"]["cpu_percent"]
+        out.append(("ROS 2 node CPU vs ROS 1 node", ratio(
+            with_odom["node"]["cpu_percent"], c1), 1.5, "x"))
+    return out
+
+
+def goal_lines(goals: List[Goal]) -> List[str]:
+    """Each goal with its value, its limit and pass or MISS."""
+    out = ["{:<44} {:>10} {:>10}  {}".format("goal", "now", "limit", "")]
+    for name, value, limit, unit in goals:
+        out.append("{:<44} {:>8.2f}{:<2} {:>8.2f}{:<2}  {}".format(
+            name, value, unit, limit, unit, "pass" if value <= limit else "MISS"))
+    return out
+
+
+def goal_records(goals: List[Goal]) -> List[Dict]:
+    return [{"goal": name, "value": value, "limit": limit, "unit": unit,
+             "pass": value <= limit} for name, value, limit, unit in goals]

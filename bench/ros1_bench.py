@@ -40,11 +40,11 @@ from mctrl_node.core import chassis  # noqa: E402
 from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.ros.roscore import RosCore  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
-from report import table  # noqa: E402
+from report import Goal, goal_lines, goal_records, ros1_goals, table  # noqa: E402
 
 LINE_FPS = p.BAUD_DEFAULT / (p.FEEDBACK_LEN * p.BITS_PER_BYTE)     # 221.5 frames/s
 #: The drivers that are MCtrlNode (this clone's, and a baseline clone's).
-NODES = ("node", "base")
+NODES = ("node", "base", "managed")
 
 
 def pct(values: List[float], q: float) -> float:
@@ -124,12 +124,12 @@ class SideBase:
         return wait(lambda: all(d.emu.received for d in self.drivers) and self.matched(),
                     timeout)
 
-    def command(self, rpm: int) -> float:
-        """Publish (rpm, rpm) once; when."""
+    def command(self, rpm: int) -> Dict[str, float]:
+        """Publish (rpm, rpm) once; when, per driver (one publish reaches all)."""
         msg = self.message(rpm)
         t = time.monotonic()
         self.pub.publish(msg)
-        return t
+        return {d.name: t for d in self.drivers}
 
     #: The RPM field of dgvmsg/DriverNode in this generation (VRPM, vrpm).
     RPM_FIELD = "VRPM"
@@ -146,14 +146,22 @@ class SideBase:
 
 
 class Side(SideBase):
-    """ROS 1: this process's /CtrlCmd publisher and its feedback subscribers (rospy)."""
+    """ROS 1: a CtrlCmd publisher per driver and the feedback subscribers (rospy).
+
+    rospy writes one publish to its subscribers one after the other, in the order they
+    connected, so one shared publisher favours whichever driver connected first (the
+    directly started floors, before rosrun's node): each driver has its own topic, and
+    each command goes to them in turn, first one driver first, then the next."""
 
     def __init__(self, rospy, drivers: List[Driver]) -> None:
         from nav_msgs.msg import Odometry
 
         from dgvmsg.msg import DriverVelocity, EncounterV
         super().__init__(drivers)
-        self.pub = rospy.Publisher("/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
+        self.pubs = [rospy.Publisher("/{}/CtrlCmd".format(d.name), DriverVelocity,
+                                     queue_size=1, tcp_nodelay=True) for d in drivers]
+        self.pub = self.pubs[0]
+        self._turn = 0
         self.subs = [rospy.Subscriber("/{}/DriverEncounterS".format(d.name), EncounterV,
                                       self._on_fb, callback_args=d.name, queue_size=500,
                                       tcp_nodelay=True) for d in drivers]
@@ -170,10 +178,26 @@ class Side(SideBase):
     def publishers(sub: Any) -> int:
         return sub.get_num_connections()
 
+    def matched(self) -> bool:
+        return (all(self.subscribers(p) > 0 for p in self.pubs) and
+                all(self.publishers(s) > 0 for s in self.subs))
+
+    def command(self, rpm: int) -> Dict[str, float]:
+        msg = self.message(rpm)
+        n = len(self.drivers)
+        self._turn = (self._turn + 1) % n
+        out: Dict[str, float] = {}
+        for i in range(n):
+            k = (self._turn + i) % n
+            out[self.drivers[k].name] = time.monotonic()
+            self.pubs[k].publish(msg)
+        return out
+
     def close(self) -> None:
         for s in self.subs:
             s.unregister()
-        self.pub.unregister()
+        for p in self.pubs:
+            p.unregister()
 
 
 def feedback_pacer(side: SideBase, rate: float, stop: threading.Event, sent: Dict[int, float],
@@ -184,7 +208,8 @@ def feedback_pacer(side: SideBase, rate: float, stop: threading.Event, sent: Dic
         while not stop.is_set():
             frame = p.encode_feedback(p.make_feedback((k, 0, 0, 0)))
             sent[k] = time.monotonic()
-            for d in side.drivers:
+            turn = k % len(side.drivers)       # each driver's port first in turn
+            for d in side.drivers[turn:] + side.drivers[:turn]:
                 d.emu.inject(frame)
             k += 1
             nxt += period
@@ -199,7 +224,7 @@ def feedback_pacer(side: SideBase, rate: float, stop: threading.Event, sent: Dic
 
 
 def first_frames(emu: emulator.Emulator, sent: Dict[int, float]) -> Dict[int, float]:
-    """Per RPM value sent: latency of its first frame on this port after the publish."""
+    """Per RPM value sent: latency of its first frame on this port after its publish."""
     out: Dict[int, float] = {}
     for r in list(emu.received):
         v = r.command.left_rpm
@@ -215,19 +240,20 @@ def bench_latency(side: SideBase, commands: int, rate: float) -> Dict[str, Dict]
     sent_fb: Dict[int, float] = {}
     stop = threading.Event()
     pacer = feedback_pacer(side, rate, stop, sent_fb, start_id=1)
-    sent: Dict[int, float] = {}
+    sent: Dict[str, Dict[int, float]] = {n: {} for n in names}
     nxt = time.monotonic()
     for i in range(commands):
         rpm = 1 + (i % 3000)
-        sent[rpm] = side.command(rpm)
+        for name, t in side.command(rpm).items():
+            sent[name][rpm] = t
         nxt += 1.0 / rate
         time.sleep(max(0.0, nxt - time.monotonic()))
         if i % 3000 == 2999 or i == commands - 1:
             time.sleep(0.3)
             for d in side.drivers:
-                cmd[d.name] += first_frames(d.emu, sent).values()
+                cmd[d.name] += first_frames(d.emu, sent[d.name]).values()
                 d.emu.received.clear()        # values repeat after 3000: keep them unique
-            sent.clear()
+                sent[d.name].clear()
     stop.set()
     pacer.join()
     time.sleep(0.5)
@@ -367,6 +393,62 @@ def bench_startup(core: RosCore, workdir: str, runs: int) -> Dict[str, Dict]:
     return out
 
 
+def bench_obeyed(rospy, env: Dict[str, str], workdir: str, runs: int) -> Dict[str, Dict]:
+    """Process start -> first command obeyed: the node (its script, started directly
+    as the floor is) and the rospy floor, run by run in turn, each on a silent port
+    while a publisher already on its CtrlCmd repeats a command every 5 ms."""
+    from dgvmsg.msg import DriverNode, DriverVelocity
+    starts: Dict[str, Callable[[str], List[str]]] = {
+        "node": lambda tty: [sys.executable, os.path.join(ROOT, "scripts", "MCtrlNode"), tty,
+                             "115200", "1", "1", "__ns:=/obey"],
+        "floor": lambda tty: [sys.executable, os.path.join(ROOT, "bench", "rospy_floor.py"),
+                              tty, "__ns:=/obey"]}
+    pub = rospy.Publisher("/obey/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
+    msg = DriverVelocity(driver=[DriverNode(add=a, VRPM=OBEY_RPM)
+                                 for a in (chassis.ADDR_LEFT, chassis.ADDR_RIGHT)])
+    times: Dict[str, List[float]] = {name: [] for name in starts}
+    stop = threading.Event()
+
+    def repeat() -> None:
+        while not stop.wait(0.005):
+            pub.publish(msg)
+    sender = threading.Thread(target=repeat, daemon=True)
+    sender.start()
+    try:
+        for i in range(runs):
+            for name, start in starts.items():
+                t = first_obeyed(start, env, os.path.join(
+                    workdir, "obeyed-{}{}.log".format(name, i)))
+                if t is not None:
+                    times[name].append(t)
+    finally:
+        stop.set()
+        sender.join()
+        pub.unregister()
+    return {name: summary(t) for name, t in times.items()}
+
+
+#: The command bench_obeyed repeats: any RPM a stop frame does not carry.
+OBEY_RPM = 123
+
+
+def first_obeyed(start: Callable[[str], List[str]], env: Dict[str, str],
+                 log: str) -> Optional[float]:
+    emu = emulator.Emulator().start()
+    emu.faults.silent = True
+    try:
+        t0 = time.monotonic()
+        proc = harness.spawn(start(emu.path), env, log)
+        got = emu.wait_for(lambda: any(r.command.left_rpm == OBEY_RPM for r in emu.received),
+                           30.0)
+        harness.stop_process(proc, signal.SIGINT, timeout=15)
+        if not got:
+            return None
+        return next(r.time for r in emu.received if r.command.left_rpm == OBEY_RPM) - t0
+    finally:
+        emu.stop()
+
+
 def first_frame_after_start(start: Callable[[str], List[str]], env: Dict[str, str],
                             log: str) -> Optional[float]:
     """Seconds from starting a driver on a silent emulator to its first control frame."""
@@ -445,11 +527,21 @@ def main(argv: Optional[List[str]] = None) -> int:
                 core.env(), workdir, args.keepalive_seconds, hog=hog)
         print("bench: start-up ...", flush=True)
         results["startup"] = bench_startup(core, workdir, args.startup_runs)
+        results["startup"]["obeyed"] = bench_obeyed(rospy, core.env(), workdir,
+                                                    args.startup_runs)
     finally:
         core.stop()
     results["seconds"] = time.monotonic() - t_start
     report("MCtrlNode benchmark", results, table(results), args.out, "bench", "latest.json")
+    write_goals(ros1_goals(results), args.out)
     return 0
+
+
+def write_goals(goals: List[Goal], out: str) -> None:
+    """Print the goals with pass / MISS and write them to goals.json."""
+    print("\n" + "\n".join(goal_lines(goals)))
+    with open(os.path.join(out, "goals.json"), "w") as f:
+        json.dump(goal_records(goals), f, indent=2)
 
 
 def report(title: str, results: Dict, lines: List[str], out: str, prefix: str,

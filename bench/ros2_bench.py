@@ -31,11 +31,12 @@ from ros1_bench import (  # noqa: E402
     report,
     summary,
     thread_names,
+    write_goals,
 )
 
 from drivers import Driver, ros2_command, with_baseline  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
-from report import table2  # noqa: E402
+from report import ros1_goals, ros2_goals, table2  # noqa: E402
 
 
 class Side2(SideBase):
@@ -75,6 +76,26 @@ class Side2(SideBase):
     def publishers(sub) -> int:
         return sub.get_publisher_count()
 
+    def activate(self, name: str, timeout: float = 30.0) -> bool:
+        """configure, then activate, the managed node in namespace ``/<name>``."""
+        from lifecycle_msgs.srv import ChangeState
+        client = self.node.create_client(ChangeState, "/{}/MCtrlNode/change_state".format(name))
+        try:
+            if not client.wait_for_service(timeout_sec=timeout):
+                return False
+            for label in ("configure", "activate"):
+                request = ChangeState.Request()
+                request.transition.label = label
+                future = client.call_async(request)
+                end = time.monotonic() + timeout
+                while not future.done() and time.monotonic() < end:
+                    time.sleep(0.01)
+                if not future.done() or not future.result().success:
+                    return False
+            return True
+        finally:
+            self.node.destroy_client(client)
+
     def close(self) -> None:
         import rclpy
         self._executor.shutdown(timeout_sec=5.0)
@@ -101,11 +122,11 @@ def bench_startup2(workdir: str, runs: int) -> Dict[str, Dict]:
 
 def run(args: argparse.Namespace, workdir: str) -> Dict:
     drivers = [Driver(n, ros2_command(n), dict(os.environ), workdir)
-               for n in with_baseline(["node", "floor"])]
+               for n in with_baseline(["node", "floor", "managed"])]
     side = Side2(drivers)
     out: Dict = {}
     try:
-        if not side.up():
+        if not side.activate("managed") or not side.up():
             raise RuntimeError("the ROS 2 drivers did not come up; see " + workdir)
         time.sleep(1.0)
         out["rss_start_kib"] = {d.name: d.rss_kib() for d in drivers}
@@ -151,6 +172,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             ros1 = json.load(f)
     report("MCtrlNode ROS 2 benchmark", results, table2(results, ros1), args.out, "bench2",
            "latest2.json")
+    write_goals((ros1_goals(ros1) if ros1 else []) + ros2_goals(results, ros1), args.out)
     return 0
 
 

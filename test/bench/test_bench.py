@@ -12,7 +12,9 @@ from helpers import ROOT
 ROWS = ("command latency", "feedback latency", "CPU, 10 Hz cmd + 50 Hz fb",
         "CPU, line-rate fb", "CPU, 10/50 Hz, odom unsubscribed", "odom topic, one subscriber",
         "RSS after the run", "keepalive gap, idle", "keepalive gap, beside 2 CPU hogs",
-        "start-up, rosrun -> 1st frame", "node threads", "floor threads")
+        "start-up, rosrun -> 1st frame", "node threads", "floor threads",
+        "ROS 1 CPU 10/50 Hz vs rospy floor", "ROS 1 CtrlCmd->wire p50 vs floor",
+        "ROS 1 start -> 1st command obeyed vs floor", "ROS 1 keepalive max beside 2 CPU hogs")
 
 
 def test_a_short_bench_reports_every_figure(tmp_path) -> None:
@@ -38,3 +40,9 @@ def test_a_short_bench_reports_every_figure(tmp_path) -> None:
         assert side["latency"][d]["command"]["n"] > 50      # paired samples arrived
         assert side["latency"][d]["feedback"]["n"] > 50
     assert r["startup"]["node"]["n"] == 1 and r["keepalive_idle"]["n"] > 0
+    assert {k: v["n"] for k, v in r["startup"]["obeyed"].items()} == {"node": 1, "floor": 1}
+    with open(str(tmp_path / "goals.json")) as f:
+        goals = json.load(f)
+    assert all(set(g) == {"goal", "value", "limit", "unit", "pass"} for g in goals)
+    assert len(goals) == 5 + (r["twin"] == "built")
+    assert all(("pass" if g["pass"] else "MISS") in res.stdout for g in goals)

@@ -14,14 +14,19 @@ ROWS = ("command latency", "feedback latency", "CPU, 10 Hz cmd + 50 Hz fb",
         "CPU, 10/50 Hz, odom unsubscribed", "odom topic, one subscriber", "RSS after the run",
         "keepalive gap, idle", "keepalive gap, beside 2 CPU hogs",
         "start-up, command -> 1st frame", "node threads", "floor threads",
-        "vs ROS 1 node: CPU 10/50")
+        "vs ROS 1 node: CPU 10/50", "CPU vs unmanaged, 10/50 Hz", "command latency vs unmanaged",
+        "ROS 2 CPU 10/50 Hz vs rclpy floor", "ROS 2 RSS over rclpy floor",
+        "ROS 2 node CPU vs ROS 1 node", "ROS 1 CPU 10/50 Hz vs rospy floor")
 
 
 def test_a_short_ros2_bench_reports_every_figure(tmp_path) -> None:
     ros1 = tmp_path / "ros1.json"
-    side = {"cpu_10hz_cmd_50hz_fb": {"node": {"cpu_percent": 1.8, "rss_kib": 36000}},
-            "latency": {"node": {"command": {"p99": 0.002}}}}
-    ros1.write_text(json.dumps({"side": side}))
+    side = {"cpu_10hz_cmd_50hz_fb": {"node": {"cpu_percent": 1.8, "rss_kib": 36000},
+                                     "floor": {"cpu_percent": 1.6}},
+            "latency": {"node": {"command": {"p50": 0.001, "p99": 0.002}},
+                        "floor": {"command": {"p50": 0.001, "p99": 0.002}}}}
+    ros1.write_text(json.dumps({"side": side, "startup": {},
+                                "keepalive_cpu_hog": {"max": 0.101}}))
     res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "ros2_bench.py"),
                           "--commands", "100", "--cpu-seconds", "2", "--keepalive-seconds", "2",
                           "--startup-runs", "1", "--ros1", str(ros1), "--out", str(tmp_path)],
@@ -31,12 +36,16 @@ def test_a_short_ros2_bench_reports_every_figure(tmp_path) -> None:
         assert row in res.stdout, row
     with open(str(tmp_path / "latest2.json")) as f:
         r = json.load(f)["ros2"]
+    drivers = ("node", "floor", "managed")      # managed: configured and activated
     for window in ("cpu_10hz_cmd_50hz_fb", "cpu_10hz_cmd_50hz_fb_no_odom"):
-        assert set(r[window]) == {"node", "floor"}
-        assert all(r[window][d]["cpu_percent"] > 0 for d in ("node", "floor"))
-    for d in ("node", "floor"):
+        assert set(r[window]) == set(drivers)
+        assert all(r[window][d]["cpu_percent"] > 0 for d in drivers)
+    for d in drivers:
         assert r["latency"][d]["command"]["n"] > 50 and r["latency"][d]["feedback"]["n"] > 50
     assert r["startup"]["node"]["n"] == 1 and r["keepalive_cpu_hog"]["n"] > 0
+    with open(str(tmp_path / "goals.json")) as f:
+        goals = [g["goal"] for g in json.load(f)]
+    assert len(goals) == 4 + 6 and goals[0].startswith("ROS 1")   # the file's ROS 1 ones
 
 
 def test_a_baseline_clone_runs_beside_the_node_paired(tmp_path) -> None:
@@ -53,5 +62,5 @@ def test_a_baseline_clone_runs_beside_the_node_paired(tmp_path) -> None:
         assert row in res.stdout, row
     with open(str(tmp_path / "latest2.json")) as f:
         r = json.load(f)["ros2"]
-    assert set(r["cpu_10hz_cmd_50hz_fb"]) == {"node", "floor", "base"}
+    assert set(r["cpu_10hz_cmd_50hz_fb"]) == {"node", "floor", "managed", "base"}
     assert r["cpu_10hz_cmd_50hz_fb"]["base"]["cpu_percent"] > 0
