@@ -196,8 +196,8 @@ class Side(SideBase):
     def close(self) -> None:
         for s in self.subs:
             s.unregister()
-        for p in self.pubs:
-            p.unregister()
+        for pub in self.pubs:
+            pub.unregister()
 
 
 def feedback_pacer(side: SideBase, rate: float, stop: threading.Event, sent: Dict[int, float],
