@@ -549,3 +549,18 @@ def test_two_chassis_in_two_namespaces(roscore, tmp_path, rosclient) -> None:
         for e in emus:
             assert e.last_command().is_stop
             e.stop()
+
+
+def test_a_subscriber_that_comes_later_gets_the_next_frame(roscore, emu, start_node,
+                                                           rosclient) -> None:
+    """Nothing is published while nobody subscribes; one who comes gets data at once."""
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import JointState
+    from tf2_msgs.msg import TFMessage
+
+    from dgvmsg.msg import EncounterV
+    node = start_node(emu.path, "115200", "1", "1")
+    up(node, emu)
+    for topic, cls in (("/tf", TFMessage), ("/odom", Odometry), ("/joint_states", JointState),
+                       ("/DriverEncounterS", EncounterV)):
+        assert rosclient.wait_for_message(topic, cls, 10.0) is not None, topic

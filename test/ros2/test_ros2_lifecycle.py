@@ -3,6 +3,7 @@
 docs/ros2.md's state table, clean failures, a signal in every state."""
 from __future__ import annotations
 
+import itertools
 import signal
 import time
 
@@ -13,6 +14,18 @@ from mctrl_node.common import startup
 from ros2_helpers import Lifecycle, Recorder, command_publisher, drive_until
 
 MANAGED = ("--ros-args", "-p", "managed:=true")
+#: Each test's node in a namespace of its own: a service of the previous test's node,
+#: gone but still in the graph for a moment, would take (and lose) the first request.
+NAMESPACES = ("/lc{}".format(i) for i in itertools.count())
+
+
+def managed_node(rcl, start_node2, port: str, *ros: str):
+    """A managed node on ``port`` in a fresh namespace, with the ROS arguments ``ros``;
+    its process, lifecycle client and namespace."""
+    ns = next(NAMESPACES)
+    node = start_node2(port, "115200", "1", "1", *MANAGED, "-r", "__ns:=" + ns, *ros)
+    assert wait_until(lambda: "managed node: unconfigured" in node.log(), 20.0), node.log()
+    return node, Lifecycle(rcl, ns + "/MCtrlNode"), ns
 
 
 def port_is_free(path: str) -> bool:
@@ -28,18 +41,18 @@ def port_is_free(path: str) -> bool:
 
 @pytest.fixture
 def managed(rcl, emu, start_node2):
-    """A managed node on the emulator, its lifecycle client, a CtrlCmd publisher."""
-    node = start_node2(emu.path, "115200", "1", "1", *MANAGED, "-p", "cmd_timeout:=0.0")
-    life = Lifecycle(rcl)
-    yield node, life, command_publisher(rcl)
+    """A managed node on the emulator, its lifecycle client, a CtrlCmd publisher, its
+    namespace."""
+    node, life, ns = managed_node(rcl, start_node2, emu.path, "-p", "cmd_timeout:=0.0")
+    yield node, life, command_publisher(rcl, ns + "/CtrlCmd"), ns
     life.close()
 
 
 def test_unconfigured_the_port_is_closed_and_nothing_is_written(managed, emu) -> None:
-    node, life, _ = managed
+    node, life, _, ns = managed
     assert life.state() == "unconfigured"
     assert holds_for(lambda: not emu.received, 0.5) and port_is_free(emu.path)
-    assert "ros2 lifecycle set /MCtrlNode configure" in node.log()
+    assert "ros2 lifecycle set {}/MCtrlNode configure".format(ns) in node.log()
 
 
 def test_inactive_brakes_ignores_commands_and_still_publishes_feedback(rcl, managed,
@@ -47,8 +60,9 @@ def test_inactive_brakes_ignores_commands_and_still_publishes_feedback(rcl, mana
     from nav_msgs.msg import Odometry
 
     from dgvmsg.msg import EncounterV
-    node, life, pub = managed
-    odom, enc = Recorder(rcl, Odometry, "/odom"), Recorder(rcl, EncounterV, "/DriverEncounterS")
+    node, life, pub, ns = managed
+    odom = Recorder(rcl, Odometry, ns + "/odom")
+    enc = Recorder(rcl, EncounterV, ns + "/DriverEncounterS")
     assert life.set("configure") and life.state() == "inactive"
     assert not port_is_free(emu.path)                        # claimed exclusively
     t0 = time.monotonic()
@@ -63,14 +77,14 @@ def test_inactive_brakes_ignores_commands_and_still_publishes_feedback(rcl, mana
         time.sleep(0.05)   # pacing: a commander at 20 Hz
     assert all(s == (0, 0) for s in sides_since(emu, t1))     # ...and commands not obeyed
     assert node.log().count("CtrlCmd not obeyed: the node is inactive") == 1   # throttled
-    assert "ros2 lifecycle set /MCtrlNode activate" in node.log()
+    assert "ros2 lifecycle set {}/MCtrlNode activate".format(ns) in node.log()
     enc.wait(3)
     odom.wait(3)                                              # a technician sees the encoders
 
 
 def test_active_obeys_and_deactivating_stops_within_a_keepalive_period(managed,
                                                                        emu) -> None:
-    node, life, pub = managed
+    node, life, pub, ns = managed
     assert life.set("configure") and life.set("activate") and life.state() == "active"
     assert wait_until(lambda: subscribers(pub) > 0, 10.0)
     drive_until(emu, pub, 400)                                # cmd_timeout 0: it would go on
@@ -89,7 +103,7 @@ def test_active_obeys_and_deactivating_stops_within_a_keepalive_period(managed,
 
 def test_cleanup_stops_releases_the_port_and_configure_makes_it_again(rcl, managed,
                                                                       emu) -> None:
-    node, life, pub = managed
+    node, life, pub, ns = managed
     assert life.set("configure") and life.set("activate")
     assert wait_until(lambda: subscribers(pub) > 0, 10.0)
     drive_until(emu, pub, 300)
@@ -98,14 +112,14 @@ def test_cleanup_stops_releases_the_port_and_configure_makes_it_again(rcl, manag
     n = len(emu.received)
     assert holds_for(lambda: len(emu.received) == n, 0.3)     # nothing after the stop
     assert life.set("configure") and life.set("activate")
-    publishers = rcl.node.get_publishers_info_by_topic("/odom")
+    publishers = rcl.node.get_publishers_info_by_topic(ns + "/odom")
     assert len(publishers) == 1, publishers                   # made again, not twice
     assert wait_until(lambda: subscribers(pub) > 0, 10.0)
     drive_until(emu, pub, 350)
 
 
 def test_shutdown_from_active_ends_with_the_stop_frame(managed, emu) -> None:
-    node, life, pub = managed
+    node, life, pub, ns = managed
     assert life.set("configure") and life.set("activate")
     assert wait_until(lambda: subscribers(pub) > 0, 10.0)
     drive_until(emu, pub, 300)
@@ -117,8 +131,7 @@ def test_shutdown_from_active_ends_with_the_stop_frame(managed, emu) -> None:
 
 def test_configure_fails_with_the_reason_on_a_bad_parameter(rcl, emu, start_node2) -> None:
     for bad in ("rate:=-1.0", "idle_mode:=float", "rate:=fast"):
-        node = start_node2(emu.path, *MANAGED, "-p", bad)
-        life = Lifecycle(rcl)
+        node, life, _ = managed_node(rcl, start_node2, emu.path, "-p", bad)
         assert not life.set("configure") and life.state() == "unconfigured"
         assert wait_until(lambda: "configure failed" in node.log(), 5.0), node.log()
         name = bad.split(":=")[0]
@@ -130,8 +143,7 @@ def test_configure_fails_with_the_reason_on_a_bad_parameter(rcl, emu, start_node
 
 def test_configure_fails_on_a_busy_port_with_todays_sentence(rcl, emu, start_node2) -> None:
     held = startup.claim(emu.path, 115200)
-    node = start_node2(emu.path, *MANAGED)
-    life = Lifecycle(rcl)
+    node, life, _ = managed_node(rcl, start_node2, emu.path)
     try:
         assert not life.set("configure") and life.state() == "unconfigured"
         assert "in use by another program" in node.log()
@@ -146,10 +158,9 @@ def test_configure_fails_on_a_busy_port_with_todays_sentence(rcl, emu, start_nod
                                    ("configure", "activate", "shutdown")])
 def test_a_signal_in_every_state_ends_with_the_stop_frame_last(rcl, emu, start_node2,
                                                                reach) -> None:
-    pub = command_publisher(rcl)
     for sig in (signal.SIGINT, signal.SIGTERM):
-        node = start_node2(emu.path, *MANAGED, "-p", "cmd_timeout:=0.0")
-        life = Lifecycle(rcl)
+        node, life, ns = managed_node(rcl, start_node2, emu.path, "-p", "cmd_timeout:=0.0")
+        pub = command_publisher(rcl, ns + "/CtrlCmd")
         for label in reach:
             assert life.set(label), label
             if label == "activate":

@@ -216,3 +216,19 @@ def test_port_and_baud_as_parameters_and_claimed_before_the_node(rcl, emu, start
                             capture_output=True, text=True, timeout=60)
     assert second.returncode == 1 and "in use by another program" in second.stderr
     assert first.proc.poll() is None
+
+
+def test_a_subscriber_that_comes_later_gets_the_next_frame(rcl, emu, start_node2) -> None:
+    """Nothing is published while nobody subscribes; one who comes gets data at once."""
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import JointState
+    from tf2_msgs.msg import TFMessage
+
+    from dgvmsg.msg import EncounterV
+    node = start_node2(emu.path, "115200", "1", "1")
+    up(node, emu)
+    for topic, cls in (("/tf", TFMessage), ("/odom", Odometry), ("/joint_states", JointState),
+                       ("/DriverEncounterS", EncounterV)):
+        late = Recorder(rcl, cls, topic)
+        late.wait(1, 10.0)
+        late.close()

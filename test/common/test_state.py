@@ -1,0 +1,75 @@
+"""What each feedback frame publishes, without ROS: nothing is built for a topic nobody
+reads (``/tf`` included), and a reader that appears later gets the very next frame."""
+from __future__ import annotations
+
+from typing import Any, List
+
+from helpers import ROS2
+from mctrl_node.common import intake, messages, state
+from mctrl_node.core import protocol as p
+from mctrl_node.core.odometry import Odometry
+from mctrl_node.core.settings import make_settings
+
+PER_FRAME = (state.ENCOUNTERS, state.ODOM, state.TF, state.JOINTS)
+
+
+def types() -> state.MessageTypes:
+    """The message classes of the generation this suite runs on."""
+    if ROS2:
+        from mctrl_node.ros2.state import TYPES
+    else:
+        from mctrl_node.ros.state import TYPES
+    return TYPES
+
+
+class Counting:
+    """A publisher that counts what it is handed, and says whether anybody reads it."""
+
+    def __init__(self) -> None:
+        self.sent: List[Any] = []
+        self.readers = 0
+
+    def publish(self, msg: Any) -> None:
+        self.sent.append(msg)
+
+
+def feed(**params: Any) -> Any:
+    s = make_settings(params, {})
+    topics = {name: Counting() for name in PER_FRAME + (state.BATTERY, state.TEMPERATURE,
+                                                        state.HUMIDITY)}
+    topics.update({name: Counting() for name, _ in messages.FLAGS})
+    odometry = Odometry(intake.make_drive(s).geometry)
+    return state.StateFeed(s, odometry, types(), topics, lambda pub: pub.readers > 0), topics
+
+
+def frame(k: int) -> p.Feedback:
+    return p.make_feedback((10 * k, 10 * k, 10 * k, 10 * k))
+
+
+def stamp() -> Any:
+    if ROS2:
+        from builtin_interfaces.msg import Time
+        return Time()
+    import rospy
+    return rospy.Time(0)
+
+
+def test_no_reader_nothing_published_and_a_late_reader_gets_the_next_frame() -> None:
+    f, topics = feed()
+    for k in range(5):
+        f.on_frame(frame(k), 0.02 * k, stamp())
+    assert all(not topics[name].sent for name in PER_FRAME), \
+        {n: len(topics[n].sent) for n in PER_FRAME}
+    for name in PER_FRAME:
+        topics[name].readers = 1
+    f.on_frame(frame(5), 0.1, stamp())
+    assert {n: len(topics[n].sent) for n in PER_FRAME} == {n: 1 for n in PER_FRAME}
+    odom = topics[state.ODOM].sent[0]
+    assert odom.pose.pose.position.x > 0                      # the odometry went on meanwhile
+
+
+def test_the_flags_go_out_on_a_change_whoever_reads() -> None:
+    f, topics = feed()
+    f.on_frame(frame(0), 0.0, stamp())
+    f.on_frame(frame(1), 0.02, stamp())
+    assert all(len(topics[name].sent) == 1 for name, _ in messages.FLAGS)   # latched
