@@ -1,17 +1,17 @@
 """Feedback -> standard message fields, the same on ROS 1 and ROS 2.
 
-Each function fills a message object it is handed (a rospy or an rclpy one: the field
-and constant names of nav_msgs, sensor_msgs and geometry_msgs are the same on both);
-the node sets the stamps, whose types differ. Every float field gets a float: rclpy
-refuses an int there.
+Each ``new_*`` function fills what stays the same in a message object it is handed (a
+rospy or an rclpy one: the field and constant names of nav_msgs, sensor_msgs and
+geometry_msgs are the same on both); the ``*_fields`` lists name the numbers that change
+per frame, which ``packed.Template`` rewrites in the serialized message. Every float
+field gets a float: rclpy refuses an int there.
 """
 from __future__ import annotations
 
 import math
-from typing import Any, List, Optional, Sequence, Tuple
+from typing import Any, List, Sequence, Tuple
 
 from ..core import chassis, protocol
-from ..core.odometry import OdomState
 from ..core.settings import Settings
 
 NAN = float("nan")
@@ -37,21 +37,6 @@ def new_encounters(encounter_v: type, encounter: type, frame_id: str) -> Any:
     for e in out.cnt:
         e.header.frame_id = frame_id
     return out
-
-
-def encounters(m: Any, fb: protocol.Feedback, stamp: Any, status_field: str,
-               seq: Optional[int]) -> Any:
-    """The vendor's DriverEncounterS refilled from one frame: raw counts, a driver's
-    status 1 when it is lost. ``status_field`` is DrivStatus (ROS 1) or driv_status
-    (ROS 2); ``seq`` the frame count for ROS 1's header.seq (None: ROS 2 has none)."""
-    for e, count, down in zip(m.cnt, fb.encoders, fb.driver_lost):
-        if seq is not None:
-            e.header.seq = seq
-        e.header.stamp = stamp
-        e.now = stamp
-        e.encounter = count
-        setattr(e, status_field, 1 if down else 0)
-    return m
 
 
 def diagonal(values: Sequence[float]) -> List[float]:
@@ -110,16 +95,6 @@ def humidity(m: Any, fb: protocol.Feedback, s: Settings) -> Any:
     return m
 
 
-def odometry(o: Any, st: OdomState, q: Tuple[float, float]) -> Any:
-    """nav_msgs/Odometry's pose and twist (frames and covariances: ``new_odometry``)."""
-    o.pose.pose.position.x = st.x
-    o.pose.pose.position.y = st.y
-    o.pose.pose.orientation.z, o.pose.pose.orientation.w = q
-    o.twist.twist.linear.x = st.v
-    o.twist.twist.angular.z = st.w
-    return o
-
-
 def new_odometry(o: Any, s: Settings) -> Any:
     """What stays the same in every odometry message."""
     o.header.frame_id = s.odom_frame
@@ -129,23 +104,60 @@ def new_odometry(o: Any, s: Settings) -> Any:
     return o
 
 
-def transform(tf: Any, st: OdomState, q: Tuple[float, float]) -> Any:
-    """geometry_msgs/TransformStamped odom -> base (frames: ``new_transform``)."""
-    tf.transform.translation.x = st.x
-    tf.transform.translation.y = st.y
-    tf.transform.rotation.z, tf.transform.rotation.w = q
-    return tf
-
-
 def new_transform(tf: Any, s: Settings) -> Any:
     tf.header.frame_id = s.odom_frame
     tf.child_frame_id = s.base_frame
     return tf
 
 
-def joints(j: Any, st: OdomState, s: Settings) -> Any:
-    """sensor_msgs/JointState of the four wheels (LF RF LB RB), rad and rad/s."""
+def new_joints(j: Any, s: Settings) -> Any:
+    """sensor_msgs/JointState of the four wheels (LF RF LB RB): names, four of each."""
     j.name = list(s.joint_names)
-    j.position = [float(p) for p in st.wheel_pos]
-    j.velocity = [float(v) for v in st.wheel_vel]
+    j.position = [0.0] * len(s.joint_names)
+    j.velocity = [0.0] * len(s.joint_names)
     return j
+
+
+# --- what changes per frame: each message's numbers, in the order they are serialized ---
+#: A generation's stamp: its two field names and struct codes (ROS 1 secs/nsecs uint32,
+#: ROS 2 sec int32 / nanosec uint32).
+Stamp = Tuple[Tuple[str, str], Tuple[str, str]]
+
+
+def stamp_fields(prefix: str, stamp: Stamp) -> List[Tuple[str, str]]:
+    return [(prefix + "." + name, code) for name, code in stamp]
+
+
+def encounter_fields(stamp: Stamp, status_field: str, seq: bool) -> List[Tuple[str, str]]:
+    """DriverEncounterS: per wheel the header's seq (ROS 1) and stamp, ``now``, the count
+    and the driver status."""
+    out: List[Tuple[str, str]] = []
+    for k in range(len(chassis.WHEEL_ADDRS)):
+        e = "cnt[{}]".format(k)
+        out += [(e + ".header.seq", "I")] if seq else []
+        out += stamp_fields(e + ".header.stamp", stamp) + stamp_fields(e + ".now", stamp)
+        out += [(e + ".encounter", "I"), (e + "." + status_field, "H")]
+    return out
+
+
+def odometry_fields(stamp: Stamp, seq: bool) -> List[Tuple[str, str]]:
+    """nav_msgs/Odometry: stamp, x, y, yaw's z and w, v, w (frames, covariances fixed)."""
+    return (([("header.seq", "I")] if seq else []) + stamp_fields("header.stamp", stamp) +
+            [("pose.pose.position.x", "d"), ("pose.pose.position.y", "d"),
+             ("pose.pose.orientation.z", "d"), ("pose.pose.orientation.w", "d"),
+             ("twist.twist.linear.x", "d"), ("twist.twist.angular.z", "d")])
+
+
+def transform_fields(stamp: Stamp) -> List[Tuple[str, str]]:
+    """tf2_msgs/TFMessage of odom -> base: stamp, x, y, yaw's z and w."""
+    t = "transforms[0]"
+    return stamp_fields(t + ".header.stamp", stamp) + [
+        (t + ".transform.translation.x", "d"), (t + ".transform.translation.y", "d"),
+        (t + ".transform.rotation.z", "d"), (t + ".transform.rotation.w", "d")]
+
+
+def joint_fields(stamp: Stamp, seq: bool, count: int) -> List[Tuple[str, str]]:
+    """sensor_msgs/JointState: stamp, each wheel's position (rad), then velocity (rad/s)."""
+    return (([("header.seq", "I")] if seq else []) + stamp_fields("header.stamp", stamp) +
+            [("position[{}]".format(i), "d") for i in range(count)] +
+            [("velocity[{}]".format(i), "d") for i in range(count)])

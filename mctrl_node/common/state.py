@@ -3,23 +3,24 @@ flags on a change, battery and climate every ``status_period``.
 
 ROS-free: each node hands in its publishers by topic name, the message classes of its
 ROS (the same names and fields on both) and how to ask a publisher whether anybody
-listens. Messages are built only for topics somebody listens to: building them is most
-of a node's CPU (docs/performance.md, "Measured choices"). One odometry, one TF and one
-DriverEncounterS message are refilled per frame (publish() serializes at once).
+listens. Messages are built only for topics somebody listens to, and the per-frame
+ones (DriverEncounterS, odom, /tf, joint_states) are serialized once and only their
+numbers rewritten per frame (``packed``): serializing them was most of a node's CPU
+(docs/performance.md, "Measured choices").
 """
 from __future__ import annotations
 
-from typing import Any, Callable, Dict, NamedTuple, Optional
+from typing import Any, Callable, Dict, List, NamedTuple, Optional
 
 from ..core import joints, protocol
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.odometry import OdomState
 from ..core.settings import Settings
-from . import messages
+from . import messages, packed
 
 
 class MessageTypes(NamedTuple):
-    """The message classes of one ROS generation, and how its dgvmsg names a field."""
+    """The message classes of one ROS generation, and how it names and serializes."""
 
     Odometry: type
     TransformStamped: type
@@ -35,6 +36,12 @@ class MessageTypes(NamedTuple):
     status_field: str
     #: The header has a seq (ROS 1).
     header_seq: bool
+    #: A stamp's fields and struct codes (``messages.Stamp``).
+    stamp: messages.Stamp
+    #: A message as the bytes its publisher sends.
+    serialize: Callable[[Any], bytes]
+    #: Serialized bytes as what the generation's publisher takes.
+    wrap: Callable[[bytes], Any]
 
 
 #: Topic names, as the nodes create them (``odom`` and ``/tf`` absent when ``publish_odom``
@@ -55,11 +62,19 @@ class StateFeed:
         self.topics = topics
         self.wanted = wanted
         self._flag_state: Dict[str, Optional[bool]] = {name: None for name, _ in messages.FLAGS}
-        self._tf_msg = types.TFMessage(
-            transforms=[messages.new_transform(types.TransformStamped(), s)])
-        self._odom_msg = messages.new_odometry(types.Odometry(), s)
-        self._encounter_msg = messages.new_encounters(types.EncounterV, types.Encounter,
-                                                      s.frame_id)
+        stamp, seq, ser = types.stamp, types.header_seq, types.serialize
+        tf = types.TFMessage(transforms=[messages.new_transform(types.TransformStamped(), s)])
+        self._tf = packed.Template(tf, messages.transform_fields(stamp), ser)
+        self._odom = packed.Template(messages.new_odometry(types.Odometry(), s),
+                                     messages.odometry_fields(stamp, seq), ser)
+        self._joints = packed.Template(messages.new_joints(types.JointState(), s),
+                                       messages.joint_fields(stamp, seq, len(s.joint_names)),
+                                       ser)
+        self._encounters = packed.Template(
+            messages.new_encounters(types.EncounterV, types.Encounter, s.frame_id),
+            messages.encounter_fields(stamp, types.status_field, seq), ser)
+        self._sec, self._nsec = (name for name, _ in stamp)
+        self._seq = [0, 0]          # ROS 1 odom and joint_states headers, as rospy counts
         self._frames = 0
         self._last_status: Optional[float] = None
         self._reset = False
@@ -74,19 +89,20 @@ class StateFeed:
 
     def on_frame(self, fb: protocol.Feedback, t: float, stamp: Any) -> None:
         self._frames += 1
+        sec, nsec = getattr(stamp, self._sec), getattr(stamp, self._nsec)
         pub = self._listened(ENCOUNTERS)
         if pub is not None:
-            # One message, refilled per frame: publish() serializes it at once, and
-            # building five message objects per frame was most of this topic's cost.
-            pub.publish(messages.encounters(
-                self._encounter_msg, fb, stamp, self.types.status_field,
-                self._frames if self.types.header_seq else None))
+            values: List[Any] = []
+            head = [self._frames, sec, nsec] if self.types.header_seq else [sec, nsec]
+            for count, down in zip(fb.encoders, fb.driver_lost):
+                values += head + [sec, nsec, count, 1 if down else 0]
+            pub.publish(self.types.wrap(self._encounters.fill(*values)))
         if self._reset:
             self._reset = False
             self.odometry.reset()
         state = self.odometry.update(fb.encoders, t)
         if state is not None:
-            self._publish_odom(state, stamp)
+            self._publish_odom(state, sec, nsec)
         self._publish_flags(fb)
         if self._last_status is None or t - self._last_status >= self.s.status_period:
             self._last_status = t
@@ -97,22 +113,27 @@ class StateFeed:
         pub = self.topics.get(name)
         return pub if pub is not None and self.wanted(pub) else None
 
-    def _publish_odom(self, st: OdomState, stamp: Any) -> None:
-        q = messages.yaw_quaternion(st.theta)
+    def _head(self, which: int, sec: int, nsec: int) -> List[int]:
+        """A header's numbers: ROS 1's seq (counted per topic, as rospy does) and stamp."""
+        if not self.types.header_seq:
+            return [sec, nsec]
+        self._seq[which] += 1
+        return [self._seq[which], sec, nsec]
+
+    def _publish_odom(self, st: OdomState, sec: int, nsec: int) -> None:
+        z, w = messages.yaw_quaternion(st.theta)
+        wrap = self.types.wrap
         pub = self._listened(ODOM)
         if pub is not None:
-            o = messages.odometry(self._odom_msg, st, q)
-            o.header.stamp = stamp
-            pub.publish(o)
+            pub.publish(wrap(self._odom.fill(*self._head(0, sec, nsec), st.x, st.y, z, w,
+                                             st.v, st.w)))
         pub = self._listened(TF)
         if pub is not None:
-            messages.transform(self._tf_msg.transforms[0], st, q).header.stamp = stamp
-            pub.publish(self._tf_msg)
+            pub.publish(wrap(self._tf.fill(sec, nsec, st.x, st.y, z, w)))
         pub = self._listened(JOINTS)
         if pub is not None:
-            j = messages.joints(self.types.JointState(), st, self.s)
-            j.header.stamp = stamp
-            pub.publish(j)
+            pub.publish(wrap(self._joints.fill(*self._head(1, sec, nsec), *st.wheel_pos,
+                                               *st.wheel_vel)))
 
     def _publish_flags(self, fb: protocol.Feedback) -> None:
         for name, field in messages.FLAGS:

@@ -6,6 +6,7 @@ frame publishes is ``common.state``'s, the publishers are rospy's.
 """
 from __future__ import annotations
 
+import io
 from typing import Any, Dict
 
 import rospy
@@ -17,14 +18,24 @@ from tf2_msgs.msg import TFMessage
 
 from dgvmsg.msg import Encounter, EncounterV
 
-from ..common import messages, state
+from ..common import messages, packed, state
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from .publish import DirectPublisher
 
+
+def serialize(msg: Any) -> bytes:
+    """What genpy writes for ``msg`` (rospy adds the length and, for a header, the seq)."""
+    buff = io.BytesIO()
+    msg.serialize(buff)
+    return buff.getvalue()
+
+
 TYPES = state.MessageTypes(Odometry, TransformStamped, TFMessage, JointState, BatteryState,
                            Temperature, RelativeHumidity, Bool, EncounterV, Encounter,
-                           status_field="DrivStatus", header_seq=True)
+                           status_field="DrivStatus", header_seq=True,
+                           stamp=(("secs", "I"), ("nsecs", "I")), serialize=serialize,
+                           wrap=packed.Prebuilt)
 
 
 class StatePublisher(state.StateFeed):

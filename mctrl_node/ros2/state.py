@@ -7,7 +7,9 @@ from typing import Any, Dict
 
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import BatteryState, JointState, RelativeHumidity, Temperature
 from std_msgs.msg import Bool
 from tf2_msgs.msg import TFMessage
@@ -19,9 +21,29 @@ from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from . import qos
 
+#: How far rmw's size estimate may run past a message's end, bytes (alignment).
+ESTIMATE_SLACK = 16
+
+
+def serialize(msg: Any) -> bytes:
+    """``msg`` in CDR, as a publisher sends it. rclpy's serialize_message returns rmw's
+    estimate of the size, which can run past the message's end (trailing bytes that a
+    strict reader, rosbags, refuses): cut to the shortest prefix that reads back."""
+    data = serialize_message(msg)
+    for end in range(max(4, len(data) - ESTIMATE_SLACK), len(data)):
+        try:
+            if deserialize_message(data[:end], type(msg)) == msg:
+                return data[:end]
+        except _rclpy.RMWError:
+            continue
+    return data
+
+
 TYPES = state.MessageTypes(Odometry, TransformStamped, TFMessage, JointState, BatteryState,
                            Temperature, RelativeHumidity, Bool, EncounterV, Encounter,
-                           status_field="driv_status", header_seq=False)
+                           status_field="driv_status", header_seq=False,
+                           stamp=(("sec", "i"), ("nanosec", "I")),
+                           serialize=serialize, wrap=lambda data: data)
 #: Each topic's message class and QoS.
 TOPICS = ((state.ENCOUNTERS, EncounterV, qos.STATE), (state.JOINTS, JointState, qos.STATE),
           (state.BATTERY, BatteryState, qos.STATE),

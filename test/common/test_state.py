@@ -46,6 +46,14 @@ def frame(k: int) -> p.Feedback:
     return p.make_feedback((10 * k, 10 * k, 10 * k, 10 * k))
 
 
+def decode(published: Any, cls: type) -> Any:
+    """A published message back from its bytes, as a subscriber reads it."""
+    if ROS2:
+        from rclpy.serialization import deserialize_message
+        return deserialize_message(published, cls)
+    return cls().deserialize(published.data)
+
+
 def stamp() -> Any:
     if ROS2:
         from builtin_interfaces.msg import Time
@@ -64,7 +72,7 @@ def test_no_reader_nothing_published_and_a_late_reader_gets_the_next_frame() -> 
         topics[name].readers = 1
     f.on_frame(frame(5), 0.1, stamp())
     assert {n: len(topics[n].sent) for n in PER_FRAME} == {n: 1 for n in PER_FRAME}
-    odom = topics[state.ODOM].sent[0]
+    odom = decode(topics[state.ODOM].sent[0], types().Odometry)
     assert odom.pose.pose.position.x > 0                      # the odometry went on meanwhile
 
 
