@@ -11,7 +11,7 @@ import threading
 import time
 from typing import Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
-from ..core import chassis, ctrlcmd, description, joints, kinematics, protocol
+from ..core import chassis, ctrlcmd, joints, kinematics, protocol
 from ..core.capture import CaptureWriter
 from ..core.command import SOURCE_JOINTS, Drive
 from ..core.keepalive import KeepaliveWriter
@@ -164,6 +164,7 @@ def settings_warnings(s: Settings) -> List[str]:
 def description_warning(text: str, s: Settings) -> Optional[str]:
     """A robot_description whose wheels differ from what the odometry uses (or that is
     no URDF): one line that says so and what to do; None when it agrees."""
+    from ..core import description   # ROS 1's check only: XML costs the ROS 2 node RSS
     try:
         lines = description.disagreements(text, s)
     except description.ModelError as err:

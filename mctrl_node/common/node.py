@@ -111,6 +111,10 @@ class DriverNode:
             self.warn(text)
         self.before_start()
         self.link.start()
+        # The commands last: one is obeyed only once the way out (ROS 1's shutdown hook)
+        # is in place. Subscribed before the publishers, a command drove while they were
+        # made, and a signal then left the node hung without its stop frame (tried:
+        # test/ros/test_faults.py, stop on exit, 1 run in 20).
         self.subscribe()
         self.schedule.start()
         self.info(intake.started_line(self.settings, platform.python_version()))
