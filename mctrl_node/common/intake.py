@@ -164,7 +164,9 @@ def settings_warnings(s: Settings) -> List[str]:
 def description_warning(text: str, s: Settings) -> Optional[str]:
     """A robot_description whose wheels differ from what the odometry uses (or that is
     no URDF): one line that says so and what to do; None when it agrees."""
-    from ..core import description   # ROS 1's check only: XML costs the ROS 2 node RSS
+    # ROS 1's check only: the XML reader would cost the ROS 2 node memory
+    from ..core import description
+
     try:
         lines = description.disagreements(text, s)
     except description.ModelError as err:
