@@ -61,3 +61,18 @@ def test_diagnostic_updater_still_checks_its_period_in_the_method_we_override() 
     assert callable(method), why
     assert "_check_diagnostic_period" in inspect.getsource(diagnostic_updater.Updater.update), \
         why
+
+
+def test_rospy_sends_what_serialize_writes_and_leaves_a_headerless_message_alone() -> None:
+    import io
+    import struct
+
+    from rospy.msg import serialize_message
+
+    from mctrl_node.common.packed import Prebuilt
+    buff = io.BytesIO()
+    serialize_message(buff, 7, Prebuilt(b"\x01\x02\x03"))
+    assert buff.getvalue() == struct.pack("<I", 3) + b"\x01\x02\x03", (
+        "rospy.msg.serialize_message no longer writes what a message's serialize() writes "
+        "(or touches a message without _has_header): mctrl_node/ros/state.py publishes "
+        "the per-frame messages serialized once (common/packed.py) {}".format(DOC))
