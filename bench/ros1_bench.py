@@ -434,32 +434,25 @@ OBEY_RPM = 123
 
 def first_obeyed(start: Callable[[str], List[str]], env: Dict[str, str],
                  log: str) -> Optional[float]:
-    emu = emulator.Emulator().start()
-    emu.faults.silent = True
-    try:
-        t0 = time.monotonic()
-        proc = harness.spawn(start(emu.path), env, log)
-        got = emu.wait_for(lambda: any(r.command.left_rpm == OBEY_RPM for r in emu.received),
-                           30.0)
-        harness.stop_process(proc, signal.SIGINT, timeout=15)
-        if not got:
-            return None
-        return next(r.time for r in emu.received if r.command.left_rpm == OBEY_RPM) - t0
-    finally:
-        emu.stop()
+    """Seconds from starting a driver to its first frame carrying OBEY_RPM."""
+    return first_frame_after_start(start, env, log, lambda c: c.left_rpm == OBEY_RPM)
 
 
 def first_frame_after_start(start: Callable[[str], List[str]], env: Dict[str, str],
-                            log: str) -> Optional[float]:
-    """Seconds from starting a driver on a silent emulator to its first control frame."""
+                            log: str, match: Callable[[p.Command], bool] = lambda c: True
+                            ) -> Optional[float]:
+    """Seconds from starting a driver on a silent emulator to its first control frame
+    (the first that ``match`` takes)."""
     emu = emulator.Emulator().start()
     emu.faults.silent = True
     try:
         t0 = time.monotonic()
         proc = harness.spawn(start(emu.path), env, log)
-        got = emu.wait_for(lambda: len(emu.received) > 0, 30.0)
+        got = emu.wait_for(lambda: any(match(r.command) for r in emu.received), 30.0)
         harness.stop_process(proc, signal.SIGINT, timeout=15)
-        return emu.received[0].time - t0 if got else None
+        if not got:
+            return None
+        return next(r.time for r in emu.received if match(r.command)) - t0
     finally:
         emu.stop()
 

@@ -76,7 +76,6 @@ class Template:
         if offsets != sorted(offsets):
             raise LayoutError("fields must be listed in the order they are serialized")
         self._runs = runs(offsets, [code for _, code in fields])
-        self.fields = [path for path, _ in fields]
 
     def fill(self, *values: Any) -> bytes:
         """The serialized message with ``values`` in the fields, in their order."""

@@ -74,7 +74,7 @@ class StateFeed:
             messages.new_encounters(types.EncounterV, types.Encounter, s.frame_id),
             messages.encounter_fields(stamp, types.status_field, seq), ser)
         self._sec, self._nsec = (name for name, _ in stamp)
-        self._seq = [0, 0]          # ROS 1 odom and joint_states headers, as rospy counts
+        self._seq = {ODOM: 0, JOINTS: 0}    # ROS 1's header.seq, per topic as rospy counts
         self._frames = 0
         self._last_status: Optional[float] = None
         self._reset = False
@@ -113,26 +113,26 @@ class StateFeed:
         pub = self.topics.get(name)
         return pub if pub is not None and self.wanted(pub) else None
 
-    def _head(self, which: int, sec: int, nsec: int) -> List[int]:
+    def _head(self, topic: str, sec: int, nsec: int) -> List[int]:
         """A header's numbers: ROS 1's seq (counted per topic, as rospy does) and stamp."""
         if not self.types.header_seq:
             return [sec, nsec]
-        self._seq[which] += 1
-        return [self._seq[which], sec, nsec]
+        self._seq[topic] += 1
+        return [self._seq[topic], sec, nsec]
 
     def _publish_odom(self, st: OdomState, sec: int, nsec: int) -> None:
         z, w = messages.yaw_quaternion(st.theta)
         wrap = self.types.wrap
         pub = self._listened(ODOM)
         if pub is not None:
-            pub.publish(wrap(self._odom.fill(*self._head(0, sec, nsec), st.x, st.y, z, w,
+            pub.publish(wrap(self._odom.fill(*self._head(ODOM, sec, nsec), st.x, st.y, z, w,
                                              st.v, st.w)))
         pub = self._listened(TF)
         if pub is not None:
             pub.publish(wrap(self._tf.fill(sec, nsec, st.x, st.y, z, w)))
         pub = self._listened(JOINTS)
         if pub is not None:
-            pub.publish(wrap(self._joints.fill(*self._head(1, sec, nsec), *st.wheel_pos,
+            pub.publish(wrap(self._joints.fill(*self._head(JOINTS, sec, nsec), *st.wheel_pos,
                                                *st.wheel_vel)))
 
     def _publish_flags(self, fb: protocol.Feedback) -> None:
