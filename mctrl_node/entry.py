@@ -2,13 +2,17 @@
 
 The scripts in ``scripts/`` are shims that call ``run``; a missing dependency (a
 ``python3`` that cannot see the system's packages, a workspace not sourced) is a user's
-set-up problem, so it gets a sentence that says what to do, not a traceback.
+set-up problem, so it gets a sentence that says what to do, not a traceback. A tool or
+the emulator that can use ROS for one option (a pose topic) is handed the ROS side here,
+from above: ``sim`` and ``tools`` never import ``ros`` or ``ros2`` themselves.
 """
 from __future__ import annotations
 
 import importlib
+import os
 import sys
-from typing import NoReturn, Optional
+from types import ModuleType
+from typing import Callable, Dict, NoReturn, Optional, Sequence
 
 HINTS = {
     "serial": "install python3-serial (apt) or pyserial (pip)",
@@ -21,9 +25,20 @@ HINTS = {
 HELP = ("-h", "--help")
 
 
-def run(command: str, module: str, usage: Optional[str] = None) -> NoReturn:
+def ros_side(name: str) -> Callable[[], ModuleType]:
+    """A loader of ``mctrl_node.ros.NAME``, or ``mctrl_node.ros2.NAME`` when ROS_VERSION
+    is 2: imported only when called, so the program runs without ROS until it is."""
+    def load() -> ModuleType:
+        generation = "ros2" if os.environ.get("ROS_VERSION") == "2" else "ros"
+        return importlib.import_module("mctrl_node.{}.{}".format(generation, name))
+    return load
+
+
+def run(command: str, module: str, usage: Optional[str] = None,
+        sides: Sequence[str] = ()) -> NoReturn:
     """Import ``module`` and exit with its ``main()``'s status; given a ``usage``, a first
-    argument -h or --help prints it before anything is imported (no ROS needed)."""
+    argument -h or --help prints it before anything is imported (no ROS needed). Each
+    of ``sides`` is passed to ``main`` as a keyword: ``ros_side`` of that name."""
     if usage is not None and sys.argv[1:2] and sys.argv[1] in HELP:
         print(usage)
         sys.exit(0)
@@ -34,4 +49,5 @@ def run(command: str, module: str, usage: Optional[str] = None) -> NoReturn:
         hint = HINTS.get(missing, "check the installation")
         sys.exit("{}: cannot import {} with {} ({}): {}".format(
             command, missing or module, sys.executable, err, hint))
-    sys.exit(main())
+    loaders: Dict[str, Callable[[], ModuleType]] = {name: ros_side(name) for name in sides}
+    sys.exit(main(**loaders))

@@ -11,8 +11,16 @@ import threading
 import time
 from typing import Any, Callable, List, Optional, Tuple
 
+import pytest
+
 #: The repository (through the links of a workspace's package folder, as run_tests sees it).
 ROOT = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+#: The long ROS-free drives (the emulator driven in real time for a minute or more by a
+#: tool, or the bench run end to end) run once per machine in CI: ``make test`` and the
+#: Debian 13 leg run them, the Python 3.8 leg (MCTRL_LEG=py38) leaves them; the node's
+#: tests, which run on that Python, it runs all.
+LONG_ROS_FREE = pytest.mark.skipif(os.environ.get("MCTRL_LEG") == "py38",
+                                   reason="a long ROS-free drive: make test runs it")
 if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
@@ -219,7 +227,8 @@ def up(node, emu: emulator.Emulator, pub=None, timeout: float = 20.0) -> None:
     assert wait_until(lambda: "keepalive" in node.log(), timeout), node.log()
     if pub is not None:
         # rospy counts the connection once our header is written: what we publish from
-        # then on waits in the socket behind it until the node has read it, none is lost
+        # then on waits in the socket behind it until the node has read it, none is lost.
+        # rclpy counts our writer's match only: ros2_helpers.reader_matched waits for both
         assert wait_until(lambda: subscribers(pub) > 0, timeout), node.log()
 
 
@@ -316,3 +325,94 @@ def settled(count: Callable[[], int], quiet: float = 0.3, timeout: float = 5.0) 
     while not holds_for(lambda: count() == last, quiet):
         assert time.monotonic() < end, "still changing after {} s".format(timeout)
         last = count()
+
+
+class Technician:
+    """``mctrl-tool`` run as a person at the robot would: each question (a line ending
+    in ``]: ``) answered by ``answer(question)`` from what the emulated chassis truly
+    did. ``transcript`` is everything the tool printed."""
+
+    def __init__(self, args: List[str], answer: Callable[[str], Optional[str]]) -> None:
+        import subprocess
+        self.answer = answer
+        self.questions: List[str] = []
+        self.transcript = ""
+        self.proc = subprocess.Popen(
+            [sys.executable, os.path.join(ROOT, "scripts", "mctrl-tool")] + args,
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+            text=True, bufsize=0, start_new_session=True)
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
+
+    def _read(self) -> None:
+        assert self.proc.stdout is not None and self.proc.stdin is not None
+        line = ""
+        while True:
+            ch = self.proc.stdout.read(1)
+            if not ch:
+                return
+            self.transcript += ch
+            line = "" if ch == "\n" else line + ch
+            if line.endswith("]: "):
+                self.questions.append(line)
+                reply = self.answer(line)
+                if reply is None:               # hang up: EOF on the tool's stdin
+                    self.proc.stdin.close()
+                    continue
+                try:
+                    self.proc.stdin.write(reply + "\n")
+                    self.proc.stdin.flush()
+                except (BrokenPipeError, ValueError):
+                    return
+
+    def wait(self, timeout: float = 120.0) -> int:
+        code = self.proc.wait(timeout)
+        self._reader.join(5.0)
+        return code
+
+    def signal(self, sig: int) -> None:
+        self.proc.send_signal(sig)
+
+
+def start_pose_answers(emu: emulator.Emulator) -> Callable[[str], Optional[str]]:
+    """Answers to calibrate's questions from the emulated chassis' true pose, each
+    relative to where the robot stood when the step (or square) began."""
+    import math
+    start = [emu.firmware.pose]
+
+    def answer(question: str) -> Optional[str]:
+        pose, s = emu.firmware.pose, start[0]
+        dx, dy = pose.x - s.x, pose.y - s.y
+        if "[yes/no]" in question:
+            return "yes"
+        if "x [m]" in question:
+            return "{:.4f}".format(dx * math.cos(s.theta) + dy * math.sin(s.theta))
+        start[0] = pose
+        if "y [m]" in question:
+            return "{:.4f}".format(-dx * math.sin(s.theta) + dy * math.cos(s.theta))
+        if "[deg]" in question:
+            return "{:.3f}".format(math.degrees(pose.theta - s.theta))
+        return "{:.4f}".format(math.hypot(dx, dy))
+    return answer
+
+
+def emulated_causes(emu: emulator.Emulator) -> List[Tuple[str, Callable[[], object],
+                                                          Callable[[], object]]]:
+    """Each reason the emulated controller can give (``motion`` keys, in their order),
+    with how to cause it and how to cure it: RC, motor driver RF, the bumpers, silence,
+    the cable."""
+    from mctrl_node.core import motion
+    from mctrl_node.core import protocol as p
+    fw, faults = emu.firmware, emu.faults
+    return [
+        (motion.RC_OVERRIDE, lambda: fw.set_rc(True), lambda: fw.set_rc(False)),
+        (motion.DRIVER_FAULT, lambda: fw.set_reported(comm1=p.COMM1_DRIVER_BITS[1]),
+         lambda: fw.set_reported(comm1=0)),
+        (motion.BUMPER_FRONT, lambda: fw.set_reported(obstacle=p.OBST_FRONT),
+         lambda: fw.set_reported(obstacle=0)),
+        (motion.BUMPER_REAR, lambda: fw.set_reported(obstacle=p.OBST_REAR),
+         lambda: fw.set_reported(obstacle=0)),
+        (motion.NO_FEEDBACK, lambda: setattr(faults, "silent", True),
+         lambda: setattr(faults, "silent", False)),
+        (motion.NO_LINK, emu.unplug, emu.replug),
+    ]

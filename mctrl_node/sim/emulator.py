@@ -11,15 +11,15 @@ import collections
 import select
 import threading
 import time
-from typing import Any, Callable, Deque, List, NamedTuple, Optional
+from typing import Callable, Deque, List, NamedTuple, Optional, Tuple
 
 from ..core import protocol
 from .faults import SPLIT_PAUSE, Faults
 from .firmware import Firmware
 from .pty_port import PtyPort
 from .replay import Replay
+from .truth import MANUAL, Truth
 
-FEEDBACK_RATE = 20.0
 #: Physics step while waiting for bytes, s.
 TICK = 0.005
 
@@ -36,16 +36,18 @@ class Emulator:
 
     ``firmware`` holds the chassis state (set what it reports with
     ``firmware.set_reported``), ``faults`` the fault switches, ``port`` the pty. With
-    ``replay`` the feedback comes from a capture instead of the firmware model.
+    ``replay`` the feedback comes from a capture instead of the firmware model. The
+    chassis is ``truth`` (what the robot really is; by default the manual's figures),
+    its feedback rate among it.
     """
 
-    def __init__(self, *, feedback_rate: float = FEEDBACK_RATE,
-                 link_path: Optional[str] = None, history: int = 100000,
-                 clock: Callable[[], float] = time.monotonic,
-                 replay: Optional[Replay] = None, **firmware: Any) -> None:
-        self.feedback_rate = feedback_rate
+    def __init__(self, *, truth: Truth = MANUAL, link_path: Optional[str] = None,
+                 history: int = 100000, clock: Callable[[], float] = time.monotonic,
+                 replay: Optional[Replay] = None,
+                 encoders: Tuple[int, int, int, int] = (0, 0, 0, 0)) -> None:
+        self.feedback_rate = truth.feedback_rate
         self.replay = replay
-        self.firmware = Firmware(**firmware)
+        self.firmware = Firmware(truth, encoders)
         self.faults = Faults()
         self.port = PtyPort(link_path)
         self._clock = clock
@@ -127,6 +129,15 @@ class Emulator:
     def commands_since(self, t: float) -> List[protocol.Command]:
         with self._cond:
             return [r.command for r in self.received if r.time >= t]
+
+    def commands_from(self, t: float,
+                      first: Callable[[protocol.Command], bool]) -> List[protocol.Command]:
+        """In wire order, the commands from the first one received at or after ``t`` that
+        ``first`` accepts (none if none does). Frames read in one go share a time, so
+        ``commands_since`` that frame's time would also hold the frames before it."""
+        since = self.commands_since(t)
+        start = next((i for i, c in enumerate(since) if first(c)), len(since))
+        return since[start:]
 
     def last_command(self) -> Optional[protocol.Command]:
         with self._cond:

@@ -2,9 +2,13 @@
 
 No I/O and no ROS: ``receive`` takes decoded control frames, ``advance`` moves time on,
 ``feedback`` says what the next feedback frame reports. The behaviour follows
-``docs/protocol.md``: each side ramps toward its commanded motor RPM (braked or
-coasting when not running), the four encoders count mm of wheel travel, and the chassis
-stops by itself when no valid control frame came for the watchdog time.
+``docs/protocol.md`` and the chassis' ``Truth`` (``truth.py``: what the robot really is,
+which may differ from the node's settings): each address' motors ramp toward the
+commanded RPM (braked or coasting when not running; not at all below the deadband; no
+faster than the top speed), each encoder counts its motor's turns in the command's
+sense, each wheel rolls the robot by its real diameter, the yaw slips by the skid
+factor, and the chassis stops by itself when no valid control frame came for the
+watchdog time.
 """
 from __future__ import annotations
 
@@ -12,12 +16,10 @@ import math
 from typing import List, NamedTuple, Optional, Tuple
 
 from ..core import chassis, protocol
-from ..core.kinematics import Geometry
+from .truth import ACCEL_RPM_S, COAST_RPM_S, MANUAL, Truth
 
-#: Motor acceleration toward a commanded speed, and braked deceleration (RPM/s).
-ACCEL_RPM_S = 6000.0
-#: Deceleration when coasting (motor state Free), RPM/s.
-COAST_RPM_S = 1500.0
+__all__ = ["ACCEL_RPM_S", "COAST_RPM_S", "Firmware", "Pose", "REPORTED_DEFAULTS"]
+
 #: Fields of the feedback frame that tests and tools may set, with their start values.
 REPORTED_DEFAULTS = {"soc": 87, "voltage_raw": 392, "current_raw": -150, "cycles": 12,
                      "obstacle": 0, "comm1": 0, "comm2": 0, "temperature": 24,
@@ -35,24 +37,22 @@ class Pose(NamedTuple):
 class Firmware:
     """What the F407 does with the commands it receives, step by step in time."""
 
-    def __init__(self, *, geometry: Geometry = Geometry(), accel: float = ACCEL_RPM_S,
-                 coast: float = COAST_RPM_S, watchdog: float = chassis.CONTROLLER_WATCHDOG,
-                 encoders: Tuple[int, int, int, int] = (0, 0, 0, 0),
-                 length_byte: int = protocol.FEEDBACK_LENGTH_DEFAULT) -> None:
-        self.geometry = geometry
-        self.accel = accel
-        self.coast = coast
-        self.watchdog = watchdog
+    def __init__(self, truth: Truth = MANUAL,
+                 encoders: Tuple[int, int, int, int] = (0, 0, 0, 0)) -> None:
+        self.truth = truth
+        self.watchdog = truth.watchdog
         self.command: Optional[protocol.Command] = None
         self.last_command_time: Optional[float] = None
         self.watchdog_trips = 0
-        self.rpm = [0.0, 0.0]               # actual motor RPM, left and right
-        self.travel_mm = [float(e) * geometry.mm_per_count for e in encoders]   # LF RF LB RB
+        #: Actual motor RPM of address 100 and 101, in the command's sense.
+        self.rpm = [0.0, 0.0]
+        #: Encoder counts, unrounded, LF RF LB RB (set them to start elsewhere).
+        self.counts = [float(e) for e in encoders]
         self.pose = Pose(0.0, 0.0, 0.0)
         self._last_step: Optional[float] = None
         for name, value in REPORTED_DEFAULTS.items():
             setattr(self, name, value)
-        self.length_byte = length_byte
+        self.length_byte = truth.length_byte
 
     # --- reported state ----------------------------------------------------------------
     def set_reported(self, **fields: int) -> None:
@@ -71,9 +71,8 @@ class Firmware:
     @property
     def encoders(self) -> Tuple[int, int, int, int]:
         """The counts the next feedback frame reports (mod 2^32)."""
-        m = self.geometry.mm_per_count
-        return tuple(int(round(v / m)) % protocol.ENCODER_MODULUS  # type: ignore[return-value]
-                     for v in self.travel_mm)
+        return tuple(int(round(v)) % protocol.ENCODER_MODULUS  # type: ignore[return-value]
+                     for v in self.counts)
 
     def feedback(self) -> protocol.Feedback:
         """The feedback frame for the current state."""
@@ -96,17 +95,15 @@ class Firmware:
         dt = now - last
         self._check_watchdog(now)
         targets, rates = self._targets()
-        geo = self.geometry
-        mm_per_rev = math.pi * geo.wheel_diameter * 1000.0
-        travel: List[float] = []
+        revs: List[float] = []          # motor turns of each address in this step
         for side in (0, 1):
             old = self.rpm[side]
             step = rates[side] * dt
             new = min(old + step, targets[side]) if targets[side] > old \
                 else max(old - step, targets[side])
             self.rpm[side] = new
-            travel.append((old + new) / 2.0 / geo.gear_ratio / 60.0 * mm_per_rev * dt)
-        self._move(travel[0], travel[1])
+            revs.append((old + new) / 2.0 / 60.0 * dt)
+        self._move(revs)
 
     def _check_watchdog(self, now: float) -> None:
         last = self.last_command_time
@@ -115,27 +112,37 @@ class Firmware:
             self.watchdog_trips += 1
 
     def _targets(self) -> Tuple[List[float], List[float]]:
-        """Target RPM and the rate of change toward it, per side."""
+        """Target RPM and the rate of change toward it, per address."""
+        truth = self.truth
         targets = [0.0, 0.0]
-        rates = [self.accel, self.accel]
+        rates = [truth.accel, truth.accel]
         cmd = self.command
         if cmd is not None:
             for side, (state, rpm) in enumerate(((cmd.left_state, cmd.left_rpm),
                                                   (cmd.right_state, cmd.right_rpm))):
-                if state == protocol.MOTOR_RUN:
-                    targets[side] = float(rpm)
+                if state == protocol.MOTOR_RUN and abs(rpm) >= truth.deadband:
+                    targets[side] = max(-truth.top_rpm, min(truth.top_rpm, float(rpm)))
                 elif state == protocol.MOTOR_FREE:
-                    rates[side] = self.coast
+                    rates[side] = truth.coast
         return targets, rates
 
-    def _move(self, dl: float, dr: float) -> None:
-        """Both wheels of a side travel ``dl`` / ``dr`` mm: encoders and the true pose."""
-        self.travel_mm[0] += dl
-        self.travel_mm[2] += dl
-        self.travel_mm[1] += dr
-        self.travel_mm[3] += dr
-        ds = (dl + dr) / 2000.0
-        dth = (dr - dl) / 1000.0 / self.geometry.wheel_separation
+    def _move(self, revs: List[float]) -> None:
+        """Each address' motors turned ``revs``: the encoders count, the wheels roll
+        (a blocked one neither), and the robot moves by its sides' mean travel."""
+        truth = self.truth
+        travel = [0.0, 0.0]             # m, per physical side, the sum of its two wheels
+        for wheel in range(4):
+            if chassis.WHEELS[wheel] in truth.blocked_wheels:
+                continue
+            turns = revs[wheel % 2]
+            self.counts[wheel] += turns * truth.counts_per_motor_rev(wheel) \
+                * truth.encoder_sign(wheel)
+            side = truth.physical_side(wheel)
+            travel[side] += (turns * truth.motor_sign(wheel % 2) / truth.gear_ratio
+                             * math.pi * truth.diameter(side))
+        dl, dr = travel[0] / 2.0, travel[1] / 2.0
+        ds = (dl + dr) / 2.0
+        dth = (dr - dl) / (truth.skid * truth.track)
         x, y, th = self.pose
         mid = th + dth / 2.0
         self.pose = Pose(x + ds * math.cos(mid), y + ds * math.sin(mid), th + dth)

@@ -1,5 +1,11 @@
 """``mctrl-sim``: run the emulated controller until Ctrl-C (no ROS needed).
 
+The chassis is the manual's unless a truth says otherwise (``--truth FILE``, ``--set
+NAME=VALUE``, or the older single options): a "wrong" chassis to try the commissioning
+and calibration tools on (docs/commissioning.md). ``--pose-topic`` publishes its true
+pose as nav_msgs/Odometry on the ROS the environment names (a stand-in for motion
+capture), for ``mctrl-tool calibrate --reference``.
+
 With ``--replay FILE`` it plays the controller side of a capture instead of its physics
 model, from the host's first control frame on, and at the end sets the capture's host
 side beside what the host sent this time.
@@ -12,13 +18,13 @@ import signal
 import sys
 import threading
 import time
-from typing import List, Optional
+from types import ModuleType
+from typing import Callable, List, Optional
 
-from ..core import chassis, protocol
 from ..core.capture import CaptureError, load_capture
-from ..core.kinematics import Geometry
 from . import emulator
 from .replay import Replay, compare
+from .truth import NAMES, Truth, TruthError, load_truth, make_truth
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -28,17 +34,20 @@ def build_parser() -> argparse.ArgumentParser:
                     "to give the node, e.g. rosrun MCtrlNode MCtrlNode <tty> 115200 1 1")
     p.add_argument("--link", metavar="PATH",
                    help="also make PATH a symlink to the tty (stable across restarts)")
-    p.add_argument("--rate", type=float, default=emulator.FEEDBACK_RATE,
-                   help="feedback frames per second (default %(default)s)")
-    p.add_argument("--gear-ratio", type=float, default=chassis.GEAR_RATIO,
-                   help="gearbox ratio (default %(default)s)")
-    p.add_argument("--wheel-diameter", type=float, default=chassis.WHEEL_DIAMETER,
-                   help="wheel diameter in m (default %(default)s)")
-    p.add_argument("--wheel-separation", type=float, default=chassis.WHEEL_SEPARATION,
-                   help="track width in m, for the true pose (default %(default)s)")
+    p.add_argument("--truth", metavar="FILE",
+                   help="the chassis as it really is: a YAML mapping of " + ", ".join(NAMES))
+    p.add_argument("--set", dest="values", action="append", default=[],
+                   metavar="NAME=VALUE", help="one truth value over the file's (YAML value)")
+    p.add_argument("--rate", type=float, help="feedback frames per second (truth "
+                   "feedback_rate, default {:g})".format(Truth().feedback_rate))
+    p.add_argument("--gear-ratio", type=float, help="truth gear_ratio")
+    p.add_argument("--wheel-diameter", type=float, help="truth wheel_diameter, m")
+    p.add_argument("--wheel-separation", type=float, help="truth track, m")
     p.add_argument("--length-byte", type=lambda s: int(s, 0),
-                   default=protocol.FEEDBACK_LENGTH_DEFAULT,
-                   help="length byte of feedback frames (default 0x%(default)02X)")
+                   help="truth length_byte of feedback frames (default 0x{:02X})".format(
+                       Truth().length_byte))
+    p.add_argument("--pose-topic", metavar="TOPIC",
+                   help="publish the true pose there as nav_msgs/Odometry (needs ROS 1 or 2)")
     p.add_argument("--status", action="store_true",
                    help="print the commanded and actual RPM once a second")
     p.add_argument("--replay", metavar="FILE",
@@ -50,12 +59,17 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv: Optional[List[str]] = None) -> int:
+def main(argv: Optional[List[str]] = None,
+         truth_pose: Optional[Callable[[], ModuleType]] = None) -> int:
+    """``truth_pose``: the loader of a ROS generation's ``truth_pose`` module, for
+    ``--pose-topic`` (handed in by scripts/mctrl-sim)."""
     argv = sys.argv[1:] if argv is None else argv
     # roslaunch appends __name:=... and __log:=...; they are not ours.
     args = build_parser().parse_args([a for a in argv if ":=" not in a])
-    if args.rate <= 0:
-        print("mctrl-sim: --rate must be > 0", file=sys.stderr)
+    try:
+        truth = truth_of(args)
+    except TruthError as err:
+        print("mctrl-sim: {}".format(err), file=sys.stderr)
         return 2
     if args.link and os.path.exists(args.link) and not os.path.islink(args.link):
         print("mctrl-sim: --link {} exists and is not a symlink; choose another path"
@@ -68,10 +82,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         except (CaptureError, ValueError) as err:
             print("mctrl-sim: {}".format(err), file=sys.stderr)
             return 2
-    geometry = Geometry(wheel_diameter=args.wheel_diameter, gear_ratio=args.gear_ratio,
-                        wheel_separation=args.wheel_separation)
-    emu = emulator.Emulator(feedback_rate=args.rate, geometry=geometry,
-                            length_byte=args.length_byte, link_path=args.link, replay=replay)
+    emu = emulator.Emulator(truth=truth, link_path=args.link, replay=replay)
     done = threading.Event()
     signal.signal(signal.SIGINT, lambda *_: done.set())
     signal.signal(signal.SIGTERM, lambda *_: done.set())
@@ -79,6 +90,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     print(path, flush=True)
     print("mctrl-sim: controller emulated on {} (tty {}); Ctrl-C to stop".format(
         path, emu.slave_name), file=sys.stderr, flush=True)
+    pose = None if args.pose_topic is None else start_pose(args.pose_topic, emu, truth_pose)
     try:
         if replay is not None:
             play(emu, replay, done)
@@ -92,8 +104,40 @@ def main(argv: Optional[List[str]] = None) -> int:
                     fw.rpm[0], fw.rpm[1], " ".join(str(e) for e in fw.encoders)),
                     file=sys.stderr, flush=True)
     finally:
+        if pose is not None:
+            pose.stop()
         emu.stop()
     return 0
+
+
+#: The older single options, as truth names.
+SINGLE = (("rate", "feedback_rate"), ("gear_ratio", "gear_ratio"),
+          ("wheel_diameter", "wheel_diameter"), ("wheel_separation", "track"),
+          ("length_byte", "length_byte"))
+
+
+def truth_of(args: argparse.Namespace) -> Truth:
+    """The file's truth, ``--set`` over it, the single options over both."""
+    import yaml
+    truth = load_truth(args.truth) if args.truth else Truth()
+    values = {}
+    for word in args.values:
+        name, sep, value = word.partition("=")
+        if not sep:
+            raise TruthError("--set takes NAME=VALUE, got {!r}".format(word))
+        values[name.strip()] = yaml.safe_load(value)
+    for option, name in SINGLE:
+        if getattr(args, option) is not None:
+            values[name] = getattr(args, option)
+    return make_truth(values, truth)
+
+
+def start_pose(topic: str, emu: emulator.Emulator,
+               truth_pose: Optional[Callable[[], ModuleType]]):
+    """The true pose publisher of the ROS the environment names (ROS_VERSION)."""
+    if truth_pose is None:
+        raise SystemExit("mctrl-sim: --pose-topic needs ROS: run scripts/mctrl-sim")
+    return truth_pose().pose_publisher(topic, lambda: emu.firmware.pose).start()
 
 
 def play(emu: emulator.Emulator, replay: Replay, done: threading.Event) -> None:

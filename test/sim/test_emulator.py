@@ -75,6 +75,19 @@ def test_received_frames_are_logged_and_garbage_ignored(emu: emulator.Emulator) 
     assert emu.parser.stats.bytes_skipped == 3 and emu.parser.buffered == 2
 
 
+def test_commands_from_the_first_match_in_wire_order(emu: emulator.Emulator) -> None:
+    with port(emu) as ser:
+        ser.write(p.encode_command(400, 400) + p.encode_command(0, 0))   # one read
+        assert emu.wait_for(lambda: len(emu.received) == 2, 1.0)
+    times = {r.time for r in emu.received}
+    stop = next(r.time for r in emu.received if r.command.is_stop)
+    after = [(c.left_rpm, c.right_rpm) for c in emu.commands_from(0.0, lambda c: c.is_stop)]
+    assert after == [(0, 0)]
+    if len(times) == 1:                              # read together: time cannot tell
+        assert len(emu.commands_since(stop)) == 2
+    assert emu.commands_from(0.0, lambda c: c.left_rpm == 1) == []
+
+
 def test_fault_injection(emu: emulator.Emulator) -> None:
     with port(emu) as ser:
         parser = p.FeedbackParser()
