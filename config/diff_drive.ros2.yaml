@@ -15,6 +15,8 @@
     wheel_separation: 0.5
     wheel_separation_multiplier: 1.0
     wheel_radius: 0.13
+    left_wheel_radius_multiplier: 1.0
+    right_wheel_radius_multiplier: 1.0
     odom_frame_id: odom
     base_frame_id: base_link
     pose_covariance_diagonal: [0.001, 0.001, 1000000.0, 1000000.0, 1000000.0, 0.01]

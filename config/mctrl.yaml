@@ -12,6 +12,8 @@ baud: 115200
 left_dir: 1
 # 1 = right side as commanded, -1 (or 0) = inverted
 right_dir: 1
+# true: address 100 drives the right side (mctrl-tool commission finds it; CtrlCmd stays raw)
+swap_sides: false
 # feedback length bytes accepted (the manual says 0x2D = 45, its table implies 49)
 feedback_length_bytes: [45, 49]
 
@@ -28,6 +30,10 @@ front_bumper: true
 rear_bumper: true
 # a side at 0 RPM: brake (motor state Stop) or free (coast)
 idle_mode: brake
+# stall rule: a side commanded at least this fast (motor RPM) is watched [RPM]
+stall_rpm: 300
+# a wheel below a quarter of its side's command this long: stop until zero or clear_fault; 0 = off [s]
+stall_timeout: 1.0
 
 # --- chassis geometry (docs/protocol.md section 6)
 # wheel diameter [m]
@@ -38,6 +44,10 @@ gear_ratio: 16.0
 wheel_separation: 0.5
 # skid-steer slip correction of the separation
 wheel_separation_multiplier: 1.0
+# left wheels' radius correction (UMBmark: mctrl-tool calibrate)
+left_wheel_radius_multiplier: 1.0
+# right wheels' radius correction (UMBmark: mctrl-tool calibrate)
+right_wheel_radius_multiplier: 1.0
 # wheel travel per encoder count [mm]
 mm_per_count: 1.0
 
@@ -92,11 +102,11 @@ battery_warn_percentage: 30.0
 battery_error_percentage: 15.0
 # no valid feedback for this long with the port open: ERROR [s]
 feedback_timeout: 0.5
+# period of /diagnostics [s]
+diagnostic_period: 1.0
 
 # --- field records
 # record every byte both ways to this file (docs/capture.md); empty = off
 capture: ""
 # size cap of the capture file [MiB]
 capture_max_mb: 64.0
-# diagnostics publishing period (read by diagnostic_updater) [s]
-diagnostic_period: 1.0

@@ -86,6 +86,8 @@ def controllers(s: Settings) -> Dict[str, Any]:
         "wheel_separation": s.wheel_separation,
         "wheel_separation_multiplier": s.wheel_separation_multiplier,
         "wheel_radius": s.wheel_diameter / 2.0,
+        "left_wheel_radius_multiplier": s.left_wheel_radius_multiplier,
+        "right_wheel_radius_multiplier": s.right_wheel_radius_multiplier,
         "odom_frame_id": s.odom_frame, "base_frame_id": s.base_frame,
         "pose_covariance_diagonal": list(s.pose_covariance_diagonal),
         "twist_covariance_diagonal": list(s.twist_covariance_diagonal),

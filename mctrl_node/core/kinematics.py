@@ -2,14 +2,20 @@
 
 No ROS here. Motor RPM -> gearbox -> wheel of ``wheel_diameter`` (docs/protocol.md
 section 6); the two sides ``wheel_separation * wheel_separation_multiplier`` apart (the
-multiplier corrects for skid-steer slip in turns).
+multiplier corrects for skid-steer slip in turns); each side's wheels of radius
+``wheel_diameter / 2`` times its radius multiplier (diff_drive_controller's
+``left_wheel_radius_multiplier`` and ``right_wheel_radius_multiplier``: UMBmark's
+left/right diameter correction). Pairs here are physical (left, right); ``wired`` turns
+them into the addresses' order (100, 101).
 """
 from __future__ import annotations
 
 import math
-from typing import NamedTuple, Tuple
+from typing import NamedTuple, Tuple, TypeVar
 
 from . import chassis
+
+T = TypeVar("T")
 
 
 class Geometry(NamedTuple):
@@ -20,6 +26,8 @@ class Geometry(NamedTuple):
     wheel_separation: float = chassis.WHEEL_SEPARATION
     wheel_separation_multiplier: float = chassis.WHEEL_SEPARATION_MULTIPLIER
     mm_per_count: float = chassis.MM_PER_COUNT
+    left_radius_multiplier: float = 1.0
+    right_radius_multiplier: float = 1.0
 
     @property
     def track(self) -> float:
@@ -34,17 +42,26 @@ class Geometry(NamedTuple):
         """Motor RPM per side (left, right) for forward speed v (m/s) and turn rate w (rad/s)."""
         half = w * self.track / 2.0
         k = 60.0 / self.m_per_motor_rev
-        return (v - half) * k, (v + half) * k
+        return ((v - half) * k / self.left_radius_multiplier,
+                (v + half) * k / self.right_radius_multiplier)
 
     def twist_for(self, left_rpm: float, right_rpm: float) -> Tuple[float, float]:
         """Inverse of rpm_for."""
         k = self.m_per_motor_rev / 60.0
-        vl, vr = left_rpm * k, right_rpm * k
+        vl = left_rpm * k * self.left_radius_multiplier
+        vr = right_rpm * k * self.right_radius_multiplier
         return (vl + vr) / 2.0, (vr - vl) / self.track
 
     def wheel_speed(self, rpm: float) -> float:
-        """Wheel surface speed in m/s at a motor speed."""
-        return rpm * self.m_per_motor_rev / 60.0
+        """The fastest wheel's surface speed in m/s at a motor speed."""
+        scale = max(self.left_radius_multiplier, self.right_radius_multiplier)
+        return rpm * self.m_per_motor_rev / 60.0 * scale
+
+
+def wired(pair: Tuple[T, T], swap_sides: bool) -> Tuple[T, T]:
+    """Physical (left, right) as the addresses' (100, 101), and back: the same swap both
+    ways, when address 100 drives the right side."""
+    return (pair[1], pair[0]) if swap_sides else pair
 
 
 class Limits(NamedTuple):

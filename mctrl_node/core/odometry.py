@@ -17,6 +17,10 @@ READ_LATENESS = 0.25    # s
 #: Velocities are the travel over the last frames spanning at least this long (frames
 #: read together are 0 s apart; one arrival gap alone would give spikes).
 VELOCITY_WINDOW = 0.1   # s
+#: The encoder field (LF RF LB RB of the frame) of each physical wheel, as wired and
+#: with the sides swapped (address 100's wheels on the right).
+STRAIGHT = (0, 1, 2, 3)
+SWAPPED = (1, 0, 3, 2)
 
 
 class OdomState(NamedTuple):
@@ -40,16 +44,22 @@ class Odometry:
     """Dead reckoning from the four encoder counts of each feedback frame.
 
     A count's delta is the difference modulo 2^32 read as int32, so the wrap changes
-    nothing. Each side's travel is the mean of its front and back wheel; the direction
-    arguments are applied, so forward is forward. A delta implying more than twice the
-    possible wheel speed (over its arrival gap plus ``READ_LATENESS``) is dropped and
-    counted, not integrated. Velocities are taken over ``VELOCITY_WINDOW``.
+    nothing. Each side's travel is the mean of its front and back wheel times its radius
+    multiplier; the direction arguments are applied (to the wheels of their address), so
+    forward is forward, and with ``swap_sides`` the wheels of address 100 are the right
+    side's (wheel positions and velocities are in the physical LF RF LB RB order). A
+    delta implying more than twice the possible wheel speed (over its arrival gap plus
+    ``READ_LATENESS``) is dropped and counted, not integrated. Velocities are taken over
+    ``VELOCITY_WINDOW``; ``wheel_rate`` is each wheel's over the last frame alone (the
+    stall rule's: it must not wait for a window to notice a wheel that stopped).
     """
 
     def __init__(self, geometry: Geometry, *, left_dir: int = 1, right_dir: int = 1,
-                 max_rpm: float = protocol.RPM_MAX) -> None:
+                 max_rpm: float = protocol.RPM_MAX, swap_sides: bool = False) -> None:
         self.geo = geometry
         self.dirs = (left_dir, right_dir, left_dir, right_dir)
+        #: The encoder field of each physical wheel, LF RF LB RB.
+        self.fields = SWAPPED if swap_sides else STRAIGHT
         self.max_wheel_speed = geometry.wheel_speed(max_rpm)
         self.dropped = 0
         self._last: Optional[Sequence[int]] = None
@@ -64,6 +74,7 @@ class Odometry:
         self.v = self.w = 0.0
         self.wheel_pos: List[float] = [0.0, 0.0, 0.0, 0.0]
         self.wheel_vel: List[float] = [0.0, 0.0, 0.0, 0.0]
+        self.wheel_rate: List[float] = [0.0, 0.0, 0.0, 0.0]
         self._window.clear()
 
     def update(self, counts: Sequence[int], t: float) -> Optional[OdomState]:
@@ -73,14 +84,16 @@ class Odometry:
         last_t, self._last_t = self._last_t, t
         if last is None:
             return None
-        m = self.geo.mm_per_count / 1000.0
-        d = [protocol.encoder_delta(c, p) * m * s for c, p, s in zip(counts, last, self.dirs)]
+        geo = self.geo
+        m = geo.mm_per_count / 1000.0
+        raw = [protocol.encoder_delta(c, p) * m * s for c, p, s in zip(counts, last, self.dirs)]
         limit = 2.0 * self.max_wheel_speed * (max(t - last_t, 0.0) + READ_LATENESS) + 2.0 * m
-        if any(abs(x) > limit for x in d):
+        if any(abs(x) > limit for x in raw):
             self.dropped += 1
             return None
-        dl = (d[0] + d[2]) / 2.0
-        dr = (d[1] + d[3]) / 2.0
+        d = raw if self.fields is STRAIGHT else [raw[i] for i in self.fields]
+        dl = (d[0] + d[2]) / 2.0 * geo.left_radius_multiplier
+        dr = (d[1] + d[3]) / 2.0 * geo.right_radius_multiplier
         ds = (dl + dr) / 2.0
         dth = (dr - dl) / self.geo.track
         mid = self.theta + dth / 2.0
@@ -90,8 +103,11 @@ class Odometry:
         self._travel += ds
         self._heading += dth
         radius = self.geo.wheel_diameter / 2.0
+        gap = t - last_t
         for i in range(4):
             self.wheel_pos[i] += d[i] / radius
+            if gap > 0.0:
+                self.wheel_rate[i] = d[i] / radius / gap
         self._velocities(t)
         return self.state()
 

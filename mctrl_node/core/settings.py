@@ -29,8 +29,6 @@ POSITIONAL = ("port", "baud", "left_dir", "right_dir")
 #: Safe to change while the node runs (ROS 2: ``ros2 param set``); the rest need a restart.
 LIVE = ("max_rpm", "cmd_timeout", "max_linear_velocity", "max_angular_velocity",
         "max_linear_acceleration", "max_angular_acceleration")
-#: Private parameters read by libraries we use, not unknown to us.
-FOREIGN_PARAMS = frozenset({"diagnostic_period"})
 BATTERY_CHEMISTRIES = ("Li-ion", "LiPo", "LiFe", "LiMn", "NiMH", "NiCd", "unknown")
 
 
@@ -174,6 +172,8 @@ class Settings:
     baud: int = param(protocol.BAUD_DEFAULT, baud, "baud", "baud rate, 8N1")
     left_dir: int = param(1, direction, "", "1 = left side as commanded, -1 (or 0) = inverted")
     right_dir: int = param(1, direction, "", "1 = right side as commanded, -1 (or 0) = inverted")
+    swap_sides: bool = param(False, flag, "", "true: address 100 drives the right side "
+                             "(mctrl-tool commission finds it; CtrlCmd stays raw)")
     feedback_length_bytes: Tuple[int, ...] = param(
         sorted(protocol.FEEDBACK_LENGTH_BYTES), byte_list, "",
         "feedback length bytes accepted (the manual says 0x2D = 45, its table implies 49)")
@@ -188,6 +188,11 @@ class Settings:
     rear_bumper: bool = param(True, flag, "", "enable the controller's rear bumper sensor")
     idle_mode: str = param("brake", one_of("brake", "free"), "",
                            "a side at 0 RPM: brake (motor state Stop) or free (coast)")
+    stall_rpm: int = param(300, rpm_limit, "RPM", "stall rule: a side commanded at least this "
+                           "fast (motor RPM) is watched")
+    stall_timeout: float = param(1.0, non_negative, "s", "a wheel below a quarter of its "
+                                 "side's command this long: stop until zero or clear_fault; "
+                                 "0 = off")
     # chassis geometry (docs/protocol.md section 6)
     wheel_diameter: float = param(chassis.WHEEL_DIAMETER, positive, "m", "wheel diameter")
     gear_ratio: float = param(chassis.GEAR_RATIO, positive, "",
@@ -197,6 +202,10 @@ class Settings:
     wheel_separation_multiplier: float = param(
         chassis.WHEEL_SEPARATION_MULTIPLIER, positive, "",
         "skid-steer slip correction of the separation")
+    left_wheel_radius_multiplier: float = param(
+        1.0, positive, "", "left wheels' radius correction (UMBmark: mctrl-tool calibrate)")
+    right_wheel_radius_multiplier: float = param(
+        1.0, positive, "", "right wheels' radius correction (UMBmark: mctrl-tool calibrate)")
     mm_per_count: float = param(chassis.MM_PER_COUNT, positive, "mm",
                                 "wheel travel per encoder count")
     # the model's shape (robot_description, docs/description.md); odometry needs none
@@ -237,6 +246,7 @@ class Settings:
     battery_error_percentage: float = param(15.0, percentage, "%", "diagnostics ERROR below this")
     feedback_timeout: float = param(0.5, positive, "s",
                                     "no valid feedback for this long with the port open: ERROR")
+    diagnostic_period: float = param(1.0, positive, "s", "period of /diagnostics")
     # field records
     capture: str = param("", text, "", "record every byte both ways to this file "
                          "(docs/capture.md); empty = off")
@@ -288,4 +298,4 @@ def make_settings(params: Dict[str, Any], args: Dict[str, Any]) -> Settings:
 
 def unknown(params: Dict[str, Any]) -> List[str]:
     """Private parameters that nothing here reads: typos, most likely."""
-    return sorted(k for k in params if k not in PARAM_NAMES and k not in FOREIGN_PARAMS)
+    return sorted(k for k in params if k not in PARAM_NAMES)

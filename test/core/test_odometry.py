@@ -118,3 +118,26 @@ def test_reset_zeroes_the_pose_and_keeps_counting_from_here() -> None:
     last = drive(odo, frames, [i / 20.0 for i in range(10, 21)])[-1]
     assert last is not None and last.x == pytest.approx(0.25, abs=2 * MM)
     assert last.wheel_pos[0] == pytest.approx(0.25 / (GEO.wheel_diameter / 2.0), rel=1e-2)
+
+
+def test_swapped_sides_read_address_100s_wheels_as_the_right_side() -> None:
+    """swap_sides: fields LF/LB (address 100) are the right wheels; the directions stay
+    the addresses'; joint positions come out in the physical order."""
+    odo = Odometry(GEO, swap_sides=True, left_dir=-1)
+    a100, a101 = -0.4, 0.2     # address 100's wheels count backward: left_dir -1 turns them
+    frames = [[round(a100 * i / 10 / MM), round(a101 * i / 10 / MM)] * 2 for i in range(11)]
+    last = drive(odo, frames, [i / 10.0 for i in range(11)])[-1]
+    # physical right travelled +0.4 m, physical left +0.2 m: forward, turning left
+    assert last.x > 0 and last.theta == pytest.approx((0.4 - 0.2) / GEO.track, rel=1e-3)
+    radius = GEO.wheel_diameter / 2.0
+    assert last.wheel_pos[0] == pytest.approx(0.2 / radius, rel=1e-3)     # LF: address 101
+    assert last.wheel_pos[1] == pytest.approx(0.4 / radius, rel=1e-3)     # RF: address 100
+
+
+def test_radius_multipliers_scale_each_sides_travel_not_the_wheel_angle() -> None:
+    geo = GEO._replace(left_radius_multiplier=1.01, right_radius_multiplier=0.99)
+    odo = Odometry(geo)
+    last = drive(odo, straight(0.5, 20.0, 20), [i / 20.0 for i in range(21)])[-1]
+    assert last.x == pytest.approx(0.5, rel=1e-3)              # the mean of 1.01 and 0.99
+    assert last.theta == pytest.approx((0.99 - 1.01) * 0.5 / geo.track, rel=1e-3)
+    assert last.wheel_pos[0] == pytest.approx(last.wheel_pos[1])  # both turned alike
