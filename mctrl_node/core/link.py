@@ -212,11 +212,14 @@ class SerialLink:
             self._close_port()
         return sent
 
-    stop = close
-
     @property
     def connected(self) -> bool:
         return self.connected_since is not None
+
+    def heard_at(self) -> Optional[float]:
+        """Since when silence counts: the last valid frame, else the opening (None: closed)."""
+        since, last = self.connected_since, self.stats.last_frame_time
+        return None if since is None else since if last is None else last
 
     @property
     def closed(self) -> bool:

@@ -1,11 +1,12 @@
 """Drive: which frame a command means at a moment, without ROS, a port or a thread."""
 from __future__ import annotations
 
+import math
 from typing import Tuple
 
 import pytest
 
-from mctrl_node.core import kinematics
+from mctrl_node.core import kinematics, motion
 from mctrl_node.core import protocol as p
 from mctrl_node.core.command import Drive
 from mctrl_node.core.ramp import RAMP_STEP, AccelerationRamp
@@ -91,10 +92,35 @@ def test_held_sends_braked_stops_and_forgets_the_command() -> None:
     d.set_wheel_rpm(300, 300, stamp=1.0)
     d.set_held(True)
     assert d.frame(1.1, 0.0) == d.stop_frame() == p.stop_frame()   # braked, not free
+    assert d.set_wheel_rpm(10, 10, 1.12) == motion.INACTIVE == d.gate.refusal()
     d.set_enabled(False, 1.15)
     assert d.frame(1.2, 0.0) == p.stop_frame()                     # held wins over coast
+    assert d.set_body_velocity(0.1, 0.0, 1.18) == motion.INACTIVE  # the first reason
     d.set_enabled(True, 1.2)
     d.set_held(False)
     assert sides(d.frame(1.3, 0.0)) == (0, 0)                      # the 300 is gone
-    assert d.set_body_velocity(0.2, 0.0, 1.4, source="joint_commands")
+    assert d.set_body_velocity(math.nan, 0.0, 1.35) == motion.NOT_FINITE
+    assert d.set_body_velocity(0.2, 0.0, 1.4, source="joint_commands") is None
     assert d.source == "joint_commands" and sides(d.frame(1.5, 0.0))[0] > 0
+
+
+def test_swapped_sides_send_a_body_velocitys_left_rpm_to_address_101() -> None:
+    geo = kinematics.Geometry()
+    d = Drive(geometry=geo, swap_sides=True, left_dir=-1)
+    d.set_body_velocity(0.0, 1.0, stamp=1.0)          # turn left: the left side backward
+    left, right = geo.rpm_for(0.0, 1.0)
+    a100, a101 = sides(d.frame(1.2, 0.0))
+    assert (a100, a101) == (-round(right), round(left))  # 100 = right side, left_dir on 100
+
+
+def test_swapped_sides_leave_ctrlcmd_on_the_raw_addresses() -> None:
+    d = Drive(swap_sides=True)
+    d.set_wheel_rpm(300, -200, stamp=1.0)
+    assert sides(d.frame(1.1, 0.0)) == (300, -200)
+
+
+def test_radius_multipliers_are_inverse_in_rpm_for_and_twist_for() -> None:
+    geo = kinematics.Geometry(left_radius_multiplier=1.02, right_radius_multiplier=0.97)
+    left, right = geo.rpm_for(0.5, 0.3)
+    assert left < kinematics.Geometry().rpm_for(0.5, 0.3)[0]  # a bigger wheel turns slower
+    assert geo.twist_for(left, right) == pytest.approx((0.5, 0.3))

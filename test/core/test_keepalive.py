@@ -81,7 +81,8 @@ def test_wall_clock_jump_changes_nothing() -> None:
     """Keepalive and timeout run on time.monotonic(): a jumping time.time() is ignored."""
     wire = Wire()
     d = Drive(cmd_timeout=0.4)
-    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=20.0)
+    rate = 20.0
+    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=rate)
     real_time = time.time
     start = time.monotonic()
 
@@ -101,7 +102,8 @@ def test_wall_clock_jump_changes_nothing() -> None:
                                           for _, f in wire.since(t0 + 0.4)), 1.5)
             frames = wire.since(t0 + 0.05)
             running = [t for t, f in frames if sides(f) == (100, 100)]
-            assert running and max(running) < t0 + 0.4
+            # the writer's clock reads before the wire's: half a tick of slack, not a tick
+            assert running and max(running) < t0 + 0.4 + 0.5 / rate
         finally:
             w.stop()
 
