@@ -24,7 +24,6 @@
   <depend>std_msgs</depend>
   <depend condition="$ROS_VERSION != 2">rospy</depend>
   <exec_depend condition="$ROS_VERSION != 2">rosgraph</exec_depend>
-  <exec_depend condition="$ROS_VERSION != 2">diagnostic_updater</exec_depend>
   <exec_depend condition="$ROS_VERSION != 2">roslaunch</exec_depend>
   <exec_depend condition="$ROS_VERSION == 2">rclpy</exec_depend>
   <exec_depend condition="$ROS_VERSION == 2">rcl_interfaces</exec_depend>

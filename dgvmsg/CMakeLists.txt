@@ -16,6 +16,7 @@ if("$ENV{ROS_VERSION}" STREQUAL "2")
     "${CMAKE_CURRENT_SOURCE_DIR}/ros2:msg/DriverVelocity.msg"
     "${CMAKE_CURRENT_SOURCE_DIR}/ros2:msg/Encounter.msg"
     "${CMAKE_CURRENT_SOURCE_DIR}/ros2:msg/EncounterV.msg"
+    "${CMAKE_CURRENT_SOURCE_DIR}/ros2:msg/MotionState.msg"
     DEPENDENCIES std_msgs builtin_interfaces)
   install(FILES mapping_rules.yaml DESTINATION share/${PROJECT_NAME})
   ament_export_dependencies(rosidl_default_runtime)
@@ -31,6 +32,7 @@ add_message_files(
   DriverVelocity.msg
   Encounter.msg
   EncounterV.msg
+  MotionState.msg
 )
 
 generate_messages(DEPENDENCIES std_msgs)

@@ -32,3 +32,12 @@
   ros2_message_name: 'EncounterV'
   fields_1_to_2:
     cnt: 'cnt'
+- ros1_package_name: 'dgvmsg'
+  ros1_message_name: 'MotionState'
+  ros2_package_name: 'dgvmsg'
+  ros2_message_name: 'MotionState'
+  fields_1_to_2:
+    header: 'header'
+    can_move: 'can_move'
+    reasons: 'reasons'
+    detail: 'detail'

@@ -21,6 +21,11 @@ VENDOR_FIELDS = {
                   ("uint32", "encounter"), ("uint16", "DrivStatus")],
     "EncounterV": [("dgvmsg/Encounter[]", "cnt")],
 }
+#: Ours, beside the vendor's (their MD5 sums stay the vendor's).
+OWN_FIELDS = {
+    "MotionState": [("std_msgs/Header", "header"), ("bool", "can_move"),
+                    ("string[]", "reasons"), ("string", "detail")],
+}
 
 
 @pytest.mark.parametrize("msg_type,md5", sorted(VENDOR_MD5.items()))
@@ -32,17 +37,16 @@ def test_message_md5_sums_equal_the_vendors(msg_type: str, md5: str) -> None:
     assert out.stdout.strip() == md5
 
 
-@pytest.mark.parametrize("name", sorted(VENDOR_FIELDS))
-def test_message_fields_are_the_vendors(name: str) -> None:
+@pytest.mark.parametrize("name", sorted(dict(VENDOR_FIELDS, **OWN_FIELDS)))
+def test_message_fields_are_the_vendors_and_ours(name: str) -> None:
     import dgvmsg.msg
     cls = getattr(dgvmsg.msg, name)
-    assert list(zip(cls._slot_types, cls.__slots__)) == [
-        (t.replace("std_msgs/Header", "std_msgs/Header"), f) for t, f in VENDOR_FIELDS[name]]
+    assert list(zip(cls._slot_types, cls.__slots__)) == dict(VENDOR_FIELDS, **OWN_FIELDS)[name]
 
 
-def test_exactly_four_messages() -> None:
+def test_the_vendors_four_messages_and_ours() -> None:
     assert sorted(os.listdir(os.path.join(ROOT, "dgvmsg", "msg"))) == \
-        sorted(n + ".msg" for n in VENDOR_FIELDS)
+        sorted(n + ".msg" for n in dict(VENDOR_FIELDS, **OWN_FIELDS))
 
 
 def test_runtime_code_runs_on_python_3_8() -> None:
@@ -96,7 +100,7 @@ def test_config_yaml_lists_every_parameter_with_its_default() -> None:
         text = f.read()
     data = yaml.safe_load(text)
     want = {k: list(v) if isinstance(v, tuple) else v for k, v in settings.defaults().items()}
-    assert set(data) == set(want) | settings.FOREIGN_PARAMS
+    assert set(data) == set(want)
     for name, value in want.items():
         assert data[name] == value, name
     # every parameter has a comment line above it
