@@ -3,15 +3,18 @@
 Each ``new_*`` function fills what stays the same in a message object it is handed (a
 rospy or an rclpy one: the field and constant names of nav_msgs, sensor_msgs and
 geometry_msgs are the same on both); the ``*_fields`` lists name the numbers that change
-per frame, which ``packed.Template`` rewrites in the serialized message. Every float
-field gets a float: rclpy refuses an int there.
+per frame, which ``packed.Template`` rewrites in the serialized message, and the
+``*_values`` beside each give them their values by the same names. Every float field
+gets a float: rclpy refuses an int there.
 """
 from __future__ import annotations
 
 import math
-from typing import Any, List, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from ..core import chassis, protocol
+from ..core.motion import MotionState
+from ..core.odometry import OdomState
 from ..core.settings import Settings
 
 NAN = float("nan")
@@ -118,46 +121,100 @@ def new_joints(j: Any, s: Settings) -> Any:
     return j
 
 
-# --- what changes per frame: each message's numbers, in the order they are serialized ---
+def motion_state(m: Any, state: MotionState, stamp: Any, s: Settings) -> Any:
+    """dgvmsg/MotionState: can_move, the reason keys, the line for a person."""
+    m.header.stamp = stamp
+    m.header.frame_id = s.base_frame
+    m.can_move = state.can_move
+    m.reasons = list(state.reasons)
+    m.detail = state.detail
+    return m
+
+
+# --- what changes per frame: each message's numbers by name, and their values ---------
 #: A generation's stamp: its two field names and struct codes (ROS 1 secs/nsecs uint32,
 #: ROS 2 sec int32 / nanosec uint32).
 Stamp = Tuple[Tuple[str, str], Tuple[str, str]]
+#: What ``packed.Template.fill`` takes: each number's value by its name.
+Values = Dict[str, Any]
+SEQ, SEC, NSEC = "seq", "sec", "nsec"
+WHEELS = range(len(chassis.WHEEL_ADDRS))
 
 
-def stamp_fields(prefix: str, stamp: Stamp) -> List[Tuple[str, str]]:
-    return [(prefix + "." + name, code) for name, code in stamp]
+def header_fields(prefix: str, stamp: Stamp, seq: bool) -> List[Tuple[str, str, str]]:
+    """A header's numbers: ROS 1's seq (when ``seq``) and the stamp."""
+    (sec, sec_code), (nsec, nsec_code) = stamp
+    return (([(prefix + ".seq", "I", SEQ)] if seq else []) +
+            [(prefix + ".stamp." + sec, sec_code, SEC),
+             (prefix + ".stamp." + nsec, nsec_code, NSEC)])
 
 
-def encounter_fields(stamp: Stamp, status_field: str, seq: bool) -> List[Tuple[str, str]]:
-    """DriverEncounterS: per wheel the header's seq (ROS 1) and stamp, ``now``, the count
-    and the driver status."""
-    out: List[Tuple[str, str]] = []
-    for k in range(len(chassis.WHEEL_ADDRS)):
+def encounter_fields(stamp: Stamp, status_field: str, seq: bool) -> List[Tuple[str, str, str]]:
+    """DriverEncounterS: per wheel the header (one seq and stamp for all four), ``now``
+    (the same stamp), the count and the driver status."""
+    (sec, sec_code), (nsec, nsec_code) = stamp
+    out: List[Tuple[str, str, str]] = []
+    for k in WHEELS:
         e = "cnt[{}]".format(k)
-        out += [(e + ".header.seq", "I")] if seq else []
-        out += stamp_fields(e + ".header.stamp", stamp) + stamp_fields(e + ".now", stamp)
-        out += [(e + ".encounter", "I"), (e + "." + status_field, "H")]
+        out += header_fields(e + ".header", stamp, seq)
+        out += [(e + ".now." + sec, sec_code, SEC), (e + ".now." + nsec, nsec_code, NSEC),
+                (e + ".encounter", "I", "encounter{}".format(k)),
+                (e + "." + status_field, "H", "status{}".format(k))]
     return out
 
 
-def odometry_fields(stamp: Stamp, seq: bool) -> List[Tuple[str, str]]:
-    """nav_msgs/Odometry: stamp, x, y, yaw's z and w, v, w (frames, covariances fixed)."""
-    return (([("header.seq", "I")] if seq else []) + stamp_fields("header.stamp", stamp) +
-            [("pose.pose.position.x", "d"), ("pose.pose.position.y", "d"),
-             ("pose.pose.orientation.z", "d"), ("pose.pose.orientation.w", "d"),
-             ("twist.twist.linear.x", "d"), ("twist.twist.angular.z", "d")])
+def encounter_values(seq: Optional[int], sec: int, nsec: int,
+                     fb: protocol.Feedback) -> Values:
+    """``encounter_fields``' values for one frame (``seq`` None on ROS 2)."""
+    e, lost = fb.encoders, fb.driver_lost
+    return {SEQ: seq, SEC: sec, NSEC: nsec,
+            "encounter0": e[0], "encounter1": e[1], "encounter2": e[2], "encounter3": e[3],
+            "status0": 1 if lost[0] else 0, "status1": 1 if lost[1] else 0,
+            "status2": 1 if lost[2] else 0, "status3": 1 if lost[3] else 0}
 
 
-def transform_fields(stamp: Stamp) -> List[Tuple[str, str]]:
-    """tf2_msgs/TFMessage of odom -> base: stamp, x, y, yaw's z and w."""
+#: nav_msgs/Odometry's numbers after the header (frames and covariances stay).
+ODOMETRY = (("pose.pose.position.x", "d", "x"), ("pose.pose.position.y", "d", "y"),
+            ("pose.pose.orientation.z", "d", "qz"), ("pose.pose.orientation.w", "d", "qw"),
+            ("twist.twist.linear.x", "d", "v"), ("twist.twist.angular.z", "d", "w"))
+
+
+def odometry_fields(stamp: Stamp, seq: bool) -> List[Tuple[str, str, str]]:
+    """nav_msgs/Odometry: the header, x, y, yaw's z and w, v, w."""
+    return header_fields("header", stamp, seq) + list(ODOMETRY)
+
+
+def odometry_values(seq: Optional[int], sec: int, nsec: int, st: OdomState,
+                    q: Tuple[float, float]) -> Values:
+    """``odometry_fields``' values for one pose; ``q``: its yaw's (z, w)."""
+    return {SEQ: seq, SEC: sec, NSEC: nsec, "x": st.x, "y": st.y, "qz": q[0], "qw": q[1],
+            "v": st.v, "w": st.w}
+
+
+def transform_fields(stamp: Stamp) -> List[Tuple[str, str, str]]:
+    """tf2_msgs/TFMessage of odom -> base: the stamp, x, y, yaw's z and w."""
     t = "transforms[0]"
-    return stamp_fields(t + ".header.stamp", stamp) + [
-        (t + ".transform.translation.x", "d"), (t + ".transform.translation.y", "d"),
-        (t + ".transform.rotation.z", "d"), (t + ".transform.rotation.w", "d")]
+    return header_fields(t + ".header", stamp, False) + [
+        (t + ".transform.translation.x", "d", "x"), (t + ".transform.translation.y", "d", "y"),
+        (t + ".transform.rotation.z", "d", "qz"), (t + ".transform.rotation.w", "d", "qw")]
 
 
-def joint_fields(stamp: Stamp, seq: bool, count: int) -> List[Tuple[str, str]]:
-    """sensor_msgs/JointState: stamp, each wheel's position (rad), then velocity (rad/s)."""
-    return (([("header.seq", "I")] if seq else []) + stamp_fields("header.stamp", stamp) +
-            [("position[{}]".format(i), "d") for i in range(count)] +
-            [("velocity[{}]".format(i), "d") for i in range(count)])
+def transform_values(sec: int, nsec: int, st: OdomState, q: Tuple[float, float]) -> Values:
+    """``transform_fields``' values for one pose; ``q``: its yaw's (z, w)."""
+    return {SEC: sec, NSEC: nsec, "x": st.x, "y": st.y, "qz": q[0], "qw": q[1]}
+
+
+def joint_fields(stamp: Stamp, seq: bool, count: int) -> List[Tuple[str, str, str]]:
+    """sensor_msgs/JointState: the header, each wheel's position (rad) and velocity
+    (rad/s)."""
+    return (header_fields("header", stamp, seq) +
+            [("position[{}]".format(i), "d", "position{}".format(i)) for i in range(count)] +
+            [("velocity[{}]".format(i), "d", "velocity{}".format(i)) for i in range(count)])
+
+
+def joint_values(seq: Optional[int], sec: int, nsec: int, st: OdomState) -> Values:
+    """``joint_fields``' values for one pose (four wheels, LF RF LB RB)."""
+    p, v = st.wheel_pos, st.wheel_vel
+    return {SEQ: seq, SEC: sec, NSEC: nsec,
+            "position0": p[0], "position1": p[1], "position2": p[2], "position3": p[3],
+            "velocity0": v[0], "velocity1": v[1], "velocity2": v[2], "velocity3": v[3]}

@@ -9,18 +9,25 @@ each number that changes: found once by serializing sentinel values, so the layo
 (ROS 1's packed little-endian, ROS 2's aligned CDR) is never written down here. Per
 frame: one ``struct.pack_into`` and a copy of the bytes, which rclpy publishes as a
 serialized message and rospy writes as a message's ``serialize()`` would.
+
+Each number has a name, and ``fill`` takes the values by name: a field added to a
+message's layout is a name its caller must give (a KeyError at the first frame, not a
+shift of every value after it), and the order of the layout is the serializer's, found
+here, never the author's to keep. (Measured: a dict literal of the values and one
+``itemgetter`` cost what the positional list did.)
 """
 from __future__ import annotations
 
 import struct
-from typing import Any, Callable, List, Sequence, Tuple
+from operator import itemgetter
+from typing import Any, Callable, List, Mapping, Sequence, Tuple
 
 #: Sentinels whose every byte is non-zero, so that they are found where they are put.
 SENTINELS = {"d": 1.234567890123e-250, "i": 0x5B4C3D2E, "I": 0x5B4C3D2E, "H": 0x5B4C,
              "q": 0x5B4C3D2E1F607182}
 #: The numbers of a template: (attribute path such as ``cnt[2].header.stamp.sec``,
-#: struct code).
-Fields = Sequence[Tuple[str, str]]
+#: struct code, the name its value is given by; several paths may share a name).
+Fields = Sequence[Tuple[str, str, str]]
 
 
 class LayoutError(ValueError):
@@ -63,8 +70,8 @@ class Template:
     def __init__(self, msg: Any, fields: Fields, serialize: Callable[[Any], bytes]) -> None:
         base = serialize(msg)
         self._buf = bytearray(base)
-        offsets: List[int] = []
-        for path, code in fields:
+        placed: List[Tuple[int, str, str]] = []
+        for path, code, name in fields:
             kept = get_field(msg, path)
             if isinstance(kept, bool) or not isinstance(kept, (int, float)):
                 raise LayoutError("{} is not a number".format(path))
@@ -72,16 +79,22 @@ class Template:
             set_field(msg, path, sentinel)
             marked = serialize(msg)
             set_field(msg, path, kept)
-            offsets.append(_offset(base, marked, struct.pack("<" + code, sentinel), path))
-        if offsets != sorted(offsets):
-            raise LayoutError("fields must be listed in the order they are serialized")
-        self._runs = runs(offsets, [code for _, code in fields])
+            placed.append((_offset(base, marked, struct.pack("<" + code, sentinel), path),
+                           code, name))
+        placed.sort()
+        #: The names ``fill`` takes, each once.
+        self.names = frozenset(name for _, _, name in placed)
+        names = [name for _, _, name in placed]
+        self._values = itemgetter(*names) if len(names) > 1 else lambda v: (v[names[0]],)
+        self._runs = runs([at for at, _, _ in placed], [code for _, code, _ in placed])
 
-    def fill(self, *values: Any) -> bytes:
-        """The serialized message with ``values`` in the fields, in their order."""
+    def fill(self, values: Mapping[str, Any]) -> bytes:
+        """The serialized message with each field's value, taken from ``values`` by the
+        field's name (a name missing: KeyError; values no field names are not used)."""
+        ordered = self._values(values)
         buf = self._buf
         for pack, at, first, last in self._runs:
-            pack(buf, at, *values[first:last])
+            pack(buf, at, *ordered[first:last])
         return bytes(buf)
 
 

@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import random
 import struct
-from typing import Any, Callable, List, Tuple
+from typing import Any, Callable, Dict, List, Tuple
 
 import pytest
 
 from helpers import ROS2
 from mctrl_node.common import messages, packed
+from mctrl_node.core.odometry import OdomState
 from mctrl_node.core.settings import make_settings
 
 RUNS = 200
@@ -36,7 +37,7 @@ def value(code: str, rng: random.Random) -> Any:
     return rng.choice([low, high, 0, rng.randint(low, high)])
 
 
-def kinds() -> List[Tuple[str, Callable[[], Any], List[Tuple[str, str]]]]:
+def kinds() -> List[Tuple[str, Callable[[], Any], List[Tuple[str, str, str]]]]:
     t = types()
     s = make_settings({"frame_id": "r2/base_link", "odom_frame": "r2/odom",
                        "joint_names": ["a", "bb", "ccc", "dddd"]}, {})
@@ -60,11 +61,13 @@ def test_a_template_is_the_serializers_own_bytes(kind: int) -> None:
     template = packed.Template(make(), fields, t.serialize)
     rng = random.Random(20261218 + kind)
     for _ in range(RUNS):
-        values = [value(code, rng) for _, code in fields]
+        values: Dict[str, Any] = {}
+        for _, code, key in fields:
+            values.setdefault(key, value(code, rng))
         msg = make()
-        for (path, _), v in zip(fields, values):
-            packed.set_field(msg, path, v)
-        assert same(template.fill(*values), msg), (name, values)
+        for path, _, key in fields:
+            packed.set_field(msg, path, values[key])
+        assert same(template.fill(values), msg), (name, values)
 
 
 def same(data: bytes, msg: Any) -> bool:
@@ -78,11 +81,27 @@ def same(data: bytes, msg: Any) -> bool:
 
 def test_a_field_that_is_not_a_fixed_number_is_refused() -> None:
     t = types()
-    with pytest.raises(packed.LayoutError):
-        packed.Template(t.Odometry(), [("pose.pose.position.y", "d"),
-                                       ("pose.pose.position.x", "d")], t.serialize)
     with pytest.raises(packed.LayoutError):       # a string's length changes the layout
-        packed.Template(t.Odometry(), [("child_frame_id", "d")], t.serialize)
+        packed.Template(t.Odometry(), [("child_frame_id", "d", "id")], t.serialize)
+
+
+def test_a_field_added_to_a_layout_is_asked_for_by_name_and_shifts_nothing() -> None:
+    """twist.linear.y, added at the end of odometry's list, is serialized between
+    linear.x and angular.z: nothing after it moves, and leaving it out is said."""
+    t = types()
+    s = make_settings({}, {})
+    fields = messages.odometry_fields(t.stamp, t.header_seq)
+    more = fields + [("twist.twist.linear.y", "d", "vy")]
+    template = packed.Template(messages.new_odometry(t.Odometry(), s), more, t.serialize)
+    st = OdomState(1.5, -2.0, 0.3, 0.25, -0.5, (0.0,) * 4, (0.0,) * 4)
+    values = messages.odometry_values(7, 12, 34, st, messages.yaw_quaternion(st.theta))
+    with pytest.raises(KeyError):            # the new field's value not given: said
+        template.fill(values)
+    msg = messages.new_odometry(t.Odometry(), s)
+    for path, _, key in more:
+        packed.set_field(msg, path, dict(values, vy=0.5)[key])
+    assert same(template.fill(dict(values, vy=0.5)), msg)
+    assert msg.twist.twist.angular.z == -0.5 and msg.pose.pose.position.y == -2.0
 
 
 def test_runs_of_adjacent_numbers_are_one_pack_each() -> None:
