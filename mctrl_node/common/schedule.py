@@ -68,7 +68,7 @@ class Schedule:
 
     def _stale_at(self) -> float:
         """When the link turns ERROR for silence if no frame comes (inf: it is not OK)."""
-        heard = self.tasks.heard_at()
+        heard = self.tasks.link.heard_at()
         if self.level != OK or heard is None:
             return float("inf")
         return heard + self.feedback_timeout + STALE_MARGIN

@@ -8,20 +8,23 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Callable, List, Optional, Tuple
+from typing import Any, Callable, List, NamedTuple, Optional, Tuple
 
 from ..core import chassis, protocol
 from ..core.command import SOURCE_NONE, Drive
 from ..core.link import SerialLink
+from ..core.motion import FAULTS, MotionState
 from ..core.odometry import Odometry
 from ..core.settings import Settings
 
 OK, WARN, ERROR = 0, 1, 2
 #: The statuses, in the order they are published.
 NAMES = ("serial link", "motor drivers", "BMS and sensors", "battery", "RC override",
-         "bumpers", "commands")
+         "bumpers", "commands", "motion")
 #: A keepalive below this fraction of ~rate is a WARN.
 KEEPALIVE_WARN_FRACTION = 0.8
+#: Each status's hardware_id, as diagnostic_updater's setHardwareID would set it.
+HARDWARE_ID = "F407 motion controller on {}"
 
 
 class Status:
@@ -93,6 +96,8 @@ class Tasks:
     odometry: Odometry
     feedback: Callable[[], Optional[protocol.Feedback]]
     missed: Callable[[], int]
+    #: The latest motion state (``motion_state``), None before the first.
+    motion: Callable[[], Optional[MotionState]] = lambda: None
 
     def __post_init__(self) -> None:
         link, drive = self.link, self.drive
@@ -103,20 +108,15 @@ class Tasks:
     def by_name(self) -> List[Tuple[str, Callable[[Status], Status]]]:
         """Each status's name and the method that fills it, in ``NAMES`` order."""
         return list(zip(NAMES, (self.link_status, self.drivers, self.comm, self.battery,
-                                self.rc, self.bumpers, self.commands)))
+                                self.rc, self.bumpers, self.commands, self.motion_status)))
 
     def all(self) -> List[Status]:
         """Every status, filled now."""
         return [fill(Status(name)) for name, fill in self.by_name()]
 
-    def heard_at(self) -> Optional[float]:
-        """Since when silence counts: the last valid frame, else the port's opening."""
-        last = self.link.stats.last_frame_time
-        return self.link.connected_since if last is None else last
-
     def link_level(self) -> Tuple[int, str]:
         ln = self.link
-        heard = self.heard_at() if ln.connected else None
+        heard = ln.heard_at()
         if heard is None:
             return ERROR, "serial port {} not open".format(ln.port)
         since = time.monotonic() - heard
@@ -212,11 +212,11 @@ class Tasks:
         stat.add("rear sensor enabled", self.s.rear_bumper)
 
     def commands(self, stat: Status) -> Status:
-        d, now = self.drive, time.monotonic()
+        d, gate, now = self.drive, self.drive.gate, time.monotonic()
         holding = d.timed_out(now)
-        if d.held:
+        if gate.held:
             stat.summary(OK, "inactive (managed node): braked, commands not obeyed")
-        elif not d.enabled:
+        elif not gate.enabled:
             stat.summary(WARN, "motors disabled (coasting): commands ignored")
         elif holding:
             stat.summary(OK, "command timeout holds the robot at 0 (last source {})"
@@ -227,8 +227,8 @@ class Tasks:
             stat.summary(OK, "driven by " + d.source)
         last = d.last_command_time()
         stat.add("source", d.source)
-        stat.add("motors enabled", d.enabled)
-        stat.add("held inactive", d.held)
+        stat.add("motors enabled", gate.enabled)
+        stat.add("held inactive", gate.held)
         stat.add("timeout holding", holding)
         stat.add("command timeout (s)", d.cmd_timeout)
         stat.add("time since last command (s)",
@@ -236,7 +236,43 @@ class Tasks:
         stat.add("commands received", d.commands)
         stat.add("idle mode", self.s.idle_mode)
         tx = self._tx_rate.value
-        if d.enabled and self.link.connected and 0 < tx < KEEPALIVE_WARN_FRACTION * self.s.rate:
+        if gate.enabled and self.link.connected and 0 < tx < KEEPALIVE_WARN_FRACTION * self.s.rate:
             stat.merge_summary(WARN, "keepalive {:.1f} Hz below target {:.1f} Hz".format(
                 tx, self.s.rate))
         return stat
+
+    def motion_status(self, stat: Status) -> Status:
+        """``motion_state`` as a status: ERROR for a fault, WARN for a switch or a state."""
+        st = self.motion()
+        if st is None:
+            stat.summary(WARN, "not assessed yet")
+            return stat
+        level = OK if st.can_move else ERROR if st.reasons[0] in FAULTS else WARN
+        stat.summary(level, st.detail)
+        stat.add("can move", st.can_move)
+        stat.add("reasons", " ".join(st.reasons) or "none")
+        return stat
+
+
+class DiagnosticTypes(NamedTuple):
+    """diagnostic_msgs of one ROS generation, and how its DiagnosticStatus takes a level
+    (a number on ROS 1, one byte on ROS 2)."""
+
+    DiagnosticArray: type
+    DiagnosticStatus: type
+    KeyValue: type
+    level: Callable[[int], Any]
+
+
+def diagnostic_array(tasks: Tasks, types: DiagnosticTypes, node_name: str, stamp: Any) -> Any:
+    """Every status, filled now, as one DiagnosticArray: each named ``node: status`` with
+    the controller's port as its hardware id, as diagnostic_updater names them."""
+    hardware_id = HARDWARE_ID.format(tasks.s.port)
+    msg = types.DiagnosticArray(status=[
+        types.DiagnosticStatus(level=types.level(st.level),
+                               name="{}: {}".format(node_name, st.name), message=st.message,
+                               hardware_id=hardware_id,
+                               values=[types.KeyValue(key=k, value=v) for k, v in st.values])
+        for st in tasks.all()])
+    msg.header.stamp = stamp
+    return msg

@@ -28,7 +28,7 @@ def test_the_diagnostics_thread_publishes_and_stops(rosclient, tmp_path) -> None
             got.extend(st.message for st in m.status if st.name.endswith(": serial link"))
     sub = rosclient.Subscriber("/diagnostics", DiagnosticArray, on_diag, queue_size=20)
     tasks = Tasks(s, link, drive, Odometry(drive.geometry), lambda: None, lambda: 0)
-    schedule = Schedule(tasks, 1.0, s.feedback_timeout, Diagnostics(tasks, 1.0).publish)
+    schedule = Schedule(tasks, 1.0, s.feedback_timeout, Diagnostics(tasks).publish)
     try:
         schedule.start()
         assert wait_until(lambda: any("not open" in m for m in got), 10.0)

@@ -1,4 +1,4 @@
-"""rospy's and diagnostic_updater's internals the ROS 1 node relies on
+"""rospy's internals the ROS 1 node relies on
 (docs/development.md, "Internals we rely on"): if an upgrade removes one, this fails
 with its name and the module that needs it."""
 from __future__ import annotations
@@ -51,16 +51,6 @@ def test_the_registration_internals_the_master_watch_uses() -> None:
         gone("rospy RegManager.publisher_update", user, why)
     assert callable(getattr(rospy.core, "get_node_uri", None)), \
         gone("rospy.core.get_node_uri", user, why)
-
-
-def test_diagnostic_updater_still_checks_its_period_in_the_method_we_override() -> None:
-    import diagnostic_updater
-    method = getattr(diagnostic_updater.Updater, "_check_diagnostic_period", None)
-    why = gone("diagnostic_updater.Updater._check_diagnostic_period",
-               "mctrl_node/ros/diagnostics.py", "not asking the master 4 times a second")
-    assert callable(method), why
-    assert "_check_diagnostic_period" in inspect.getsource(diagnostic_updater.Updater.update), \
-        why
 
 
 def test_rospy_sends_what_serialize_writes_and_leaves_a_headerless_message_alone() -> None:

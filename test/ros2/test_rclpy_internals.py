@@ -9,7 +9,7 @@ def test_rcl_errors_are_where_the_node_catches_them() -> None:
     from rclpy.impl.implementation_singleton import rclpy_implementation as impl
     for name in ("RCLError", "UnknownROSArgsError"):
         assert isinstance(getattr(impl, name, None), type), (
-            "rclpy_implementation.{} is gone: mctrl_node/ros2/node.py catches it to say a bad "
+            "rclpy_implementation.{} is gone: mctrl_node/ros2/startup.py catches it to say a bad "
             "ROS argument in one line {}".format(name, DOC))
 
 
