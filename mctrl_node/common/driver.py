@@ -3,36 +3,72 @@
 From the settings: the command store, the serial link (adopting the port claimed before
 the node joined the graph), the keepalive writer (started at once, so the chassis hears
 stop frames before anything of ROS is up), the command intake and the odometry. The
-node hands in its callbacks and its ways of logging.
+node hands in its callbacks and its ways of logging. The calibration tool builds its
+``Drive`` and geometry here too, so it drives as the node would.
 """
 from __future__ import annotations
 
 import logging
-from typing import Callable, Optional
+from typing import Callable, Dict, Optional
 
 import serial
 
-from ..core import protocol
+from ..core import kinematics, protocol
 from ..core.capture import CaptureWriter
+from ..core.command import Drive
 from ..core.keepalive import KeepaliveWriter
 from ..core.link import FrameCallback, SerialLink, StateCallback
 from ..core.odometry import Odometry
 from ..core.settings import Settings
-from . import intake
+from .intake import Intake
 
 
-class DriverCore:
+def geometry_of(s: Settings) -> kinematics.Geometry:
+    """The wheels and track the odometry and cmd_vel use."""
+    return kinematics.Geometry(s.wheel_diameter, s.gear_ratio, s.wheel_separation,
+                               s.wheel_separation_multiplier, s.mm_per_count,
+                               s.left_wheel_radius_multiplier, s.right_wheel_radius_multiplier)
+
+
+def limits_of(s: Settings) -> kinematics.Limits:
+    """cmd_vel's velocity and acceleration limits."""
+    return kinematics.Limits(s.max_linear_velocity, s.max_angular_velocity,
+                             s.max_linear_acceleration, s.max_angular_acceleration)
+
+
+def make_drive(s: Settings) -> Drive:
+    """The command store for these settings."""
+    return Drive(left_dir=s.left_dir, right_dir=s.right_dir, max_rpm=s.max_rpm,
+                 cmd_timeout=s.cmd_timeout, front_bumper=s.front_bumper,
+                 rear_bumper=s.rear_bumper, geometry=geometry_of(s), idle_mode=s.idle_mode,
+                 limits=limits_of(s), swap_sides=s.swap_sides)
+
+
+def capture_tap(cap: CaptureWriter, warn: Callable[[str], None]) -> Callable[[str, bytes], None]:
+    """The link's tap into a capture file, saying once when the file reaches its cap."""
+    def record(direction: str, data: bytes) -> None:
+        was_capped = cap.capped
+        cap.record(direction, data)
+        if cap.capped and not was_capped:
+            warn("capture {} reached its size cap (capture_max_mb, {:.0f} MiB): recording "
+                 "stopped".format(
+                cap.path, cap.max_bytes / (1024 * 1024)))
+    return record
+
+
+class CoreParts:
     """Drive, link, writer, intake and odometry; ``close()`` writes the stop frame."""
 
     def __init__(self, s: Settings, on_frame: FrameCallback, on_connection: StateCallback,
                  warn: Callable[[str], None], link_log: logging.Logger,
                  opened: Optional[serial.Serial] = None,
-                 capture: Optional[CaptureWriter] = None) -> None:
-        self.drive = intake.make_drive(s)
+                 capture: Optional[CaptureWriter] = None, private: str = "~",
+                 refused: Optional[Dict[str, str]] = None) -> None:
+        self.drive = make_drive(s)
         self.capture = capture
         self.link = SerialLink(s.port, s.baud, on_frame=on_frame, on_connection=on_connection,
                                parser=protocol.FeedbackParser(s.feedback_length_bytes),
-                               tap=None if capture is None else intake.capture_tap(capture, warn),
+                               tap=None if capture is None else capture_tap(capture, warn),
                                logger=link_log)
         if opened is not None:
             if opened.port == s.port and opened.baudrate == s.baud:
@@ -46,9 +82,10 @@ class DriverCore:
                                       lambda: self.link.connected_since, rate=s.rate,
                                       min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
         self.writer.start()
-        self.intake = intake.Intake(self.drive, self.writer)
+        self.intake = Intake(self.drive, self.writer, private, refused)
         self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
-                                 right_dir=s.right_dir, max_rpm=self.drive.max_rpm)
+                                 right_dir=s.right_dir, max_rpm=self.drive.max_rpm,
+                                 swap_sides=s.swap_sides)
 
     def close(self) -> bool:
         """Write a braked stop frame and flush it, then stop the writer: nothing is

@@ -45,8 +45,6 @@ NS_REMAP = "__ns"
 TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 #: What rclpy declares on every node by itself.
 RCLPY_OWN = ("use_sim_time", "start_type_description_service")
-#: Not in the settings table: the diagnostics period (on ROS 1, diagnostic_updater's).
-DIAGNOSTIC_PERIOD = ("diagnostic_period", 1.0, "s", "period of /diagnostics")
 STAMPED_CMD_VEL = "enable_stamped_cmd_vel"
 #: The ROS 2 node as a lifecycle node (docs/ros2.md "Managed node"), read at start.
 MANAGED = "managed"
@@ -72,8 +70,7 @@ def stamped_by_default(distro: str = "") -> bool:
 def ros2_only() -> List[Tuple[str, Any, str, str]]:
     """The parameters only the ROS 2 node declares, as ``settings.describe()`` lists
     the table's: (name, default, unit, doc)."""
-    return [DIAGNOSTIC_PERIOD,
-            (STAMPED_CMD_VEL, stamped_by_default(), "",
+    return [(STAMPED_CMD_VEL, stamped_by_default(), "",
              "cmd_vel is geometry_msgs/TwistStamped (nav2's default from Kilted on)"),
             (MANAGED, False, "", "a lifecycle node: the port opens on configure, commands "
              "are obeyed only while active")]

@@ -7,20 +7,24 @@
 4. the capture file (exit 1 when it cannot be written), the node, its start, the wait
    for the end, and the shutdown that writes the stop frame last.
 
-Each generation's ``main`` calls these in that order with what is its ROS's.
+Each generation's ``main`` calls these in that order with what is its ROS's. The
+sentences the start says (unusual settings, a model that disagrees, the first line) are
+here too.
 """
 from __future__ import annotations
 
+import platform
 import sys
-from typing import Callable, Optional
+from typing import Callable, List, Optional
 
 import serial
 
+from ..core import chassis, protocol
 from ..core.capture import CaptureWriter
 from ..core.link import LinkError, open_port
 from ..core.settings import NODE_NAME, Settings, UsageError, make_settings, positional
 from .driver import open_capture
-from .node import DriverNode
+from .node import BaseDriver
 
 #: The GIL changes hands every 5 ms by default: the keepalive writer waiting that long
 #: behind another thread stretched its gaps beside two CPU hogs
@@ -96,8 +100,8 @@ def capture_for(settings: Settings, opened: Optional[serial.Serial],
 
 def serve(settings: Settings, opened: Optional[serial.Serial],
           make: Callable[[Settings, Optional[serial.Serial], Optional[CaptureWriter]],
-                         DriverNode],
-          wait: Callable[[DriverNode], None], say: Callable[[str], None],
+                         BaseDriver],
+          wait: Callable[[BaseDriver], None], say: Callable[[str], None],
           fatal: Callable[[str], None]) -> int:
     """Step 4: open the capture, make and start the node, ``wait`` until it should end,
     then shut it down (the stop frame last, whatever ended it)."""
@@ -109,11 +113,20 @@ def serve(settings: Settings, opened: Optional[serial.Serial],
         return fail(err.text, err.status)
     node = make(settings, opened, capture)
     try:
-        node.start()
+        begin(node)
         wait(node)
     finally:
         node.shutdown("exit")
     return 0
+
+
+def begin(node: BaseDriver) -> None:
+    """Start the node, with the warnings its settings deserve before and the line that
+    says what it drives after."""
+    for text in settings_warnings(node.settings):
+        node.warn(text)
+    node.start()
+    node.info(started_line(node.settings, platform.python_version()))
 
 
 def bad_settings(err: UsageError, usage: str, opened: Optional[serial.Serial],
@@ -123,3 +136,47 @@ def bad_settings(err: UsageError, usage: str, opened: Optional[serial.Serial],
     if opened is not None:
         opened.close()
     return fail("{}. {}".format(err, usage), 2)
+
+
+def settings_warnings(s: Settings) -> List[str]:
+    """Settings that are legal but rarely what a user wants."""
+    out = []
+    if s.cmd_timeout <= 0:
+        out.append("~cmd_timeout is 0: the command timeout is OFF; the robot keeps the last "
+                   "command until told otherwise (the controller's own 500 ms watchdog still "
+                   "needs our keepalive to stay quiet)")
+    if s.rate < 1.0 / chassis.CONTROLLER_WATCHDOG:
+        out.append("~rate {:.2f} Hz is below {:.0f} Hz: the controller stops the chassis "
+                   "after {:.0f} ms without a frame".format(
+                       s.rate, 1.0 / chassis.CONTROLLER_WATCHDOG,
+                       chassis.CONTROLLER_WATCHDOG * 1000))
+    if s.max_rpm > protocol.RPM_MAX:
+        out.append("~max_rpm {} is above the protocol limit; using {}".format(
+            s.max_rpm, protocol.RPM_MAX))
+    return out
+
+
+def description_warning(text: str, s: Settings) -> Optional[str]:
+    """A robot_description whose wheels differ from what the odometry uses (or that is
+    no URDF): one line that says so and what to do; None when it agrees."""
+    # ROS 1's check only: the XML reader would cost the ROS 2 node memory
+    from ..core import description
+
+    try:
+        lines = description.disagreements(text, s)
+    except description.ModelError as err:
+        return "robot_description {}: RViz cannot show the chassis".format(err)
+    if not lines:
+        return None
+    return ("robot_description disagrees with this node's parameters: {}. RViz and "
+            "odometry will not match: make the model with `mctrl-tool urdf` from the "
+            "node's parameter file (docs/description.md)".format("; ".join(lines)))
+
+
+def started_line(s: Settings, python: str) -> str:
+    """The node's first info line: what it drives and how."""
+    return ("MCtrlNode: {} at {} baud, directions left {:+d} right {:+d}, keepalive {:.1f} Hz, "
+            "command timeout {:.2f} s; Python {}".format(s.port, s.baud, s.left_dir,
+                                                         s.right_dir, s.rate, s.cmd_timeout,
+                                                         python))
+

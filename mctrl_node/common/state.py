@@ -12,11 +12,13 @@ from __future__ import annotations
 
 from typing import Any, Callable, Dict, List, NamedTuple, Optional
 
-from ..core import joints, protocol
+from ..core import chassis, protocol
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.odometry import OdomState
 from ..core.settings import Settings
 from . import messages, packed
+from .throttle import Warning
+from .topics import BATTERY, ENCOUNTERS, HUMIDITY, JOINTS, ODOM, TEMPERATURE, TF
 
 
 class MessageTypes(NamedTuple):
@@ -44,12 +46,19 @@ class MessageTypes(NamedTuple):
     wrap: Callable[[bytes], Any]
 
 
-#: Topic names, as the nodes create them (``odom`` and ``/tf`` absent when ``publish_odom``
-#: and ``publish_tf`` are false).
-ENCOUNTERS = "DriverEncounterS"
-ODOM, JOINTS, TF, BATTERY = "odom", joints.STATE_TOPIC, "/tf", "battery"
-TEMPERATURE, HUMIDITY = "temperature", "humidity"
 
+def feedback_warnings(prev, fb: protocol.Feedback) -> List[Warning]:
+    """The RC transmitter taking over, or a motor driver lost: once per change."""
+    if prev is not None and prev.comm1 == fb.comm1:
+        return []
+    out: List[Warning] = []
+    if fb.rc_active and (prev is None or not prev.rc_active):
+        out.append(("rc", "the RC transmitter has taken control of the chassis: ROS "
+                    "commands are overridden"))
+    lost = [name for name, down in zip(chassis.WHEELS, fb.driver_lost) if down]
+    if lost:
+        out.append(("driver", "motor driver(s) {} lost communication".format(", ".join(lost))))
+    return out
 
 class StateFeed:
     """What each feedback frame publishes, given the publishers by topic name."""
@@ -92,11 +101,8 @@ class StateFeed:
         sec, nsec = getattr(stamp, self._sec), getattr(stamp, self._nsec)
         pub = self._listened(ENCOUNTERS)
         if pub is not None:
-            values: List[Any] = []
-            head = [self._frames, sec, nsec] if self.types.header_seq else [sec, nsec]
-            for count, down in zip(fb.encoders, fb.driver_lost):
-                values += head + [sec, nsec, count, 1 if down else 0]
-            pub.publish(self.types.wrap(self._encounters.fill(*values)))
+            pub.publish(self.types.wrap(self._encounters.fill(messages.encounter_values(
+                self._frames, sec, nsec, fb))))
         if self._reset:
             self._reset = False
             self.odometry.reset()
@@ -113,27 +119,25 @@ class StateFeed:
         pub = self.topics.get(name)
         return pub if pub is not None and self.wanted(pub) else None
 
-    def _head(self, topic: str, sec: int, nsec: int) -> List[int]:
-        """A header's numbers: ROS 1's seq (counted per topic, as rospy does) and stamp."""
-        if not self.types.header_seq:
-            return [sec, nsec]
+    def _next_seq(self, topic: str) -> int:
+        """ROS 1's header.seq, counted per topic as rospy does (ROS 2 has none to fill)."""
         self._seq[topic] += 1
-        return [self._seq[topic], sec, nsec]
+        return self._seq[topic]
 
     def _publish_odom(self, st: OdomState, sec: int, nsec: int) -> None:
-        z, w = messages.yaw_quaternion(st.theta)
+        q = messages.yaw_quaternion(st.theta)
         wrap = self.types.wrap
         pub = self._listened(ODOM)
         if pub is not None:
-            pub.publish(wrap(self._odom.fill(*self._head(ODOM, sec, nsec), st.x, st.y, z, w,
-                                             st.v, st.w)))
+            pub.publish(wrap(self._odom.fill(messages.odometry_values(
+                self._next_seq(ODOM), sec, nsec, st, q))))
         pub = self._listened(TF)
         if pub is not None:
-            pub.publish(wrap(self._tf.fill(sec, nsec, st.x, st.y, z, w)))
+            pub.publish(wrap(self._tf.fill(messages.transform_values(sec, nsec, st, q))))
         pub = self._listened(JOINTS)
         if pub is not None:
-            pub.publish(wrap(self._joints.fill(*self._head(JOINTS, sec, nsec), *st.wheel_pos,
-                                               *st.wheel_vel)))
+            pub.publish(wrap(self._joints.fill(messages.joint_values(
+                self._next_seq(JOINTS), sec, nsec, st))))
 
     def _publish_flags(self, fb: protocol.Feedback) -> None:
         for name, field in messages.FLAGS:

@@ -8,7 +8,7 @@ from typing import List
 
 import serial
 
-from mctrl_node.common.driver import DriverCore
+from mctrl_node.common.driver import CoreParts
 from mctrl_node.core.settings import make_settings
 
 
@@ -17,7 +17,7 @@ def test_a_claimed_port_other_than_the_parameters_is_released(tmp_path) -> None:
     said: List[str] = []
     opened = serial.Serial(os.ttyname(slave), 115200, timeout=0)
     s = make_settings({"port": str(tmp_path / "ttyOURS")}, {})
-    core = DriverCore(s, lambda fb, t: None, lambda up: None, said.append,
+    core = CoreParts(s, lambda fb, t: None, lambda up: None, said.append,
                       logging.getLogger("test.driver"), opened)
     try:
         assert not opened.is_open

@@ -4,7 +4,9 @@ from __future__ import annotations
 import math
 from typing import List
 
-from mctrl_node.common import intake
+from mctrl_node.common import intake, startup
+from mctrl_node.common.driver import capture_tap, make_drive
+from mctrl_node.common.throttle import Throttle
 from mctrl_node.core.capture import CaptureWriter
 from mctrl_node.core.keepalive import KeepaliveWriter
 from mctrl_node.core.settings import make_settings
@@ -12,7 +14,7 @@ from mctrl_node.core.settings import make_settings
 
 def make(frames: List[bytes], **params: float) -> intake.Intake:
     s = make_settings(params, {})
-    drive = intake.make_drive(s)
+    drive = make_drive(s)
     def write(frame: bytes) -> bool:
         frames.append(frame)
         return True
@@ -29,11 +31,11 @@ def test_a_command_goes_out_at_once_and_warns_of_what_it_ignores() -> None:
     assert it.drive.sides(1.0, 0.0) == (3500, 10)
     assert it.cmd_vel(math.nan, 0.0, 1.1) and it.drive.sides(1.1, 0.0) == (3500, 10)
     assert it.set_enabled(False, 1.2).startswith("motors disabled")
-    assert [k for k, _ in it.ctrlcmd([(100, 1), (101, 1)], 1.3)] == ["disabled"]
+    assert [k for k, _ in it.ctrlcmd([(100, 1), (101, 1)], 1.3)] == ["motors_disabled"]
 
 
 def test_the_throttle_lets_each_kind_through_once_per_period() -> None:
-    t = intake.Throttle(period=60.0)
+    t = Throttle(period=60.0)
     assert t.due([("a", "one"), ("b", "two")]) == ["one", "two"]
     assert t.due([("a", "one again"), ("c", "three")]) == ["three"]
 
@@ -41,7 +43,7 @@ def test_the_throttle_lets_each_kind_through_once_per_period() -> None:
 def test_the_capture_tap_says_once_when_the_cap_is_reached(tmp_path) -> None:
     said: List[str] = []
     cap = CaptureWriter(str(tmp_path / "c.cap"), max_bytes=600)
-    tap = intake.capture_tap(cap, said.append)
+    tap = capture_tap(cap, said.append)
     for _ in range(50):
         tap(">", b"\x66\xaa" * 8)
     cap.close()
@@ -50,20 +52,20 @@ def test_the_capture_tap_says_once_when_the_cap_is_reached(tmp_path) -> None:
 
 def test_settings_warnings_name_what_is_unusual() -> None:
     s = make_settings({"cmd_timeout": 0, "rate": 1.0}, {})
-    text = " ".join(intake.settings_warnings(s))
+    text = " ".join(startup.settings_warnings(s))
     assert "timeout is OFF" in text and "below 2 Hz" in text
-    assert intake.settings_warnings(make_settings({}, {})) == []
+    assert startup.settings_warnings(make_settings({}, {})) == []
 
 
 def test_a_description_is_checked_against_the_odometrys_geometry() -> None:
     from mctrl_node.core import description
     from mctrl_node.core.settings import Settings
     s = Settings()
-    assert intake.description_warning(description.urdf(s), s) is None
-    wide = intake.description_warning(description.urdf(Settings(wheel_diameter=0.3)), s)
+    assert startup.description_warning(description.urdf(s), s) is None
+    wide = startup.description_warning(description.urdf(Settings(wheel_diameter=0.3)), s)
     assert wide.count("0.300 m across, ~wheel_diameter is 0.260 m") == 4
     assert "\n" not in wide and "mctrl-tool urdf" in wide
-    assert "is not XML" in intake.description_warning("<robot", s)
+    assert "is not XML" in startup.description_warning("<robot", s)
 
 
 def test_joint_commands_drive_each_side_at_its_motor_rpm() -> None:
@@ -94,4 +96,20 @@ def test_joint_commands_keep_cmd_vel_s_limits_nan_and_motors_switch() -> None:
                                             1.2)] == ["nonfinite"]
     it.set_enabled(False, 1.3)
     assert [k for k, _ in it.joint_commands(s.joint_names, [1.0] * 4, s.joint_names,
-                                            1.4)] == ["disabled"]
+                                            1.4)] == ["motors_disabled"]
+
+
+def test_every_refusal_of_the_gate_is_a_warning_on_every_command_path() -> None:
+    from mctrl_node.core import motion
+    names = make_settings({}, {}).joint_names
+    for reason in motion.REFUSALS:
+        it = make([], max_linear_acceleration=0.0)
+        it.drive.gate.held = reason == motion.INACTIVE
+        it.drive.gate.enabled = reason != motion.MOTORS_DISABLED
+        it.drive.gate.stalled = reason == motion.STALLED
+        assert it.drive.gate.refusal() == reason
+        for said in (it.ctrlcmd([(100, 500), (101, 500)], 1.0), it.cmd_vel(0.3, 0.0, 1.0),
+                     it.joint_commands(names, [1.0] * 4, names, 1.0)):
+            assert [k for k, _ in said] == [reason], (reason, said)
+            assert "~" not in said[0][1] or "~clear_fault" in said[0][1] or \
+                "~set_motors_enabled" in said[0][1]

@@ -5,7 +5,8 @@ from __future__ import annotations
 from typing import Any, List
 
 from helpers import ROS2
-from mctrl_node.common import intake, messages, state
+from mctrl_node.common import messages, state
+from mctrl_node.common.driver import make_drive
 from mctrl_node.core import protocol as p
 from mctrl_node.core.odometry import Odometry
 from mctrl_node.core.settings import make_settings
@@ -38,7 +39,7 @@ def feed(**params: Any) -> Any:
     topics = {name: Counting() for name in PER_FRAME + (state.BATTERY, state.TEMPERATURE,
                                                         state.HUMIDITY)}
     topics.update({name: Counting() for name, _ in messages.FLAGS})
-    odometry = Odometry(intake.make_drive(s).geometry)
+    odometry = Odometry(make_drive(s).geometry)
     return state.StateFeed(s, odometry, types(), topics, lambda pub: pub.readers > 0), topics
 
 
