@@ -24,7 +24,6 @@ class MasterWatch:
 
     def __init__(self, period: float = CHECK_PERIOD) -> None:
         self.period = period
-        self.reregistrations = 0
         self.master_up = True
         self._pid: Optional[int] = None
         self._stop = threading.Event()
@@ -69,7 +68,6 @@ class MasterWatch:
                                            "({}); retrying".format(err))
                     continue
                 self._pid = pid
-                self.reregistrations += 1
                 rospy.loginfo("a ROS master is back: topics and services registered again")
             self.master_up = True
 

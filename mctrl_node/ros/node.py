@@ -5,34 +5,32 @@
 (dgvmsg/EncounterV) for every feedback frame, as the vendor's node does
 (docs/vendor-interface.md); beyond it, ``cmd_vel``, odometry, battery, bumpers and
 diagnostics in standard messages. What both generations do is ``common.node``'s; this
-module holds what is rospy's.
+module holds what is rospy's (the start-up is ``ros.startup``'s).
 """
 from __future__ import annotations
 
 import logging
-import sys
 from typing import Any, Callable, List, Optional
 
 import rospy
 import serial
 from geometry_msgs.msg import Twist
-from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse
+from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse, Trigger, TriggerResponse
 
-from dgvmsg.msg import DriverVelocity
+from dgvmsg.msg import DriverVelocity, MotionState
 
-from ..common import intake, startup
-from ..common.node import DriverNode
+from ..common import messages, startup, topics
+from ..common.node import BaseDriver
 from ..common.state import StateFeed
 from ..common.status import Tasks
+from ..core import motion
 from ..core.capture import CaptureWriter
-from ..core.link import LinkError
-from ..core.settings import NODE_NAME, USAGE, Settings, UsageError, make_settings, unknown
+from ..core.settings import Settings
 from .master_watch import MasterWatch
-from .startup import claim_port, read_private_params, wait_for_master
 
 
-class MCtrlNode(DriverNode):
-    """``common.node.DriverNode`` on rospy: its log, clock, topics and services."""
+class Driver(BaseDriver):
+    """``common.node.BaseDriver`` on rospy: its log, clock, topics and services."""
 
     def __init__(self, settings: Settings, opened: Optional[serial.Serial] = None,
                  capture: Optional[CaptureWriter] = None) -> None:
@@ -63,10 +61,18 @@ class MCtrlNode(DriverNode):
 
     def make_diagnostics(self, tasks: Tasks) -> Callable[[], None]:
         from .diagnostics import Diagnostics
-        return Diagnostics(tasks, self.diagnostic_period()).publish
+        return Diagnostics(tasks).publish
 
-    def diagnostic_period(self) -> float:
-        return float(rospy.get_param("~diagnostic_period", 1.0))
+    def make_motion_publisher(self) -> Callable[[motion.MotionState], None]:
+        pub = rospy.Publisher(topics.MOTION_STATE, MotionState, queue_size=1, latch=True)
+
+        def publish(state: motion.MotionState) -> None:
+            try:
+                pub.publish(messages.motion_state(MotionState(), state, rospy.Time.now(),
+                                                  self.settings))
+            except rospy.ROSException:
+                pass                # shutting down
+        return publish
 
     def before_start(self) -> None:
         self._check_description()
@@ -74,10 +80,10 @@ class MCtrlNode(DriverNode):
 
     def subscribe(self) -> None:
         self._subs = [
-            rospy.Subscriber("CtrlCmd", DriverVelocity,
+            rospy.Subscriber(topics.CTRLCMD, DriverVelocity,
                              lambda m: self.on_ctrlcmd([(d.add, d.VRPM) for d in m.driver]),
                              queue_size=1, tcp_nodelay=True),
-            rospy.Subscriber("cmd_vel", Twist,
+            rospy.Subscriber(topics.CMD_VEL, Twist,
                              lambda m: self.on_cmd_vel(m.linear.x, m.angular.z),
                              queue_size=1, tcp_nodelay=True),
         ]
@@ -85,6 +91,8 @@ class MCtrlNode(DriverNode):
             rospy.Service("~set_motors_enabled", SetBool, lambda req: SetBoolResponse(
                 success=True, message=self.set_motors_enabled(bool(req.data)))),
             rospy.Service("~reset_odometry", Empty, self._on_reset_odometry),
+            rospy.Service("~clear_fault", Trigger,
+                          lambda _req: TriggerResponse(*self.clear_fault())),
         ]
         self.master_watch.start()
 
@@ -98,7 +106,7 @@ class MCtrlNode(DriverNode):
         key = rospy.search_param("robot_description")
         text = rospy.get_param(key, "") if key else ""
         if text:
-            warning = intake.description_warning(str(text), self.settings)
+            warning = startup.description_warning(str(text), self.settings)
             if warning:
                 rospy.logwarn(warning)
 
@@ -113,39 +121,3 @@ class MCtrlNode(DriverNode):
         for sub in self._subs:
             sub.unregister()
 
-
-def main(argv: Optional[List[str]] = None) -> int:
-    startup.line_buffered()
-    full_argv = list(sys.argv if argv is None else argv)
-    argv = rospy.myargv(full_argv)
-    if len(argv) > 1 and argv[1] in ("-h", "--help"):
-        print(USAGE)
-        return 0
-    try:
-        args = startup.command_line(argv)
-    except UsageError as err:
-        return startup.fail("{}. {}".format(err, USAGE), 2)
-    try:
-        wait_for_master()
-        opened = claim_port(full_argv, args)
-        rospy.init_node(NODE_NAME)
-    except KeyboardInterrupt:
-        return 130
-    except LinkError as err:
-        return startup.fail(startup.BUSY.format(err), 1)
-    except rospy.ROSInitException as err:
-        return startup.fail("cannot start the ROS node: {}".format(err), 1)
-    return run(args, opened)
-
-
-def run(args: dict, opened: Optional[serial.Serial]) -> int:
-    """The registered node: check the parameters, then spin until shutdown."""
-    params = read_private_params()
-    try:
-        settings = make_settings(params, args)
-    except UsageError as err:
-        return startup.bad_settings(err, USAGE, opened, rospy.logfatal)
-    for name in unknown(params):
-        rospy.logwarn("unknown parameter ~%s is ignored (a typo? see config/mctrl.yaml)", name)
-    return startup.serve(settings, opened, MCtrlNode, lambda _node: rospy.spin(),
-                         rospy.loginfo, rospy.logfatal)

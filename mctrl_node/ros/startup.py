@@ -1,13 +1,15 @@
-"""What the node does before and while it registers: wait for the master, claim the port.
+"""The ROS 1 node's start-up: ``main`` (``rosrun MCtrlNode MCtrlNode``) and what it does
+before and while it registers: wait for the master, claim the port, read the parameters.
 
 The vendor's command line run twice must not let the second node make the master shut
-the first one down, so the port is opened (exclusively) before ``rospy.init_node``.
+the first one down, so the port is opened (exclusively) before ``rospy.init_node``. The
+order is ``common.startup``'s.
 """
 from __future__ import annotations
 
 import sys
 import time
-from typing import Any, Dict, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import rosgraph
 import rospy
@@ -16,7 +18,9 @@ import serial
 from ..common import startup
 from ..common.parameters import private_words
 from ..core import settings
-from ..core.settings import NODE_NAME, UsageError
+from ..core.link import LinkError
+from ..core.settings import NODE_NAME, USAGE, UsageError, make_settings, unknown
+from .node import Driver
 
 
 def read_private_params() -> Dict[str, Any]:
@@ -73,3 +77,40 @@ def claim_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Optional[seria
     except UsageError:
         return None   # reported with the other parameters after init_node
     return startup.claim(port, baud)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    startup.line_buffered()
+    full_argv = list(sys.argv if argv is None else argv)
+    argv = rospy.myargv(full_argv)
+    if len(argv) > 1 and argv[1] in ("-h", "--help"):
+        print(USAGE)
+        return 0
+    try:
+        args = startup.command_line(argv)
+    except UsageError as err:
+        return startup.fail("{}. {}".format(err, USAGE), 2)
+    try:
+        wait_for_master()
+        opened = claim_port(full_argv, args)
+        rospy.init_node(NODE_NAME)
+    except KeyboardInterrupt:
+        return 130
+    except LinkError as err:
+        return startup.fail(startup.BUSY.format(err), 1)
+    except rospy.ROSInitException as err:
+        return startup.fail("cannot start the ROS node: {}".format(err), 1)
+    return run(args, opened)
+
+
+def run(args: dict, opened: Optional[serial.Serial]) -> int:
+    """The registered node: check the parameters, then spin until shutdown."""
+    params = read_private_params()
+    try:
+        settings = make_settings(params, args)
+    except UsageError as err:
+        return startup.bad_settings(err, USAGE, opened, rospy.logfatal)
+    for name in unknown(params):
+        rospy.logwarn("unknown parameter ~%s is ignored (a typo? see config/mctrl.yaml)", name)
+    return startup.serve(settings, opened, Driver, lambda _node: rospy.spin(),
+                         rospy.loginfo, rospy.logfatal)

@@ -18,7 +18,7 @@ from tf2_msgs.msg import TFMessage
 
 from dgvmsg.msg import Encounter, EncounterV
 
-from ..common import messages, packed, state
+from ..common import messages, packed, state, topics
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from .publish import DirectPublisher
@@ -45,20 +45,20 @@ class StatePublisher(state.StateFeed):
     def __init__(self, s: Settings, odometry: EncoderOdometry) -> None:
         # Per-frame topics: written from the reader's thread (see .publish). /tf is what
         # tf2_ros.TransformBroadcaster does (one TFMessage), without its queue thread.
-        topics: Dict[str, Any] = {
-            state.ENCOUNTERS: DirectPublisher(state.ENCOUNTERS, EncounterV),
-            state.JOINTS: DirectPublisher(state.JOINTS, JointState)}
+        pubs: Dict[str, Any] = {
+            topics.ENCOUNTERS: DirectPublisher(topics.ENCOUNTERS, EncounterV),
+            topics.JOINTS: DirectPublisher(topics.JOINTS, JointState)}
         if s.publish_odom:
-            topics[state.ODOM] = DirectPublisher(state.ODOM, Odometry)
+            pubs[topics.ODOM] = DirectPublisher(topics.ODOM, Odometry)
         if s.publish_tf:
-            topics[state.TF] = DirectPublisher(state.TF, TFMessage)
-        self._direct = list(topics.values())
-        topics.update({name: rospy.Publisher(name, cls, queue_size=2) for name, cls in (
-            (state.BATTERY, BatteryState), (state.TEMPERATURE, Temperature),
-            (state.HUMIDITY, RelativeHumidity))})
-        topics.update({name: rospy.Publisher(name, Bool, queue_size=1, latch=True)
+            pubs[topics.TF] = DirectPublisher(topics.TF, TFMessage)
+        self._direct = list(pubs.values())
+        pubs.update({name: rospy.Publisher(name, cls, queue_size=2) for name, cls in (
+            (topics.BATTERY, BatteryState), (topics.TEMPERATURE, Temperature),
+            (topics.HUMIDITY, RelativeHumidity))})
+        pubs.update({name: rospy.Publisher(name, Bool, queue_size=1, latch=True)
                        for name, _ in messages.FLAGS})
-        super().__init__(s, odometry, TYPES, topics, lambda p: p.get_num_connections() > 0)
+        super().__init__(s, odometry, TYPES, pubs, lambda p: p.get_num_connections() > 0)
 
     def missed(self) -> int:
         """Messages that subscribers not reading missed (see .publish)."""
