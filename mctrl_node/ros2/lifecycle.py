@@ -10,61 +10,39 @@ transition and every signal end with the stop frame and the port released.
 from __future__ import annotations
 
 import threading
-from typing import Any, Callable, List, Optional, Tuple
+from typing import Callable, Optional
 
 from rclpy.lifecycle import LifecycleState, ManagedEntity, TransitionCallbackReturn
 from rclpy.node import Node
 
-from ..common.node import DriverNode
-from ..common.startup import Refused
+from ..common.startup import Refused, begin
+from .node import Driver
 
 SUCCESS = TransitionCallbackReturn.SUCCESS
 FAILURE = TransitionCallbackReturn.FAILURE
-#: The node's entity lists and how each kind is destroyed.
-KINDS = (("publishers", "destroy_publisher"), ("subscriptions", "destroy_subscription"),
-         ("services", "destroy_service"), ("clients", "destroy_client"),
-         ("timers", "destroy_timer"))
 
 
-class Entities:
-    """What a node holds at a moment, so that what was made later can be destroyed: a
-    configure after a cleanup makes every publisher again."""
-
-    def __init__(self, node: Node) -> None:
-        self._node = node
-        self._before = {id(e) for kind, _ in KINDS for e in getattr(node, kind)}
-
-    def destroy_new(self) -> None:
-        made: List[Tuple[Any, Callable[[Any], Any]]] = [
-            (e, getattr(self._node, destroy)) for kind, destroy in KINDS
-            for e in list(getattr(self._node, kind)) if id(e) not in self._before]
-        for entity, destroy in made:
-            destroy(entity)
-
-
-class Chassis(ManagedEntity):
-    """The chassis as the lifecycle node's managed entity: it owns the ``Driver`` from
-    configure to cleanup. Transitions run on the executor's thread and ``end`` on the
+class ManagedDriver(ManagedEntity):
+    """The lifecycle node's managed entity: it owns the ``Driver`` from configure to
+    cleanup. Transitions run on the executor's thread and ``end`` on the
     main thread's signal: one lock keeps them apart."""
 
-    def __init__(self, node: Node, make: Callable[[], DriverNode]) -> None:
+    def __init__(self, node: Node, make: Callable[[], Driver]) -> None:
         self._node = node
         self._log = node.get_logger()
         self._make = make
         self._lock = threading.Lock()
-        self.driver: Optional[DriverNode] = None
-        self._entities: Optional[Entities] = None
+        self.driver: Optional[Driver] = None
         self._ended = False
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         with self._lock:
             if self._ended:
                 return FAILURE
-            self._entities = Entities(self._node)
             try:
                 self.driver = self._make()
                 self.driver.set_active(False)
-                self.driver.start()
+                begin(self.driver)
             except Refused as err:
                 self._log.error("configure failed: " + err.text)
                 self._release()
@@ -119,6 +97,4 @@ class Chassis(ManagedEntity):
         driver, self.driver = self.driver, None
         if driver is not None:
             driver.shutdown("released")
-        if self._entities is not None:
-            self._entities.destroy_new()
-            self._entities = None
+            driver.destroy_handles()

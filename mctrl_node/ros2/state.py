@@ -16,7 +16,7 @@ from tf2_msgs.msg import TFMessage
 
 from dgvmsg.msg import Encounter, EncounterV
 
-from ..common import messages, state
+from ..common import messages, state, topics
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from . import qos
@@ -45,10 +45,10 @@ TYPES = state.MessageTypes(Odometry, TransformStamped, TFMessage, JointState, Ba
                            stamp=(("sec", "i"), ("nanosec", "I")),
                            serialize=serialize, wrap=lambda data: data)
 #: Each topic's message class and QoS.
-TOPICS = ((state.ENCOUNTERS, EncounterV, qos.STATE), (state.JOINTS, JointState, qos.STATE),
-          (state.BATTERY, BatteryState, qos.STATE),
-          (state.TEMPERATURE, Temperature, qos.STATE),
-          (state.HUMIDITY, RelativeHumidity, qos.STATE))
+TOPICS = ((topics.ENCOUNTERS, EncounterV, qos.STATE), (topics.JOINTS, JointState, qos.STATE),
+          (topics.BATTERY, BatteryState, qos.STATE),
+          (topics.TEMPERATURE, Temperature, qos.STATE),
+          (topics.HUMIDITY, RelativeHumidity, qos.STATE))
 
 
 class StatePublisher(state.StateFeed):
@@ -59,11 +59,11 @@ class StatePublisher(state.StateFeed):
             return node.create_publisher(
                 cls, name, qos.own(profile), event_callbacks=qos.NO_EVENTS,
                 qos_overriding_options=qos.overridable() if overridable else None)
-        topics: Dict[str, Any] = {name: pub(cls, name, profile) for name, cls, profile in TOPICS}
-        topics.update({name: pub(Bool, name, qos.LATCHED, overridable=False)
+        pubs: Dict[str, Any] = {name: pub(cls, name, profile) for name, cls, profile in TOPICS}
+        pubs.update({name: pub(Bool, name, qos.LATCHED, overridable=False)
                        for name, _ in messages.FLAGS})
         if s.publish_odom:
-            topics[state.ODOM] = pub(Odometry, state.ODOM, qos.STATE)
+            pubs[topics.ODOM] = pub(Odometry, topics.ODOM, qos.STATE)
         if s.publish_tf:
-            topics[state.TF] = pub(TFMessage, state.TF, qos.TF)
-        super().__init__(s, odometry, TYPES, topics, lambda p: p.get_subscription_count() > 0)
+            pubs[topics.TF] = pub(TFMessage, topics.TF, qos.TF)
+        super().__init__(s, odometry, TYPES, pubs, lambda p: p.get_subscription_count() > 0)
