@@ -24,6 +24,8 @@ ROS2_FIELDS = {
                   ("builtin_interfaces/Time", "now"), ("uint32", "encounter"),
                   ("uint16", "driv_status")],
     "EncounterV": [("Encounter[]", "cnt")],
+    "MotionState": [("std_msgs/Header", "header"), ("bool", "can_move"), ("string[]", "reasons"),
+                    ("string", "detail")],
 }
 INSTALLED = ("MCtrlNode", "mctrl-sim", "mctrl-tool", "mctrl-tour")
 #: Other packages' nodes the ROS 2 launch files start, and the key that installs each
@@ -63,7 +65,7 @@ def test_each_generation_gets_its_own_build_and_dependencies(where: str) -> None
     assert "catkin" in one["buildtool_depends"] and "catkin" not in two["buildtool_depends"]
     assert "ament_cmake" in two["buildtool_depends"]
     if where == "package.xml":
-        assert {"rospy", "diagnostic_updater"} <= one["exec_depends"]
+        assert "rospy" in one["exec_depends"] and "diagnostic_updater" not in one["exec_depends"]
         assert "rclpy" in two["exec_depends"] and "rospy" not in two["exec_depends"]
         assert {"dgvmsg", "tf2_msgs", "python3-serial"} <= one["exec_depends"] & two["exec_depends"]
 
@@ -102,7 +104,6 @@ def ros2_params() -> dict:
 
 def test_ros2_parameter_file_lists_every_parameter_with_its_default() -> None:
     want = {k: list(v) if isinstance(v, tuple) else v for k, v in settings.defaults().items()}
-    want["diagnostic_period"] = 1.0          # ROS 2 declares it; ROS 1's diagnostic_updater
     assert ros2_params() == want
     text = open(os.path.join(ROOT, "config", "mctrl.ros2.yaml"), encoding="utf-8").read()
     lines = text.splitlines()

@@ -7,7 +7,7 @@ import os
 import re
 import subprocess
 import sys
-from typing import Iterator, List, Tuple
+from typing import Dict, Iterator, List, Tuple
 
 import pytest
 
@@ -139,3 +139,121 @@ def test_no_class_of_the_runtime_code_is_over_200_lines() -> None:
                 big += ["{}: {} ({} lines)".format(os.path.relpath(path, ROOT), cls, n)
                         for cls, n in classes(tree) if n > MAX_CLASS_LINES]
     assert not big, big
+
+
+#: Each subpackage's layer: a module imports only from its own layer or those below
+#: (function-level imports too). ``entry`` is above all: it hands the ROS side down.
+LAYERS = {"core": 0, "common": 1, "sim": 1, "tools": 2, "ros": 3, "ros2": 3, "entry": 4,
+          "__init__": 4}
+
+
+def modules() -> Iterator[Tuple[str, str]]:
+    """(dotted name, path) of every module of mctrl_node."""
+    for folder, _, names in os.walk(os.path.join(ROOT, "mctrl_node")):
+        for name in sorted(names):
+            if name.endswith(".py"):
+                path = os.path.join(folder, name)
+                rel = os.path.relpath(path, ROOT)[:-3].replace(os.sep, ".")
+                yield rel[:-len(".__init__")] if rel.endswith(".__init__") else rel, path
+
+
+def imports_of(module: str, path: str) -> List[str]:
+    """The mctrl_node modules (or packages) ``module`` imports, wherever in the file."""
+    package = module if path.endswith("__init__.py") else module.rsplit(".", 1)[0]
+    out = []
+    for node in ast.walk(ast.parse(open(path, encoding="utf-8").read())):
+        if isinstance(node, ast.ImportFrom):
+            base = package.split(".")[:len(package.split(".")) - node.level + 1] \
+                if node.level else []
+            target = ".".join(base + ([node.module] if node.module else []))
+            for alias in node.names:
+                full = target + "." + alias.name
+                sub = os.path.join(ROOT, *full.split(".")) + ".py"
+                out.append(full if os.path.exists(sub) else target)
+        elif isinstance(node, ast.Import):
+            out += [a.name for a in node.names]
+    return [m for m in out if m.startswith("mctrl_node")]
+
+
+def layer(module: str) -> int:
+    parts = module.split(".")
+    return LAYERS[parts[1] if len(parts) > 1 else "__init__"]
+
+
+def circles(graph: Dict[str, List[str]]) -> List[List[str]]:
+    """Every import circle a depth-first walk of ``graph`` meets."""
+    found: List[List[str]] = []
+    state: Dict[str, int] = {}
+
+    def visit(m: str, path: List[str]) -> None:
+        state[m] = 1
+        for t in graph.get(m, ()):
+            if state.get(t) == 1:
+                found.append(path[path.index(t):] + [t])
+            elif t in graph and not state.get(t):
+                visit(t, path + [t])
+        state[m] = 2
+    for m in graph:
+        if not state.get(m):
+            visit(m, [m])
+    return found
+
+
+def test_no_import_runs_up_a_layer_or_in_a_circle() -> None:
+    graph = {m: imports_of(m, p) for m, p in modules()}
+    up = ["{} -> {}".format(m, t) for m, ts in graph.items() for t in ts
+          if layer(t) > layer(m)]
+    assert not up, up
+    assert not circles(graph), circles(graph)
+
+
+def test_the_import_check_sees_an_upward_and_a_circular_import() -> None:
+    here = os.path.join(ROOT, "mctrl_node", "sim", "mctrl_sim.py")
+    seen = imports_of("mctrl_node.sim.mctrl_sim", here)
+    assert "mctrl_node.sim.emulator" in seen and layer("mctrl_node.ros.node") > layer(seen[0])
+    assert circles({"a": ["b"], "b": ["c"], "c": ["a"], "d": ["a"]}) == [["a", "b", "c", "a"]]
+    assert circles({"a": ["b"], "b": [], "c": ["a", "b"]}) == []
+
+
+def ros_lines(path: str) -> List[str]:
+    """A module's code lines as the repeat check compares them: stripped, without blank
+    lines, comments and imports."""
+    out = []
+    for line in open(path, encoding="utf-8"):
+        text = line.strip()
+        if text and not text.startswith(("#", "import ", "from ")):
+            out.append(text)
+    return out
+
+
+def repeats(one: List[List[str]], two: List[List[str]], n: int = 6) -> List[Tuple[str, ...]]:
+    """Runs of ``n`` lines found in a file of ``one`` and a file of ``two``."""
+    def runs(files: List[List[str]]) -> set:
+        return {tuple(lines[i:i + n]) for lines in files for i in range(len(lines) - n + 1)}
+    return sorted(runs(one) & runs(two))
+
+
+def test_no_shape_of_six_lines_is_repeated_between_ros_and_ros2() -> None:
+    def folder(name: str) -> List[List[str]]:
+        base = os.path.join(ROOT, "mctrl_node", name)
+        return [ros_lines(os.path.join(base, f)) for f in sorted(os.listdir(base))
+                if f.endswith(".py")]
+    assert not repeats(folder("ros"), folder("ros2"))
+    six = ["a = {}".format(i) for i in range(6)]
+    assert repeats([["x"] + six], [six + ["y"]]) == [tuple(six)]     # the check sees one
+
+
+def test_the_development_tree_lists_every_module_with_one_line() -> None:
+    text = open(os.path.join(ROOT, "docs", "development.md"), encoding="utf-8").read()
+    tree = text.split("```\nmctrl_node/\n", 1)[1].split("\nscripts/", 1)[0]
+    listed, section = set(), ""
+    for line in tree.splitlines():
+        m = re.match(r"^  (\w+)/\s", line)
+        if m:
+            section = m.group(1)
+        m = re.match(r"^ {2,4}(\w+\.py)\s+\S", line)
+        if m:
+            listed.add((section if line.startswith("    ") else "") + "/" + m.group(1))
+    have = {("" if m.count(".") == 1 else m.split(".")[1]) + "/" + m.split(".")[-1] + ".py"
+            for m, p in modules() if not p.endswith("__init__.py")}
+    assert listed == have, (sorted(have - listed), sorted(listed - have))

@@ -192,7 +192,7 @@ def test_feedback_is_published_one_message_per_frame(roscore, emu, start_node, r
     sub = rosclient.Subscriber("/DriverEncounterS", EncounterV, on_msg, queue_size=100)
     try:
         emu.firmware.set_reported(comm1=0b0110)
-        emu.firmware.travel_mm = [123.0, 2 ** 32 - 1.0, 42.0, 7.0]
+        emu.firmware.counts = [123.0, 2 ** 32 - 1.0, 42.0, 7.0]
         node = start_node(emu.path, "115200", "1", "1", "_frame_id:=chassis")
         up(node, emu)
         assert wait_until(lambda: len(got) > 5, 10.0)

@@ -2,8 +2,10 @@
 publisher's TF following the wheels, and RViz drawing the robot (headless, Xvfb)."""
 from __future__ import annotations
 
+import contextlib
 import math
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -187,24 +189,33 @@ def test_make_view_shows_the_chassis_driving_in_rviz_until_ctrl_c(tmp_path) -> N
     with Display(str(tmp_path / "x")) as display:
         env = dict(os.environ, DISPLAY=display.name, LIBGL_ALWAYS_SOFTWARE="1")
         env.pop("ROS_MASTER_URI", None)                   # make view brings its own
-        log = str(tmp_path / "view.log")
-        proc = harness.spawn([sys.executable, "-m", "mctrl_node.ros.view"], env, log)
-        try:
-            shots = []
+        for attempt in range(2):
+            log = str(tmp_path / "view{}.log".format(attempt))
+            proc = harness.spawn([sys.executable, "-m", "mctrl_node.ros.view"], env, log)
+            try:
+                shots = [body(display.pixels())]
 
-            def drawn() -> bool:
-                shots.append(body(display.pixels()))
-                return shots[-1][0] > BODY_PIXELS
-            assert wait_until(drawn, 90.0, step=1.0), "no robot in RViz ({}):\n{}".format(
-                shots[-1:], open(log).read()[-3000:])
-            assert wait_until(lambda: moved(shots[-1], body(display.pixels())), 30.0,
-                              step=1.0), "the robot did not move in RViz"
-            if os.environ.get("MCTRL_VIEW_SHOT"):     # the docs' picture: after most of a lap
-                time.sleep(tour.LAP_SECONDS * 0.8)   # pacing: most of a lap on
-            image = display.pixels()
-        finally:
-            os.killpg(proc.pid, signal.SIGINT)                # Ctrl-C in its terminal
-            status = proc.wait(60)
+                def drawn_or_crashed() -> bool:
+                    shots.append(body(display.pixels()))
+                    return shots[-1][0] > BODY_PIXELS or bool(RVIZ_DIED.search(open(log).read()))
+                assert wait_until(drawn_or_crashed, 90.0, step=1.0), "no robot in RViz ({}):\n{}" \
+                    .format(shots[-1:], open(log).read()[-3000:])
+                again = shots[-1][0] <= BODY_PIXELS and attempt == 0   # it crashed
+                if not again:
+                    assert shots[-1][0] > BODY_PIXELS, open(log).read()[-3000:]
+                    assert wait_until(lambda: moved(shots[-1], body(display.pixels())), 30.0,
+                                      step=1.0), "the robot did not move in RViz"
+                    if os.environ.get("MCTRL_VIEW_SHOT"):  # the docs' picture: most of a lap
+                        time.sleep(tour.LAP_SECONDS * 0.8)   # pacing: most of a lap on
+                    image = display.pixels()
+            finally:
+                with contextlib.suppress(ProcessLookupError):  # gone, if RViz died
+                    os.killpg(proc.pid, signal.SIGINT)            # Ctrl-C in its terminal
+                status = proc.wait(60)
+            if not again:
+                break
+            # software GL's RViz died of a signal before it drew: roslaunch ended it all
+            print("rviz died of a signal as it started: once more")
     text = open(log).read()
     assert status == 0, text[-3000:]
     # Ctrl-C stops the emulator with the node, so the stop frame may find no controller;
@@ -216,6 +227,11 @@ def test_make_view_shows_the_chassis_driving_in_rviz_until_ctrl_c(tmp_path) -> N
     if os.environ.get("MCTRL_VIEW_SHOT"):        # refreshes docs/images/view.png
         image.png(os.environ["MCTRL_VIEW_SHOT"])
     print("rviz: body {} px at ({:.0f}, {:.0f}); {}".format(*body(image), tmp_path / "view.png"))
+
+
+# roslaunch's line when RViz (a required node) dies of a signal, as software GL's
+# sometimes does when it starts on a loaded machine
+RVIZ_DIED = re.compile(r"REQUIRED process \[rviz-\d+\] has died!.*?exit code -\d+", re.S)
 
 
 def moved(a: Tuple[int, float, float], b: Tuple[int, float, float]) -> bool:

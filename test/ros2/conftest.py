@@ -13,11 +13,21 @@ from helpers import NodeProcess
 from mctrl_node.sim import harness
 
 
+def run_domain() -> int:
+    """A domain of this run's own (1-100): one drawn at random, and for pytest-xdist's
+    workers (gw0, gw1, ...) consecutive ones after the run's, so no two of them meet."""
+    uid = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
+    if not uid:
+        return random.SystemRandom().randint(1, 100)
+    return (int(uid, 16) + int(worker.lstrip("gw") or 0)) % 100 + 1
+
+
 @pytest.fixture(scope="session", autouse=True)
 def ros2_domain() -> Iterator[str]:
-    """A domain of this run's own, discovery on this machine only."""
+    """The run's domain, discovery on this machine only."""
     saved = dict(os.environ)
-    domain = str(random.SystemRandom().randint(1, 100))
+    domain = str(run_domain())
     os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     yield domain
     os.environ.clear()

@@ -39,10 +39,31 @@ class Recorder:
         self._rcl.node.destroy_subscription(self.sub)
 
 
+def call(rcl, srv_type, name: str, request, timeout: float = 10.0):
+    """One service call as `ros2 service call` makes it: the response."""
+    client = rcl.node.create_client(srv_type, name)
+    try:
+        assert client.wait_for_service(timeout_sec=timeout), name
+        future = client.call_async(request)
+        assert wait_until(future.done, timeout), name
+        return future.result()
+    finally:
+        rcl.node.destroy_client(client)
+
+
 def command_publisher(rcl, topic: str = "/CtrlCmd"):
     from dgvmsg.msg import DriverVelocity
     from mctrl_node.ros2 import qos
     return rcl.node.create_publisher(DriverVelocity, topic, qos.COMMAND)
+
+
+def reader_matched(node, pub, timeout: float = 20.0) -> bool:
+    """Wait until the node's CtrlCmd reader has matched ``pub`` too: ``up`` sees only our
+    writer match the reader, and until discovery has gone the other way a sample waits
+    for it. An address the node ignores (no command, no timeout refreshed) comes back as
+    its warning once the path is up."""
+    return send_until(lambda: cmd(pub, (7, 0)), lambda: "ignoring address" in node.log(),
+                      timeout, period=0.2)
 
 
 def drive_until(emu: emulator.Emulator, pub, rpm: int, timeout: float = 10.0) -> float:

@@ -148,8 +148,12 @@ def test_a_recorded_ros2_bag_reads_back_and_plots(rcl, emu, start_node2, tmp_pat
     try:
         up(node, emu, pub)
         drive_until(emu, pub, 800)
-        assert send_until(lambda: cmd(pub, (100, 800), (101, 800)), lambda: rec.count > 30,
-                          10.0, period=0.1)     # driving while the recorder records
+        driving = time.monotonic()
+        # driving while the recorder records: 30 messages, and 1.5 s of it (a busy
+        # machine may hand the recorder its first 30 in a burst, before the robot moved)
+        assert send_until(lambda: cmd(pub, (100, 800), (101, 800)),
+                          lambda: rec.count > 30 and time.monotonic() - driving > 1.5,
+                          10.0, period=0.1)
     finally:
         rec.close()
     from rosbags.highlevel import AnyReader

@@ -94,10 +94,13 @@ def test_active_obeys_and_deactivating_stops_within_a_keepalive_period(managed,
     assert emu.wait_for(lambda: any(c.is_stop for c in emu.commands_since(asked)), 2.0)
     first_stop = next(r.time for r in emu.received if r.time >= asked and r.command.is_stop)
     assert first_stop <= answered + 0.1, (first_stop - asked, answered - asked)
-    assert holds_for(lambda: all(s == (0, 0) for s in sides_since(emu, first_stop)), 0.5)
+
+    def stopped() -> bool:
+        """Every frame from the first stop frame on (in wire order) is a stop."""
+        return all(c.is_stop for c in emu.commands_from(asked, lambda c: c.is_stop))
+    assert holds_for(stopped, 0.5)
     assert life.set("activate")
-    assert holds_for(lambda: all(s == (0, 0) for s in sides_since(emu, first_stop)), 0.3), \
-        "a command from before the deactivation drives again"
+    assert holds_for(stopped, 0.3), "a command from before the deactivation drives again"
     drive_until(emu, pub, 250)                                # a new one does
 
 
@@ -200,7 +203,7 @@ def test_an_error_in_a_transition_leaves_the_port_closed_and_the_motors_stopped(
         def make():
             s = make_settings(params.values(node), {"port": emu.path})
             return ros2_node.Driver(node, s, startup.claim(s.port, s.baud), None)
-        node.add_managed_entity(lifecycle.Chassis(node, make))
+        node.add_managed_entity(lifecycle.ManagedDriver(node, make))
         assert node.trigger_configure() == TransitionCallbackReturn.ERROR
         # rclpy has no public getter of its own state: on_error took it back here
         assert node._state_machine.current_state[1] == "unconfigured"

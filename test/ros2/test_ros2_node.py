@@ -9,7 +9,7 @@ import pytest
 
 from helpers import cmd, frames_since, holds_for, send_until, sides_since, up, wait_until
 from mctrl_node.core import protocol as p
-from ros2_helpers import Recorder, command_publisher, drive_until
+from ros2_helpers import Recorder, command_publisher, drive_until, reader_matched
 
 FORWARD_100 = "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"
 STOP = "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"
@@ -19,6 +19,7 @@ def test_one_command_one_frame_at_once_then_the_timeout_stops(rcl, emu, start_no
     pub = command_publisher(rcl)
     node = start_node2(emu.path, "115200", "1", "1", "--ros-args", "-p", "rate:=1.0")
     up(node, emu, pub)
+    assert reader_matched(node, pub), node.log()       # before a command is timed
     assert set(frames_since(emu, 0)) == {STOP}         # stops until a command comes
     t0 = time.monotonic()
     cmd(pub, (100, 100), (101, 100))

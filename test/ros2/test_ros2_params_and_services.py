@@ -6,20 +6,9 @@ import os
 import time
 
 from helpers import ROOT, cmd, send_until, sides_since, up, wait_until
-from ros2_helpers import Recorder, command_publisher, drive_until
+from ros2_helpers import Recorder, call, command_publisher, drive_until
 
 PARAMS_FILE = os.path.join(ROOT, "config", "mctrl.ros2.yaml")
-
-
-def call(rcl, srv_type, name: str, request, timeout: float = 10.0):
-    client = rcl.node.create_client(srv_type, name)
-    try:
-        assert client.wait_for_service(timeout_sec=timeout), name
-        future = client.call_async(request)
-        assert wait_until(future.done, timeout), name
-        return future.result()
-    finally:
-        rcl.node.destroy_client(client)
 
 
 def set_param(rcl, name: str, value):
@@ -43,7 +32,7 @@ def test_every_parameter_is_declared_with_a_descriptor(rcl, emu, start_node2) ->
     up(node, emu)
     listed = call(rcl, ListParameters, "/MCtrlNode/list_parameters",
                   ListParameters.Request()).result.names
-    assert set(settings.PARAM_NAMES) | {"diagnostic_period"} <= set(listed)
+    assert set(settings.PARAM_NAMES) <= set(listed)
     d = {x.name: x for x in describe(rcl, "rate", "max_rpm", "cmd_timeout", "port",
                                      "battery_warn_percentage")}
     assert d["rate"].read_only and "[Hz]" in d["rate"].description
