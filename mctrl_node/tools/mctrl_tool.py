@@ -5,7 +5,8 @@ No ROS needed. ``monitor`` shows the decoded feedback live, ``drive`` sends a sp
 explains a frame field by field, ``encode`` prints a control frame, and ``plot`` draws
 a recorded bag (path, wheel speeds, battery) into one PNG; ``urdf`` prints the chassis
 model from a parameter file (or checks a URDF against one), ``controllers`` the
-ros2_control controllers' parameter file.
+ros2_control controllers' parameter file; ``commission`` (on blocks) and ``calibrate``
+(on the floor) measure what the manual leaves open (docs/commissioning.md).
 """
 from __future__ import annotations
 
@@ -14,16 +15,19 @@ import signal
 import sys
 import threading
 import time
-from typing import List, Optional, TextIO
+from types import ModuleType
+from typing import Callable, List, Optional, TextIO
 
-from ..core import chassis
+from ..core import chassis, motion
 from ..core import protocol as p
 from ..core.link import LinkError, SerialLink, Tap
-from ..core.settings import NODE_NAME
+from ..core.settings import NODE_NAME, Settings
 from .explain import FrameError, explain, is_bad, lost_drivers
 
 #: How often ``drive`` repeats its frame: the keepalive the manual recommends, s.
 DRIVE_PERIOD = 1.0 / chassis.KEEPALIVE_RATE
+#: Silence longer than the node's default feedback_timeout: the controller is silent.
+FEEDBACK_TIMEOUT = Settings().feedback_timeout
 
 
 class ToolError(Exception):
@@ -60,6 +64,11 @@ class LatestFeedback:
         now = time.monotonic()
         return float(len([x for x in self._times if now - x <= 1.0]))
 
+    def age(self) -> float:
+        """Seconds since the latest frame (inf before the first)."""
+        times = self._times
+        return time.monotonic() - times[-1] if times else float("inf")
+
 
 def open_link(port: str, baud: int, feed: LatestFeedback,
               tap: Optional[Tap] = None) -> SerialLink:
@@ -70,6 +79,14 @@ def open_link(port: str, baud: int, feed: LatestFeedback,
     except LinkError as err:
         raise ToolError(str(err)) from None
     return link
+
+
+def motion_reasons(feed: LatestFeedback, link: SerialLink) -> str:
+    """Why the chassis will not move, as far as the feedback tells (the tool commands
+    nothing): ``can move`` or the reason keys."""
+    heard = feed.age() <= FEEDBACK_TIMEOUT
+    state = motion.assess(motion.from_feedback(feed.last, link.connected, heard), {})
+    return "motion: " + (" ".join(state.reasons) or "can move")
 
 
 def _status_line(feed: LatestFeedback, link: SerialLink) -> str:
@@ -83,8 +100,9 @@ def _status_line(feed: LatestFeedback, link: SerialLink) -> str:
                                   "ON" if fb.rc_active else "off",
                                   " ".join(lost_drivers(fb)) or "none",
                                   fb.temperature, fb.humidity)
-    return "{} | {:.0f} fr/s | frames {} csum err {} len err {} skipped {}".format(
-        head, feed.rate(), st.frames, st.checksum_errors, st.length_errors, st.bytes_skipped)
+    return "{} | {:.0f} fr/s | frames {} csum err {} len err {} skipped {} | {}".format(
+        head, feed.rate(), st.frames, st.checksum_errors, st.length_errors, st.bytes_skipped,
+        motion_reasons(feed, link))
 
 
 class Stopper:
@@ -256,6 +274,88 @@ def cmd_controllers(args: argparse.Namespace, out: TextIO) -> int:
     return 0
 
 
+def cmd_commission(args: argparse.Namespace, out: TextIO) -> int:
+    """The automatic part, wheels off the ground (docs/commissioning.md)."""
+    from .commission import Commission
+
+    def procedure(session, asker, report) -> None:
+        Commission(session, asker, report, args.max_rpm, look=not args.no_look).run(args.yes)
+    return measured_run(args, out, "commission", procedure)
+
+
+def cmd_calibrate(args: argparse.Namespace, out: TextIO) -> int:
+    """The guided part, on the floor (docs/commissioning.md)."""
+    from .calibrate import Calibration, OdometryDriver
+    from .session import Aborted
+
+    def procedure(session, asker, report) -> None:
+        reference = (None if args.reference is None else
+                     _reference(args.reference, args.reference_side))
+        driver = OdometryDriver(session, report.settings, args.speed, args.turn_rate)
+        driver.start()
+        steps = "drive {:g} m ahead, turn in place {:g} times".format(args.distance,
+                                                                        args.turns)
+        if args.umbmark:
+            steps += ", and drive {} squares of {:g} m".format(2 * args.runs, args.size)
+        if not args.yes and not asker.yes("The robot will {} by its odometry: is the "
+                                          "space around it clear?".format(steps)):
+            raise Aborted("the space is not clear: nothing moved")
+        cal = Calibration(driver, asker, report, reference)
+        cal.straight(args.distance)
+        cal.rotate(args.turns)
+        if args.umbmark:
+            cal.umbmark(args.size, args.runs, args.pause)
+    return measured_run(args, out, "calibrate", procedure)
+
+
+def _reference(topic: str, reference: Optional[Callable[[], ModuleType]]):
+    """The pose topic's reader of the ROS the environment names."""
+    if reference is None:
+        raise ToolError("--reference needs ROS: run scripts/mctrl-tool")
+    try:
+        return reference().pose_reference(topic)
+    except (RuntimeError, ValueError) as err:
+        raise ToolError(str(err)) from None
+
+
+def measured_run(args: argparse.Namespace, out: TextIO, tool: str, procedure) -> int:
+    """Settings in, the procedure on the port, the report out; the exit status."""
+    from .report import Report, print_report, write_json, write_params
+    from .session import Aborted, Asker, PortRefused, Session, Signals
+    try:
+        report = Report(tool, _settings(args))
+    except ToolError as err:
+        print("mctrl-tool: {}".format(err), file=sys.stderr)
+        return 2
+    session = None
+    try:
+        with Signals():
+            session = Session(args.port, args.baud)
+            with session:
+                procedure(session, Asker(sys.stdin, out), report)
+    except PortRefused as err:
+        print("mctrl-tool: {}".format(err), file=sys.stderr)
+        return 2
+    except ToolError as err:
+        print("mctrl-tool: {}".format(err), file=sys.stderr)
+        return 2
+    except Aborted as err:
+        sent = session is not None and session.stop_sent
+        print("mctrl-tool {}: stopped: {} ({})".format(
+            tool, err, "stop frame sent" if sent else "STOP FRAME NOT SENT"), file=sys.stderr)
+        return 3
+    print_report(report, out)
+    try:
+        if args.json:
+            write_json(args.json, report)
+        if args.write:
+            write_params(args.write, report.params, tool, args.config)
+    except OSError as err:
+        print("mctrl-tool: cannot write: {}".format(err), file=sys.stderr)
+        return 2
+    return report.status
+
+
 def _settings(args: argparse.Namespace):
     """The settings of --config's sections for --node, with NAME:=VALUE over them."""
     from ..core.settings import UsageError, make_settings
@@ -302,6 +402,19 @@ def _write(path: str, text: str) -> None:
             f.write(text)
     except OSError as err:
         raise ToolError("cannot write {}: {}".format(path, err.strerror or err)) from None
+
+
+def _above_zero(kind: type):
+    """An argparse type: a number of ``kind`` > 0 (argparse says so and exits 2)."""
+    def check(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError("not a number: {!r}".format(text)) from None
+        if not value > 0:
+            raise argparse.ArgumentTypeError("must be > 0, got {!r}".format(text))
+        return value
+    return check
 
 
 def _rpm(text: str) -> int:
@@ -390,11 +503,59 @@ def build_parser() -> argparse.ArgumentParser:
                         "node's parameters (config/diff_drive.ros2.yaml is the defaults').")
     _parameter_options(co)
     co.set_defaults(fn=cmd_controllers)
+    _measuring(sub)
     return ap
 
 
-def main(argv: Optional[List[str]] = None) -> int:
+def _measuring(sub) -> None:
+    """``commission`` and ``calibrate``: the port, the node's parameters, the outputs."""
+    def parser(name: str, help_: str) -> argparse.ArgumentParser:
+        sp = sub.add_parser(name, help=help_, description=help_ + " (docs/commissioning.md). "
+                            "Exit 0: all agrees with the settings; 1: something differs; "
+                            "2: a usage error or an unusable port; 3: stopped (stop frame "
+                            "sent).")
+        sp.add_argument("port", help="serial port, e.g. /dev/ttyUSB0")
+        sp.add_argument("--baud", type=int, default=p.BAUD_DEFAULT, help="default %(default)s")
+        sp.add_argument("set", nargs="*", metavar="NAME:=VALUE",
+                        help="a parameter over the file's, as the node's _NAME:=VALUE")
+        sp.add_argument("-c", "--config", metavar="FILE",
+                        help="the node's parameter file (config/mctrl.yaml or mctrl.ros2.yaml)")
+        sp.add_argument("--node", default="/" + NODE_NAME, metavar="NAME",
+                        help="the node's full name in a ROS 2 file (%(default)s)")
+        sp.add_argument("--json", metavar="FILE", help="write params, measured and problems")
+        sp.add_argument("--write", metavar="FILE", help="set the measured values in this "
+                        "parameter file (made from --config when it does not exist)")
+        sp.add_argument("--yes", action="store_true", help="do not ask before moving")
+        return sp
+
+    cm = parser("commission", "measure a new chassis on blocks, wheels off the ground")
+    cm.add_argument("--max-rpm", type=_above_zero(int), default=300,
+                    help="the fastest motor RPM any move uses (default %(default)s)")
+    cm.add_argument("--no-look", action="store_true", help="do not ask which side turns "
+                    "(left_dir, right_dir and swap_sides are then not measured)")
+    cm.set_defaults(fn=cmd_commission)
+    ca = parser("calibrate", "calibrate the odometry on the floor, in clear space")
+    real, count = _above_zero(float), _above_zero(int)
+    ca.add_argument("--distance", type=real, default=2.0, help="straight run, m (%(default)s)")
+    ca.add_argument("--turns", type=real, default=3.0, help="turns in place (%(default)s)")
+    ca.add_argument("--umbmark", action="store_true", help="also drive UMBmark squares")
+    ca.add_argument("--runs", type=count, default=5, help="squares each way (%(default)s)")
+    ca.add_argument("--size", type=real, default=4.0, help="the square's side, m (%(default)s)")
+    ca.add_argument("--pause", type=float, default=5.0, help="s between squares, to put the "
+                    "robot back on its mark (%(default)s)")
+    ca.add_argument("--speed", type=real, default=0.3, help="m/s (%(default)s)")
+    ca.add_argument("--turn-rate", type=real, default=0.6, help="rad/s (%(default)s)")
+    ca.add_argument("--reference", metavar="TOPIC", help="a pose topic (nav_msgs/Odometry or "
+                    "geometry_msgs/PoseStamped) instead of a person's answers")
+    ca.set_defaults(fn=cmd_calibrate)
+
+
+def main(argv: Optional[List[str]] = None,
+         reference: Optional[Callable[[], ModuleType]] = None) -> int:
+    """``reference``: the loader of a ROS generation's ``reference`` module, for
+    ``calibrate --reference`` (handed in by scripts/mctrl-tool)."""
     args = build_parser().parse_args(argv)
+    args.reference_side = reference
     try:
         return int(args.fn(args, sys.stdout))
     except ToolError as err:

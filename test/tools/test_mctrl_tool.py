@@ -75,6 +75,15 @@ def test_monitor_shows_decoded_feedback(emu: emulator.Emulator, tmp_path) -> Non
         assert wait_until(lambda: "csum err 2" in lines()[-1], 5.0), lines()
         last = lines()[-1]
         assert "bump F-" in last and "fr/s" in last and "len err 0" in last
+        assert last.endswith("motion: bumper_front"), last     # the reason line
+        emu.firmware.set_reported(obstacle=0)
+        emu.firmware.set_rc(True)
+        assert wait_until(lambda: lines()[-1].endswith("motion: rc_override"), 5.0), lines()
+        emu.firmware.set_rc(False)
+        emu.faults.silent = True
+        assert wait_until(lambda: lines()[-1].endswith("motion: no_feedback"), 5.0), lines()
+        emu.faults.silent = False
+        assert wait_until(lambda: lines()[-1].endswith("motion: can move"), 5.0), lines()
     finally:
         harness.stop_process(proc)
     assert proc.returncode == 0

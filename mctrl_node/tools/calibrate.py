@@ -1,0 +1,310 @@
+"""``mctrl-tool calibrate PORT``: the guided part, on the floor in clear space.
+
+No ROS here (a ``--reference`` topic is read by each generation's ``reference``
+module). The robot drives by its own odometry, the same ``core.odometry`` the node uses
+with the node's settings, and a person (or a pose topic) says what really happened:
+
+- straight: a set distance, then the distance travelled: ``mm_per_count``, and from the
+  counts per motor turn during the cruise, ``gear_ratio``;
+- rotate: N turns in place, then the angle turned in all: ``wheel_separation_multiplier``;
+- ``--umbmark``: squares clockwise and counter-clockwise, then where each stopped:
+  the left/right diameter ratio and the effective track (``umbmark.py``).
+
+Each step uses what the steps before it found.
+"""
+from __future__ import annotations
+
+import math
+from typing import Callable, Dict, List, Optional, Tuple
+
+from ..common.driver import geometry_of, make_drive
+from ..core import protocol
+from ..core.kinematics import Geometry
+from ..core.odometry import Odometry, OdomState
+from ..core.settings import Settings
+from . import measure, umbmark
+from .report import Report
+from .session import Aborted, Asker, Session
+
+#: Slowing down before the goal (m/s^2, rad/s^2), the least speed, the heading hold gain.
+DECEL = 0.4
+ANGULAR_DECEL = 1.2
+CREEP = 0.02
+CREEP_TURN = 0.05
+HEADING_GAIN = 2.0
+#: Each command frame lives this long unless renewed (s): a stalled loop stops the robot.
+FRAME_LIFE = 0.5
+#: The cruise counts for the gear once it has lasted this long (s).
+CRUISE_SETTLE = 0.5
+#: A move that has not reached its goal after this many times its planned time stops.
+OVERTIME = 3.0
+#: The radius multipliers agree with the settings within this share (a diameter ratio
+#: of 0.2 % already bends a 4 m square by centimetres).
+RADIUS_AGREES = 0.0005
+#: The squares' turns, rad: clockwise (right turns) and counter-clockwise.
+QUARTER = math.pi / 2.0
+
+Reference = Callable[[], Tuple[float, float, float]]
+
+
+class OdometryDriver:
+    """Drives by the chassis' own odometry through the session: straight lines and
+    turns in place, each ending at rest; counts what the wheels did."""
+
+    def __init__(self, session: Session, settings: Settings, speed: float,
+                 turn_rate: float) -> None:
+        self.session = session
+        self.s = settings
+        self.speed = speed
+        self.turn_rate = turn_rate
+        self.drive = make_drive(settings)
+        self.drive.cmd_timeout = 0.0        # each frame's life is capped by the session
+        self._seen = 0.0
+        self.state: Optional[OdomState] = None
+        self.heading = 0.0               # unwrapped
+        self.set_geometry(geometry_of(settings))
+        self.steps: List[Tuple[float, float]] = []
+        #: (t, a100 rpm, a101 rpm) of each frame sent at cruising speed (not slowing)
+        self.cruise: List[Tuple[float, int, int]] = []
+
+    def set_geometry(self, geo: Geometry) -> None:
+        """Count with ``geo`` from the next frame on (the robot at rest: the pose goes on
+        from where it is, the heading too)."""
+        self.geo = geo
+        self.drive.geometry = geo
+        self.odo = Odometry(geo, left_dir=self.s.left_dir, right_dir=self.s.right_dir,
+                            max_rpm=self.drive.max_rpm, swap_sides=self.s.swap_sides)
+        last = self.session.since(self._seen)[-1:]
+        if last and self.state is not None:       # the newest frame is the new origin
+            self.odo.update(last[0].counts, last[0].t)
+            self.odo.x, self.odo.y, self.odo.theta = self.pose()
+            self._seen = last[0].t
+            self.state = self.odo.state()
+
+    def update(self) -> None:
+        """Feed the odometry every sample it has not seen; count each frame's travel."""
+        for sample in self.session.since(self._seen):
+            if sample.t <= self._seen:
+                continue
+            self._seen = sample.t
+            before = self.state
+            state = self.odo.update(sample.counts, sample.t)
+            if state is None:
+                continue
+            if before is not None:
+                r = self.geo.wheel_diameter / 2.0
+                d = [(a - b) * r for a, b in zip(state.wheel_pos, before.wheel_pos)]
+                self.steps.append(((d[0] + d[2]) / 2.0, (d[1] + d[3]) / 2.0))
+                turn = state.theta - before.theta
+                self.heading += math.atan2(math.sin(turn), math.cos(turn))
+            self.state = state
+
+    def command(self, v: float, w: float) -> None:
+        now = self.session.clock()
+        self.drive.set_body_velocity(v, w, now)
+        frame = self.drive.frame(now, 0.0)
+        self.session.send(frame, FRAME_LIFE)
+        if v >= self.speed:
+            sent = protocol.decode_command(frame)
+            self.cruise.append((now, sent.left_rpm, sent.right_rpm))
+
+    def settle(self) -> None:
+        """Stop and wait until every wheel is still; the odometry then is final."""
+        self.session.halt(3.0)
+        self.update()
+
+    def start(self) -> None:
+        """Wait for the odometry to have a first frame."""
+        self.session.wait(2.0, self._started)
+        if self.state is None:
+            raise Aborted("no feedback from the controller: check the power and the cable")
+
+    def _started(self) -> bool:
+        self.update()
+        return self.state is not None
+
+    def straight(self, distance: float) -> float:
+        """Drive ``distance`` m forward by odometry; the travel along the start heading."""
+        self.cruise.clear()
+        self.update()
+        x0, y0, h0 = self.pose()
+        plan = self.session.clock() + OVERTIME * (distance / self.speed + 2.0)
+        while True:
+            self.update()
+            x, y, th = self.pose()
+            left = distance - ((x - x0) * math.cos(h0) + (y - y0) * math.sin(h0))
+            if left <= 0.0:
+                break
+            if self.session.clock() > plan:
+                raise Aborted("the straight run did not reach {:.2f} m".format(distance))
+            v = max(CREEP, min(self.speed, math.sqrt(2.0 * DECEL * left)))
+            err = math.atan2(math.sin(th - h0), math.cos(th - h0))
+            self.command(v, -HEADING_GAIN * err)
+            self.session.wait(0.02)
+        self.settle()
+        x, y, _ = self.pose()
+        return (x - x0) * math.cos(h0) + (y - y0) * math.sin(h0)
+
+    def pose(self) -> Tuple[float, float, float]:
+        """The odometry's pose now (after ``start()``)."""
+        st = self.state
+        assert st is not None
+        return st.x, st.y, st.theta
+
+    def turn(self, angle: float) -> float:
+        """Turn in place by ``angle`` rad (positive: left) by odometry; the angle turned."""
+        self.update()
+        h0 = self.heading
+        sign = 1.0 if angle >= 0 else -1.0
+        plan = self.session.clock() + OVERTIME * (abs(angle) / self.turn_rate + 2.0)
+        while True:
+            self.update()
+            left = abs(angle) - sign * (self.heading - h0)
+            if left <= 0.0:
+                break
+            if self.session.clock() > plan:
+                raise Aborted("the turn did not reach {:.0f} deg".format(math.degrees(angle)))
+            w = max(CREEP_TURN, min(self.turn_rate, math.sqrt(2.0 * ANGULAR_DECEL * left)))
+            self.command(0.0, sign * w)
+            self.session.wait(0.02)
+        self.settle()
+        return self.heading - h0
+
+    def counts_per_turn(self) -> Optional[float]:
+        """Counts per motor turn over the cruise of the last straight run (from
+        ``CRUISE_SETTLE`` after it began to where it began to slow): each wheel's
+        least-squares count speed against the mean speed commanded meanwhile, so a frame
+        that arrives late does not bend it; None if it was too short."""
+        if not self.cruise:
+            return None
+        since, until = self.cruise[0][0] + CRUISE_SETTLE, self.cruise[-1][0]
+        sent = [c for c in self.cruise if c[0] >= since]
+        got = [g for g in self.session.since(since) if g.t <= until]
+        if len(sent) < 5 or len(got) < 5:
+            return None
+        speeds = measure.slopes(got)[0]           # counts/s per wheel
+        rpm_s = [0.0, 0.0]          # commanded RPM x seconds per address over those frames
+        span = 0.0
+        for (t, a, b), nxt in zip(sent, sent[1:] + [(until, 0, 0)]):
+            dt = max(0.0, min(nxt[0], got[-1].t) - max(t, got[0].t))
+            rpm_s[0] += abs(a) * dt
+            rpm_s[1] += abs(b) * dt
+            span += dt
+        if min(rpm_s) <= 0:
+            return None
+        return sum(abs(speeds[w]) * 60.0 * span / rpm_s[w % 2] for w in range(4)) / 4.0
+
+
+class Calibration:
+    """The guided steps in order, each using what the ones before found."""
+
+    def __init__(self, driver: OdometryDriver, asker: Asker, report: Report,
+                 reference: Optional[Reference] = None) -> None:
+        self.driver = driver
+        self.asker = asker
+        self.report = report
+        self.reference = reference
+
+    def where(self) -> Tuple[float, float, float]:
+        assert self.reference is not None
+        return self.reference()
+
+    def straight(self, distance: float) -> None:
+        d = self.driver
+        start = self.where() if self.reference else None
+        counted = d.straight(distance)
+        if start is not None:
+            end = self.where()
+            true = math.hypot(end[0] - start[0], end[1] - start[1])
+        else:
+            true = self.asker.number("Distance the robot actually travelled from its start "
+                                     "point", "m")
+        if true <= 0 or counted <= 0:
+            raise Aborted("the straight run needs a distance > 0")
+        geo = d.geo
+        mm = geo.mm_per_count * true / counted
+        self.report.found("mm_per_count", round(mm, 5))
+        cpr = d.counts_per_turn()
+        gear = geo.gear_ratio
+        if cpr:
+            gear = math.pi * geo.wheel_diameter * 1000.0 / (mm * cpr)
+            self.report.found("gear_ratio", round(gear, 3))
+            self.report.measured["counts_per_motor_rev"] = round(cpr, 3)
+        d.set_geometry(geo._replace(mm_per_count=mm, gear_ratio=gear))
+        self.asker.say("straight: {:.3f} m counted, {:.3f} m travelled".format(counted, true))
+
+    def rotate(self, turns: float) -> None:
+        d = self.driver
+        start = self.where() if self.reference else None
+        counted = d.turn(turns * 2.0 * math.pi)
+        if start is not None:
+            true = self.where()[2] - start[2]
+        else:
+            true = math.radians(self.asker.number(
+                "Angle the robot actually turned in all ({:g} turns = {:g})".format(
+                    turns, turns * 360.0), "deg"))
+        if true == 0:
+            raise Aborted("the rotation needs an angle other than 0")
+        mult = d.geo.wheel_separation_multiplier * counted / true
+        self.report.found("wheel_separation_multiplier", round(mult, 4))
+        d.set_geometry(d.geo._replace(wheel_separation_multiplier=mult))
+        self.asker.say("rotate: {:.1f} deg counted, {:.1f} deg turned".format(
+            math.degrees(counted), math.degrees(true)))
+
+    def square(self, size: float, direction: float, name: str) -> umbmark.Run:
+        """One UMBmark square (``direction`` -1 clockwise, +1 counter-clockwise), named
+        ``name`` in its questions."""
+        d = self.driver
+        d.update()
+        d.steps.clear()
+        start = self.where() if self.reference else None
+        for _ in range(4):
+            d.straight(size)
+            d.turn(direction * QUARTER)
+        geo = d.geo
+        steps = [(a * geo.left_radius_multiplier, b * geo.right_radius_multiplier)
+                 for a, b in d.steps]
+        if start is not None:
+            x, y, _ = self.where()
+            dx, dy = x - start[0], y - start[1]
+            c, s = math.cos(start[2]), math.sin(start[2])
+            return umbmark.Run(steps, (dx * c + dy * s, -dx * s + dy * c))
+        ends = (self.asker.number(name + ": where the robot stopped, forward of the "
+                                  "start point along the start heading, x", "m"),
+                self.asker.number(name + ": where the robot stopped, left of the "
+                                  "start point, y", "m"))
+        return umbmark.Run(steps, ends)
+
+    def umbmark(self, size: float, runs: int, pause: float) -> None:
+        done: List[umbmark.Run] = []
+        errors_before: Dict[float, List[Tuple[float, float]]] = {-1.0: [], 1.0: []}
+        total = 2 * runs
+        for direction, name in ((-1.0, "clockwise"), (1.0, "counter-clockwise")):
+            for _ in range(runs):
+                if done and pause > 0:
+                    self.asker.say("the next square starts in {:g} s: put the robot back on "
+                                   "the start mark, facing the same way".format(pause))
+                    self.driver.session.wait(pause)
+                run_name = "run {} of {} ({})".format(len(done) + 1, total, name)
+                self.asker.say(run_name + ": a {:g} m square".format(size))
+                run = self.square(size, direction, run_name)
+                odo = umbmark.replay(run.steps, self.driver.geo.track, umbmark.Errors(1.0, 1.0))
+                errors_before[direction].append((run.end[0] - odo[0], run.end[1] - odo[1]))
+                done.append(run)
+        geo = self.driver.geo
+        errors = umbmark.solve(done, geo.track)
+        e_max = umbmark.e_max(errors_before[-1.0], errors_before[1.0])
+        self.report.measured.update(umbmark_e_max_m=round(e_max, 4),
+                                    diameter_ratio=round(errors.e_d, 5),
+                                    track_ratio=round(errors.e_b, 5))
+        left = geo.left_radius_multiplier * errors.left
+        right = geo.right_radius_multiplier * errors.right
+        mult = geo.wheel_separation_multiplier * errors.e_b
+        self.report.found("left_wheel_radius_multiplier", round(left, 5), RADIUS_AGREES)
+        self.report.found("right_wheel_radius_multiplier", round(right, 5), RADIUS_AGREES)
+        self.report.found("wheel_separation_multiplier", round(mult, 4))
+        self.driver.set_geometry(geo._replace(left_radius_multiplier=left,
+                                              right_radius_multiplier=right,
+                                              wheel_separation_multiplier=mult))
+        self.asker.say("umbmark: E_max,syst {:.3f} m; right/left diameter {:.4f}, track "
+                       "x{:.4f}".format(e_max, errors.e_d, errors.e_b))

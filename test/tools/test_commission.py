@@ -1,0 +1,126 @@
+"""``mctrl-tool commission`` against emulated chassis whose truth is not the manual's:
+it finds each value, says what differs, and every way out ends in a stop frame."""
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+from typing import Callable, Optional
+
+import pytest
+import yaml
+
+from helpers import LONG_ROS_FREE, ROOT, Technician, wait_until
+from mctrl_node.core.link import open_port
+from mctrl_node.sim.emulator import Emulator
+from mctrl_node.sim.truth import Truth
+
+#: These drive the emulated chassis for a minute in real time: once per Python and OS
+#: (make test, the 3.8 and Debian 13 legs), not again beside the ROS 2 node.
+pytestmark = pytest.mark.skipif(os.environ.get("ROS_VERSION") == "2",
+                                reason="ROS-free and run by the ROS 1 legs")
+#: Different from the manual in every value commissioning measures.
+WRONG = Truth(gear_ratio=20.0, mm_per_count=(0.5,) * 4, swap_sides=True,
+              inverted_motors=(101,), length_byte=0x31, feedback_rate=20.0, watchdog=0.3,
+              deadband=40.0)
+
+
+def eye(truth: Truth) -> Callable[[str], Optional[str]]:
+    """A person looking at the turning side of this chassis."""
+    def answer(question: str) -> Optional[str]:
+        if "[yes/no]" not in question:
+            return "0"
+        m = re.search(r"Address (\d+)", question)
+        if m is None:
+            return "yes"                                     # on blocks: yes
+        side = 0 if int(m.group(1)) == 100 else 1
+        if "left side" in question:
+            return "yes" if truth.physical_side(side) == 0 else "no"
+        assert "forward" in question
+        return "yes" if truth.motor_sign(side) > 0 else "no"
+    return answer
+
+
+def commission(truth: Truth, tmp_path, *more: str):
+    with Emulator(truth=truth) as emu:
+        out = str(tmp_path / "c.json")
+        tech = Technician(["commission", emu.path, "--json", out] + list(more), eye(truth))
+        code = tech.wait()
+        last = emu.last_command()
+    with open(out) as f:
+        return code, json.load(f), tech, last
+
+
+@LONG_ROS_FREE
+def test_finds_every_value_of_a_chassis_unlike_the_manual(tmp_path) -> None:
+    code, got, tech, last = commission(WRONG, tmp_path)
+    assert code == 1, tech.transcript                     # differs from the defaults
+    assert last is not None and last.is_stop
+    params, measured = got["params"], got["measured"]
+    assert params["feedback_length_bytes"] == [0x31]
+    assert params["swap_sides"] is True
+    assert (params["left_dir"], params["right_dir"]) == (1, -1)
+    for wheel, cpr in measured["counts_per_motor_rev"].items():
+        assert cpr == pytest.approx(WRONG.counts_per_motor_rev(0), rel=0.005), wheel
+    # gear from the configured 0.26 m and 1 mm per count: half of 20 (calibrate settles it)
+    assert params["gear_ratio"] == pytest.approx(10.0, rel=0.005)
+    assert measured["feedback_hz"] == pytest.approx(20.0, rel=0.02)
+    assert measured["watchdog_s"] == pytest.approx(0.3, abs=1.0 / 20.0)
+    for side in ("left", "right"):
+        assert measured["deadband_rpm"][side] == pytest.approx(40.0, abs=10.0)
+        assert measured["max_rpm"][side] == pytest.approx(300.0, rel=0.03)
+    assert not got["problems"], got["problems"]
+    assert len(tech.questions) == 5             # on blocks, then two per address
+    assert any("gear_ratio" in d for d in got["differences"])
+
+
+@LONG_ROS_FREE
+def test_the_manuals_chassis_agrees_and_the_file_is_written(tmp_path) -> None:
+    target = tmp_path / "robot.yaml"
+    code, got, tech, _ = commission(Truth(inverted_encoders=("LB",)), tmp_path, "--yes",
+                                    "--no-look", "-c", ROOT + "/config/mctrl.ros2.yaml",
+                                    "--write", str(target))
+    assert code == 1                                      # the inverted encoder
+    assert got["problems"] and "LB" in got["problems"][0] and "A and B" in got["problems"][0]
+    assert "swap_sides" not in got["params"] and not got["differences"]
+    written = yaml.safe_load(target.read_text())["/**"]["ros__parameters"]
+    assert written["gear_ratio"] == pytest.approx(16.0, rel=0.005)
+    assert written["feedback_length_bytes"] == [0x2D] and written["wheel_diameter"] == 0.26
+    assert "# measured by mctrl-tool commission" in target.read_text()
+
+
+@pytest.mark.parametrize("how", ["SIGINT", "SIGTERM", "SIGHUP", "EOF"])
+def test_every_way_out_ends_in_a_stop_frame(how: str, tmp_path) -> None:
+    with Emulator() as emu:
+        def answer(question: str) -> Optional[str]:
+            # EOF at the first look, while a side turns
+            return None if how == "EOF" and "Address" in question else "yes"
+        tech = Technician(["commission", emu.path], answer)
+        assert wait_until(lambda: any(c.left_rpm or c.right_rpm
+                                      for c in emu.commands_since(0.0)), 30.0)
+        if how != "EOF":
+            tech.signal(getattr(signal, how))
+        assert tech.wait(30.0) == 3, tech.transcript
+        assert "stop frame sent" in tech.transcript
+        last = emu.last_command()
+        assert last is not None and last.is_stop
+
+
+def test_a_port_held_by_a_node_is_refused_with_its_sentence(tmp_path) -> None:
+    with Emulator() as emu:
+        held = open_port(emu.path)
+        try:
+            tech = Technician(["commission", emu.path, "--yes"], lambda q: "yes")
+            assert tech.wait(30.0) == 2
+        finally:
+            held.close()
+        assert "is in use by another program" in tech.transcript
+        assert not any(c.left_rpm or c.right_rpm for c in emu.commands_since(0.0))
+
+
+def test_usage_errors_exit_2(tmp_path) -> None:
+    for args in (["commission", "/dev/null", "gear_ratioo:=3"],
+                 ["commission", "/dev/null", "--max-rpm", "0"],
+                 ["calibrate", "/dev/null", "--runs", "0"]):
+        assert Technician(args, lambda q: None).wait(30.0) == 2
