@@ -79,6 +79,8 @@ def render(port: str, baud: int, link: SerialLink, view: FeedbackView, ctl: Driv
                                    st.bytes_skipped, st.resyncs))
     out.append(" sent       " + (p.hexdump(sent) if sent else "nothing yet"))
     out.append("            " + (command_text(p.unpack_command(sent)) if sent else ""))
+    out.append(" motion     " + view.motion.line(ctl.drive, fb, link.connected, view.age(now),
+                                                 (ctl.front_bumper, ctl.rear_bumper)))
     out.append(" drive      {}  step {} RPM (+/-)  at rest: {} (b)  bumper sensors "
                "F {} R {} (f/r)".format("LATCHED (l)" if ctl.latched else "dead-man (l)",
                                         ctl.step, ctl.idle_mode,
@@ -117,7 +119,7 @@ class Panel:
         log.propagate = False
         log.setLevel(logging.INFO)
         log.handlers = [ToMessageLine(self)]
-        self.link = SerialLink(port, baud, on_frame=self.view, logger=log)
+        self.link = SerialLink(port, baud, on_frame=self._on_frame, logger=log)
         self.sent: Optional[bytes] = None
         self.writer = KeepaliveWriter(self.ctl.drive, self._write,
                                       lambda: self.link.connected_since,
@@ -125,6 +127,12 @@ class Panel:
         self.quit = threading.Event()
         self.message = ""
         self.help = False
+
+    def _on_frame(self, fb: p.Feedback, t: float) -> None:
+        self.view(fb, t)
+        if self.view.motion.on_frame(self.ctl.drive, self.view.speeds, t):
+            self.writer.poke()
+            self.view.note("stalled: " + self.view.motion.stall)
 
     def _write(self, frame: bytes) -> bool:
         ok = self.link.write(frame)

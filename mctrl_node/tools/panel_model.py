@@ -4,7 +4,9 @@ the feedback shown (no ROS).
 ``DriveControl`` turns keys into per-side RPM commands through the core's ``Drive``,
 whose command timeout is the dead-man (no drive key for ``DEADMAN`` s: stop).
 ``FeedbackView`` keeps the latest frame, the wheel speeds it implies, the frame rate and
-the data log that ``c`` clears and ``s`` saves.
+the data log that ``c`` clears and ``s`` saves. ``MotionView`` says why the chassis will
+not move, from the feedback and the panel's own commands: it runs the node's stall rule
+over them, so a blocked wheel stops the panel's drive as it would stop the node's.
 """
 from __future__ import annotations
 
@@ -13,11 +15,13 @@ import datetime
 import os
 import threading
 import time
-from typing import Deque, List, Optional, Tuple
+from typing import Deque, List, Optional, Sequence, Tuple
 
-from ..core import chassis
+from ..core import chassis, kinematics, motion
 from ..core import protocol as p
 from ..core.command import Drive
+from ..core.settings import Settings
+from ..core.stall import StallRule
 from .capture import feedback_text
 
 #: No drive key for this long: stop (terminal key repeat keeps a held key alive), s.
@@ -88,6 +92,7 @@ class FeedbackView:
         self.speeds: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
         self.count = 0
         self.log: Deque[str] = collections.deque(maxlen=LOG_LINES)
+        self.motion = MotionView()
         self._times: Deque[float] = collections.deque(maxlen=300)
         self._last_t: Optional[float] = None
         self._lock = threading.Lock()
@@ -112,6 +117,11 @@ class FeedbackView:
         with self._lock:
             return float(sum(1 for t in self._times if now - t <= 1.0))
 
+    def age(self, now: float) -> float:
+        """Seconds since the latest frame (inf before the first)."""
+        with self._lock:
+            return now - self._times[-1] if self._times else float("inf")
+
     def clear(self) -> None:
         with self._lock:
             self.log.clear()
@@ -129,3 +139,35 @@ class FeedbackView:
         with open(path, "w", encoding="utf-8") as f:
             f.write("".join(line + "\n" for line in lines))
         return path, len(lines)
+
+
+class MotionView:
+    """The panel's motion line; the stall rule over its commands (addresses 100 and 101,
+    as the panel drives them) and the wheel speeds the feedback implies."""
+
+    #: How the panel's way back from a stall reads: space is a zero command.
+    TEXTS = {motion.STALLED: "stalled: {stall}; stopped: free the wheel, then space (stop)"}
+
+    def __init__(self, geometry: kinematics.Geometry = kinematics.Geometry()) -> None:
+        s = Settings()
+        self.rule = StallRule(s.stall_rpm, s.stall_timeout)
+        self.feedback_timeout = s.feedback_timeout
+        self.rpm_per_m_s = 60.0 / geometry.m_per_motor_rev
+        self.stall = ""
+
+    def on_frame(self, drive: Drive, speeds: Sequence[float], t: float) -> bool:
+        """One frame (the reader's thread): True when the drive stalled now (send its stop
+        frame)."""
+        got = self.rule.update(t, drive.last_sides, [v * self.rpm_per_m_s for v in speeds])
+        if got is None or drive.gate.stalled:
+            return False
+        drive.stall()
+        self.stall = got.sentence()
+        return True
+
+    def line(self, drive: Drive, fb: Optional[p.Feedback], linked: bool, age: float,
+             bumpers: Tuple[bool, bool]) -> str:
+        """``can move``, or the reasons and what to do."""
+        heard = age <= self.feedback_timeout
+        inputs = motion.from_feedback(fb, linked, heard, drive.gate, self.stall, bumpers)
+        return motion.line(motion.assess(inputs, self.TEXTS))

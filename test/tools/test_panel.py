@@ -14,7 +14,7 @@ import pytest
 from helpers import ROOT, holds_for, wait_until
 from mctrl_node.core import protocol as p
 from mctrl_node.sim import emulator
-from mctrl_node.tools.panel_model import DEADMAN, DriveControl
+from mctrl_node.tools.panel_model import DEADMAN, DriveControl, MotionView
 
 pytestmark = pytest.mark.skipif(shutil.which("tmux") is None,
                                 reason="tmux missing: dev/setup.sh installs it")
@@ -182,3 +182,38 @@ def test_drive_control_keys_without_a_terminal() -> None:
     for _ in range(20):
         ctl.faster(True)
     assert ctl.step == 3000
+
+
+def test_a_blocked_wheel_stalls_the_panels_drive_until_it_stops() -> None:
+    """The panel runs the node's stall rule over its own commands: LB still while the
+    left side is driven at 500 RPM stops the panel's frames; space clears it."""
+    ctl, view = DriveControl(), MotionView()
+    for _ in range(4):
+        ctl.faster(True)                                          # 500 RPM steps
+    at = 500 / view.rpm_per_m_s                                   # m/s of a following wheel
+    fb = p.make_feedback((0, 0, 0, 0))
+    stalled_at = None
+    for k in range(40):
+        t = 1.0 + 0.05 * k
+        ctl.command("up", t)
+        ctl.drive.frame(t, 0.0)
+        if view.on_frame(ctl.drive, (at, at, 0.0, at), t):
+            stalled_at = t
+            break
+    assert stalled_at is not None and 1.95 <= stalled_at <= 2.1
+    assert ctl.drive.frame(stalled_at, 0.0) == p.stop_frame()
+    line = view.line(ctl.drive, fb, True, 0.0, (True, True))
+    assert line.startswith("CANNOT MOVE (stalled)") and "LB" in line and "space" in line
+    ctl.command("up", stalled_at + 0.05)                          # refused: still stopped
+    assert ctl.drive.frame(stalled_at + 0.05, 0.0) == p.stop_frame()
+    ctl.command("stop", stalled_at + 0.1)                         # a zero command clears it
+    assert view.line(ctl.drive, fb, True, 0.0, (True, True)) == "can move"
+    rc = p.make_feedback((0, 0, 0, 0), comm1=p.COMM1_RC)
+    assert "rc_override" in view.line(ctl.drive, rc, True, 0.0, (True, True))
+    assert "no_link" in view.line(ctl.drive, fb, False, 0.0, (True, True))
+
+
+def test_the_panel_shows_the_motion_line(emu, panel) -> None:
+    assert panel.shows("motion     can move")
+    emu.firmware.set_rc(True)
+    assert panel.shows("CANNOT MOVE (rc_override)")
