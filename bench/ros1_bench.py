@@ -27,6 +27,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
+import meter as meter_mod  # noqa: E402
 from drivers import (  # noqa: E402
     BASELINE,
     Driver,
@@ -38,6 +39,7 @@ from drivers import (  # noqa: E402
 )
 from mctrl_node.core import chassis  # noqa: E402
 from mctrl_node.core import protocol as p  # noqa: E402
+from mctrl_node.core.settings import Settings  # noqa: E402
 from mctrl_node.ros.roscore import RosCore  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import Goal, goal_lines, goal_records, ros1_goals, table  # noqa: E402
@@ -233,6 +235,12 @@ def first_frames(emu: emulator.Emulator, sent: Dict[int, float]) -> Dict[int, fl
     return out
 
 
+#: Each latency sample is the first frame carrying its own RPM value: values 1 .. below
+#: the stall rule's threshold, since the bench's feedback never follows a command (the
+#: rule watches every frame, its cost is in every figure, and it never stops the node).
+LATENCY_VALUES = Settings().stall_rpm - 1
+
+
 def bench_latency(side: SideBase, commands: int, rate: float) -> Dict[str, Dict]:
     """Paired /CtrlCmd -> pty and pty -> DriverEncounterS latencies, per driver."""
     names = [d.name for d in side.drivers]
@@ -243,16 +251,16 @@ def bench_latency(side: SideBase, commands: int, rate: float) -> Dict[str, Dict]
     sent: Dict[str, Dict[int, float]] = {n: {} for n in names}
     nxt = time.monotonic()
     for i in range(commands):
-        rpm = 1 + (i % 3000)
+        rpm = 1 + (i % LATENCY_VALUES)
         for name, t in side.command(rpm).items():
             sent[name][rpm] = t
         nxt += 1.0 / rate
         time.sleep(max(0.0, nxt - time.monotonic()))
-        if i % 3000 == 2999 or i == commands - 1:
+        if i % LATENCY_VALUES == LATENCY_VALUES - 1 or i == commands - 1:
             time.sleep(0.3)
             for d in side.drivers:
                 cmd[d.name] += first_frames(d.emu, sent[d.name]).values()
-                d.emu.received.clear()        # values repeat after 3000: keep them unique
+                d.emu.received.clear()        # values repeat: keep them unique
                 sent[d.name].clear()
     stop.set()
     pacer.join()
@@ -354,7 +362,7 @@ def bench_keepalive(node_cmd: Callable[[str], List[str]], env: Dict[str, str], w
     hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"])
             for _ in range(2 if hog else 0)]
     try:
-        meter.wait(seconds + settle + 30)
+        meter.wait(meter_mod.FIRST_FRAME_WAIT + seconds + settle + 30)
     finally:
         for h in hogs:
             h.kill()

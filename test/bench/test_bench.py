@@ -7,7 +7,7 @@ import os
 import subprocess
 import sys
 
-from helpers import ROOT
+from helpers import LONG_ROS_FREE, ROOT
 
 ROWS = ("command latency", "feedback latency", "CPU, 10 Hz cmd + 50 Hz fb",
         "CPU, line-rate fb", "CPU, 10/50 Hz, odom unsubscribed", "odom topic, one subscriber",
@@ -17,6 +17,7 @@ ROWS = ("command latency", "feedback latency", "CPU, 10 Hz cmd + 50 Hz fb",
         "ROS 1 start -> 1st command obeyed vs floor", "ROS 1 keepalive max beside 2 CPU hogs")
 
 
+@LONG_ROS_FREE
 def test_a_short_bench_reports_every_figure(tmp_path) -> None:
     res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "ros1_bench.py"),
                           "--commands", "100", "--cpu-seconds", "2",
