@@ -2,6 +2,8 @@
 SHELL := /bin/bash
 RUN := bash dev/rosenv
 PYTEST := .venv/bin/python -m pytest
+# The suite waits on real-time drives more than it computes: two at a time by default.
+TEST_JOBS ?= 2
 
 .PHONY: setup lint demo sim view test test-debian13 test-py38 test-build-tools bench soak clean \
   setup-ros2 demo-ros2 sim-ros2 test-ros2 test-ros2-fresh
@@ -24,7 +26,7 @@ view: setup
 	@$(RUN) python3 -m mctrl_node.ros.view
 
 test: setup
-	@$(RUN) $(PYTEST) test
+	@$(RUN) $(PYTEST) test -n $(TEST_JOBS)
 
 # The CI legs: a fresh Debian 13 root, the suite on Noetic's Python 3.8, every build tool.
 test-debian13:
@@ -45,7 +47,8 @@ bench: setup setup-ros2
 	@$(RUN2) python3 bench/ros2_bench.py --ros1 bench-results/latest.json
 
 soak: setup
-	@MCTRL_SOAK=1 $(RUN) $(PYTEST) test/ros/test_faults.py test/core/test_fuzz.py
+	@MCTRL_SOAK=1 $(RUN) $(PYTEST) test/ros/test_faults.py test/core/test_fuzz.py \
+	  test/tools/test_calibrate.py test/ros/test_motion_state.py
 	@$(RUN) .venv/bin/python test/core/fuzz_parser.py --runs 1000000
 
 # ROS 2 (Jazzy by default; MCTRL_ROS2_DISTRO=kilted): the wheels' venv, colcon, the node.
@@ -61,7 +64,7 @@ sim-ros2: setup-ros2
 	@$(RUN2) python3 -m mctrl_node.ros2.demo --hold
 
 test-ros2: setup-ros2
-	@$(RUN2) python3 -m pytest test
+	@$(RUN2) python3 -m pytest test -n $(TEST_JOBS)
 
 # The README's ROS 2 commands in a fresh Debian 12 root, nothing of ROS 1 before them.
 test-ros2-fresh:

@@ -32,10 +32,15 @@ status=0
 # where it expects a value fails at once, as an assert before each use would.
 "$venv/bin/mypy" --no-strict-optional test --exclude '^test/ros2/conftest\.py$' || status=1
 "$venv/bin/mypy" --no-strict-optional test/ros2/conftest.py || status=1
-# Commit subjects of 72 characters at most, from the commit that made it the rule on.
-rule_from=0feeb78
-if git -C "$repo" cat-file -e "$rule_from^{commit}" 2>/dev/null; then
-  long=$(git -C "$repo" log --format='%s' "$rule_from..HEAD" | awk 'length($0) > 72')
+# Commit subjects (docs/development.md, "Commits"): 72 characters at most from 0feeb78
+# on; "prefix: what it does", in the imperative, from the commit before the rule.
+length_from=0feeb78 rule_from=8bcd212
+if git -C "$repo" cat-file -e "$length_from^{commit}" 2>/dev/null; then
+  long=$(git -C "$repo" log --format='%s' "$length_from..$rule_from" | awk 'length($0) > 72')
   [ -z "$long" ] || { echo "$long"; say "commit subjects over 72 characters (above)"; status=1; }
+fi
+if git -C "$repo" cat-file -e "$rule_from^{commit}" 2>/dev/null; then
+  "$venv/bin/python" "$repo/dev/commit_subjects.py" "$rule_from" \
+    || { say "commit subjects that break the rule (above)"; status=1; }
 fi
 if [ "$status" -eq 0 ]; then say "ruff, mypy, commit subjects: clean"; else die "fix what is listed above"; fi

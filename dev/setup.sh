@@ -32,13 +32,13 @@ DEBIAN_PKGS="python3-rospy python3-rostopic python3-roslaunch python3-rosbag pyt
   python3-rosnode python3-rosmaster python3-rosparam python3-rosservice python3-rosunit rosbash
   catkin ros-message-generation ros-message-runtime python3-std-msgs ros-std-msgs libstd-msgs-dev
   python3-serial python3-venv python3-pip python3-geometry-msgs python3-nav-msgs
-  python3-sensor-msgs python3-diagnostic-msgs python3-diagnostic-updater python3-tf2-msgs
+  python3-sensor-msgs python3-diagnostic-msgs python3-tf2-msgs
   python3-std-srvs tmux ros-robot-state-publisher liburdfdom-tools"
 # For view.launch and its headless check (tests skip the RViz check without them).
 DEBIAN_VIEW_PKGS="rviz xvfb"
 OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosunit rosbash catkin
   message-generation message-runtime std-msgs geometry-msgs nav-msgs sensor-msgs std-srvs diagnostic-msgs
-  diagnostic-updater tf2-msgs robot-state-publisher rviz"
+  tf2-msgs robot-state-publisher rviz"
 OPT_SYSTEM_PKGS="python3-serial python3-venv python3-pip tmux liburdfdom-tools xvfb"
 
 missing_pkgs() { local p; for p in "$@"; do installed "$p" || echo "$p"; done; }

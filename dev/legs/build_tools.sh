@@ -1,6 +1,6 @@
 # `make test-build-tools`: every catkin build tool, and everything users run from an
 # install space alone. Run with bash; needs `make setup` (ROS, the test venv) first.
-#   catkin_make (devel, run_tests with the whole suite, install), catkin build (devel,
+#   catkin_make (devel, run_tests, install), catkin build (devel,
 #   --install, catkin test), catkin_make_isolated --install, catkin_lint -W2.
 set -euo pipefail
 
@@ -100,11 +100,15 @@ out=$(cd "$lint" && "$tools/bin/catkin_lint" -W2 -q --offline src 2>&1 |
       grep -v "rosdep database\|unknown dependencies will be ignored" || true)
 [ -z "$out" ] || fail "catkin_lint -W2 says: $out"
 
-say "catkin_make, run_tests (the whole suite), install"
+# run_tests runs the command-line and node tests from that devel space (rosrun finds the
+# node there); the whole suite is make test's, on the same machine and venv.
+RUN_TESTS="test_cli or test_node"
+say "catkin_make, run_tests ($RUN_TESTS), install"
 ws=$(fresh_ws catkin_make)
 build "$leg/catkin_make.log" bash -c "cd '$ws' && catkin_make -DPYTHON_EXECUTABLE='$repo/.venv/bin/python'"
 (cd "$ws" && set +u && . devel/setup.bash && set -u &&
- catkin_make run_tests -DPYTHON_EXECUTABLE="$repo/.venv/bin/python" >"$leg/run_tests.log" 2>&1) || true
+ PYTEST_ADDOPTS="-n ${TEST_JOBS:-2} -k '$RUN_TESTS'" catkin_make run_tests \
+   -DPYTHON_EXECUTABLE="$repo/.venv/bin/python" >"$leg/run_tests.log" 2>&1) || true
 xml="$ws/build/test_results/MCtrlNode/pytest-mctrl.xml"
 [ -f "$xml" ] || { tail -30 "$leg/run_tests.log" >&2; fail "run_tests left no $xml"; }
 if ! (cd "$ws" && catkin_test_results build/test_results); then
@@ -112,7 +116,7 @@ if ! (cd "$ws" && catkin_test_results build/test_results); then
   fail "run_tests: failures (log: $leg/run_tests.log)"
 fi
 tests=$(grep -o 'tests="[0-9]*"' "$xml" | head -1 | tr -dc 0-9)
-[ "${tests:-0}" -ge 200 ] || fail "run_tests ran ${tests:-0} tests, not the whole suite"
+[ "${tests:-0}" -ge 30 ] || fail "run_tests ran ${tests:-0} tests, not those of $RUN_TESTS"
 say "run_tests ran $tests tests, JUnit XML in $xml"
 build "$leg/catkin_make_install.log" bash -c "cd '$ws' && catkin_make install"
 check_space "$ws/install/setup.bash" demo

@@ -44,5 +44,5 @@ MCTRL_PYTHON="$venv/bin/python" MCTRL_VENV="$venv" MCTRL_WS="$leg/ws" \
   MCTRL_REQUIREMENTS="$req" bash "$repo/dev/setup.sh"
 echo "test-py38: $("$venv/bin/python" --version), the suite and the node on it"
 cd "$repo"
-MCTRL_WS="$leg/ws" MCTRL_EXPECT_PYTHON=3.8 bash "$repo/dev/rosenv" \
-  "$venv/bin/python" -m pytest test -p no:cacheprovider
+MCTRL_WS="$leg/ws" MCTRL_EXPECT_PYTHON=3.8 MCTRL_LEG=py38 bash "$repo/dev/rosenv" \
+  "$venv/bin/python" -m pytest test -p no:cacheprovider -n "${TEST_JOBS:-2}"
