@@ -126,9 +126,13 @@ class Emulator:
                 self._cond.wait(min(left, 0.05))
         return True
 
-    def commands_since(self, t: float) -> List[protocol.Command]:
+    def received_since(self, t: float) -> List[Received]:
+        """The frames received at or after ``t``, with the time each was read."""
         with self._cond:
-            return [r.command for r in self.received if r.time >= t]
+            return [r for r in self.received if r.time >= t]
+
+    def commands_since(self, t: float) -> List[protocol.Command]:
+        return [r.command for r in self.received_since(t)]
 
     def commands_from(self, t: float,
                       first: Callable[[protocol.Command], bool]) -> List[protocol.Command]:

@@ -86,6 +86,8 @@ def test_commands_from_the_first_match_in_wire_order(emu: emulator.Emulator) -> 
     if len(times) == 1:                              # read together: time cannot tell
         assert len(emu.commands_since(stop)) == 2
     assert emu.commands_from(0.0, lambda c: c.left_rpm == 1) == []
+    assert emu.received_since(max(times) + 1e-6) == []
+    assert [r.command for r in emu.received_since(stop)] == emu.commands_since(stop)
 
 
 def test_fault_injection(emu: emulator.Emulator) -> None:
