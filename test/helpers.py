@@ -215,6 +215,18 @@ def sides_since(emu: emulator.Emulator, t: float) -> List[Tuple[int, int]]:
     return [(c.left_rpm, c.right_rpm) for c in emu.commands_since(t)]
 
 
+def frames_in_window(emu: emulator.Emulator, start: float, seconds: float,
+                     timeout: float = 10.0) -> List[emulator.Received]:
+    """The frames the emulator read in ``[start, start + seconds)``, once it has read one
+    after that. Frames read in one go share a read time (a pty tells no other), and
+    frames written before a moment may be read after it: a rate is counted over a
+    window, never taken from the span of the first few frames after a moment."""
+    end = start + seconds
+    assert emu.wait_for(lambda: bool(emu.received) and emu.received[-1].time >= end,
+                        timeout + max(0.0, end - time.monotonic()))
+    return [r for r in emu.received_since(start) if r.time < end]
+
+
 def subscribers(pub) -> int:
     """How many subscribers a publisher of either generation has."""
     return pub.get_subscription_count() if ROS2 else pub.get_num_connections()

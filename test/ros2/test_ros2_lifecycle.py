@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from helpers import cmd, holds_for, sides_since, subscribers, wait_until
+from helpers import cmd, frames_in_window, holds_for, sides_since, subscribers, wait_until
 from mctrl_node.common import startup
 from ros2_helpers import Lifecycle, Recorder, command_publisher, drive_until
 
@@ -66,10 +66,9 @@ def test_inactive_brakes_ignores_commands_and_still_publishes_feedback(rcl, mana
     assert life.set("configure") and life.state() == "inactive"
     assert not port_is_free(emu.path)                        # claimed exclusively
     t0 = time.monotonic()
-    assert emu.wait_for(lambda: len(emu.commands_since(t0)) >= 10, 5.0)
-    stops = [r for r in emu.received if r.time >= t0][:10]
-    assert all(r.command.is_stop for r in stops)              # braked stop frames...
-    assert 0.6 <= stops[-1].time - stops[0].time <= 1.5       # ...at the keepalive's 10 Hz
+    heard = frames_in_window(emu, t0 + 0.5, 2.0)              # past what configure wrote
+    assert all(c.is_stop for c in emu.commands_since(t0))     # braked stop frames...
+    assert 10 <= len(heard) <= 30, len(heard)                 # ...at the keepalive's 10 Hz
     assert wait_until(lambda: subscribers(pub) > 0, 10.0)
     t1 = time.monotonic()
     for _ in range(10):

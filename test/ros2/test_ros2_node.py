@@ -7,7 +7,16 @@ import time
 
 import pytest
 
-from helpers import cmd, frames_since, holds_for, send_until, sides_since, up, wait_until
+from helpers import (
+    cmd,
+    frames_in_window,
+    frames_since,
+    holds_for,
+    send_until,
+    sides_since,
+    up,
+    wait_until,
+)
 from mctrl_node.core import protocol as p
 from ros2_helpers import Recorder, command_publisher, drive_until, reader_matched
 
@@ -35,10 +44,9 @@ def test_keepalive_at_10_hz_without_any_command(emu, start_node2) -> None:
     node = start_node2(emu.path, "115200", "1", "1")
     up(node, emu)
     t0 = time.monotonic()
-    assert emu.wait_for(lambda: len(emu.commands_since(t0)) >= 20, 5.0)
-    frames = [r for r in emu.received if r.time >= t0][:20]
+    frames = frames_in_window(emu, t0 + 0.5, 2.0)             # past what start-up wrote
     assert {(r.command.left_rpm, r.command.right_rpm) for r in frames} == {(0, 0)}
-    assert 1.5 <= frames[-1].time - frames[0].time <= 2.5     # 20 frames at 10 Hz
+    assert 10 <= len(frames) <= 30, len(frames)               # 10 Hz: 20 in 2 s
     assert emu.firmware.watchdog_trips == 0
 
 
