@@ -138,7 +138,7 @@ def unplug_while_driving(emu: emulator.Emulator, send: Callable[[], None]) -> fl
     emu.replug()
     t_back = time.monotonic()
     assert emu.wait_for(lambda: len(emu.commands_since(t_back)) > 0, 5.0)
-    first = min(r.time for r in emu.received if r.time >= t_back)
+    first = min(r.time for r in emu.received_since(t_back))
     assert first - t_back < 2.0                          # resumed within 2 s
     assert emu.wait_for(lambda: len(emu.commands_since(t_back)) >= 5, 3.0)
     assert set(sides_since(emu, t_back)) == {(0, 0)}     # until a fresh command

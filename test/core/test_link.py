@@ -58,7 +58,7 @@ def test_close_writes_the_final_frame_then_nothing(emu: emulator.Emulator, rec: 
     assert not ln.write(p.encode_command(100, 100))
     assert not ln._thread.is_alive()
     assert holds_for(lambda: len(emu.received) == 1, 0.1)
-    assert [r.command for r in emu.received] == [p.decode_command(p.stop_frame())]
+    assert [r.command for r in emu.received_since(0.0)] == [p.decode_command(p.stop_frame())]
 
 
 class DrainFails:

@@ -55,7 +55,7 @@ def test_acceleration_limit_holds(roscore, emu, start_node, cmd_vel) -> None:
     drive_for(cmd_vel, 1.0, 0.0, 2.6)
     k = 60.0 / GEO.m_per_motor_rev                 # RPM per m/s
     target = round(1.0 * k)
-    frames = [(r.time, r.command.left_rpm) for r in emu.received if r.time >= t0]
+    frames = [(r.time, r.command.left_rpm) for r in emu.received_since(t0)]
     assert frames[-1][1] == target                 # reached 1 m/s after ~2 s
     for t, rpm in frames:                          # never faster than 0.5 m/s^2 from t0
         assert rpm <= 0.5 * k * (t - t0) + 2, (t - t0, rpm)
@@ -78,7 +78,7 @@ def test_non_finite_cmd_vel_is_rejected(roscore, emu, start_node, cmd_vel) -> No
     assert wait_until(lambda: "rejected a non-finite command" in node.log(), 3.0)
     # they did not count as commands: the timeout of the good one still stops the robot
     assert emu.wait_for(lambda: emu.last_command().is_stop, 2.0)
-    t_stop = next(r.time for r in emu.received if r.time > t_cmd and r.command.is_stop)
+    t_stop = next(r.time for r in emu.received_since(0.0) if r.time > t_cmd and r.command.is_stop)
     assert t_stop - t_cmd < 0.9
 
 

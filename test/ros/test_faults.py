@@ -291,7 +291,7 @@ def test_command_flood_latest_wins_and_nothing_grows(roscore, emu, start_node,
             rpm = 1234 + int(t0 * 1000) % 1000
             cmd(ctrl, (100, rpm), (101, rpm))
             assert emu.wait_for(lambda: (rpm, rpm) in sides_since(emu, t0), 3.0)
-            return min(r.time for r in emu.received
+            return min(r.time for r in emu.received_since(0.0)
                        if r.time >= t0 and r.command.left_rpm == rpm) - t0
 
         before = [probe_latency() for _ in range(5)]
@@ -336,14 +336,14 @@ def test_roscore_dies_while_driving(tmp_path) -> None:
         t_dead = time.monotonic()
         assert emu.wait_for(lambda: len(emu.commands_since(t_dead)) >= 20, 5.0), log()
         assert node.poll() is None, log()
-        frames = [r for r in emu.received if r.time >= t_dead]
+        frames = [r for r in emu.received_since(t_dead)]
         gaps = [b.time - a.time for a, b in zip(frames, frames[1:])]
         assert frames and max(gaps) < 0.5                     # keepalive goes on
         assert {(r.command.left_rpm, r.command.right_rpm) for r in frames} == {(250, 250)}
         t_quiet = time.monotonic()
         harness.stop_process(pub)                             # the publisher goes quiet
         assert emu.wait_for(lambda: emu.last_command().is_stop, 3.0)
-        t_stop = min(r.time for r in emu.received if r.time >= t_quiet and r.command.is_stop)
+        t_stop = min(r.time for r in emu.received_since(t_quiet) if r.command.is_stop)
         assert t_stop - t_quiet < 2.0                          # the command timeout
         core.start()                                          # a roscore comes back
         pub = harness.spawn(["rostopic", "pub", "-r", "10", "/CtrlCmd", "dgvmsg/DriverVelocity",

@@ -54,7 +54,7 @@ def commanding(send: Callable[[int], None], rpm: int, seconds: float) -> None:
 
 
 def first_stop_after(emu: emulator.Emulator, t: float) -> Optional[float]:
-    stops = [c.time for c in emu.received if c.time >= t and c.command.is_stop]
+    stops = [c.time for c in emu.received_since(t) if c.command.is_stop]
     return stops[0] if stops else None
 
 

@@ -75,9 +75,9 @@ def test_pub_once_moves_briefly_then_the_timeout_stops(roscore, emu, start_node,
     t0 = time.monotonic()
     cmd(ctrl, (100, 100), (101, 100))
     assert emu.wait_for(lambda: FORWARD_100 in frames_since(emu, t0), 3.0)
-    t_cmd = next(r.time for r in emu.received if r.time >= t0 and r.command.left_rpm == 100)
+    t_cmd = next(r.time for r in emu.received_since(t0) if r.command.left_rpm == 100)
     assert emu.wait_for(lambda: frames_since(emu, t_cmd)[-1] == STOP, 3.0)
-    t_stop = next(r.time for r in emu.received if r.time > t_cmd and r.command.is_stop)
+    t_stop = next(r.time for r in emu.received_since(0.0) if r.time > t_cmd and r.command.is_stop)
     assert 0.4 <= t_stop - t_cmd <= 1.0          # ~cmd_timeout 0.5 s, generous bound
     assert emu.wait_for(lambda: len(emu.commands_since(t_stop)) >= 4, 3.0)
     assert set(frames_since(emu, t_stop)) == {STOP}
@@ -109,7 +109,7 @@ def test_new_command_goes_to_the_wire_at_once(roscore, emu, start_node, ctrl) ->
         t0 = time.monotonic()
         cmd(ctrl, (100, rpm), (101, rpm))
         assert emu.wait_for(lambda: (rpm, rpm) in sides_since(emu, t0), 2.0)
-        t_wire = next(r.time for r in emu.received if r.time >= t0 and r.command.left_rpm == rpm)
+        t_wire = next(r.time for r in emu.received_since(t0) if r.command.left_rpm == rpm)
         lat.append(t_wire - t0)
         time.sleep(0.02)   # pacing: the commander's next command 20 ms on
     lat.sort()
@@ -138,7 +138,7 @@ def test_keepalive_without_any_command(roscore, emu, start_node) -> None:
     up(node, emu)
     t0 = time.monotonic()
     assert emu.wait_for(lambda: len(emu.commands_since(t0)) >= 12, 5.0)   # ~10 Hz
-    times = [r.time for r in emu.received if r.time >= t0]
+    times = [r.time for r in emu.received_since(t0)]
     assert max(b - a for a, b in zip(times, times[1:])) < 0.5   # under the watchdog
     assert set(frames_since(emu, t0)) == {STOP}
 

@@ -71,7 +71,7 @@ def drive_until(emu: emulator.Emulator, pub, rpm: int, timeout: float = 10.0) ->
     t0 = time.monotonic()
 
     def hits() -> List[float]:
-        return [r.time for r in emu.received if r.time >= t0 and r.command.left_rpm == rpm]
+        return [r.time for r in emu.received_since(t0) if r.command.left_rpm == rpm]
     assert send_until(lambda: cmd(pub, (100, rpm), (101, rpm)), hits, timeout), \
         "the wire never carried {} RPM".format(rpm)
     return hits()[0]

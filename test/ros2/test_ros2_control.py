@@ -51,10 +51,10 @@ def test_wheel_velocities_drive_each_side_at_its_rpm_then_the_timeout_stops(rcl,
     want = (rpm(2.0), rpm(-1.0))                    # a left turn on the spot, nearly
     assert send_until(lambda: send(rcl, pub, [2.0, -1.0, 2.0, -1.0]),
                       lambda: want in sides_since(emu, t0)), sides_since(emu, t0)[-5:]
-    t1 = next(r.time for r in emu.received
+    t1 = next(r.time for r in emu.received_since(0.0)
               if r.time >= t0 and (r.command.left_rpm, r.command.right_rpm) == want)
     assert emu.wait_for(lambda: emu.last_command().is_stop, 3.0)   # cmd_timeout 0.5 s
-    t_stop = next(r.time for r in emu.received if r.time > t1 and r.command.is_stop)
+    t_stop = next(r.time for r in emu.received_since(0.0) if r.time > t1 and r.command.is_stop)
     assert 0.3 <= t_stop - t1 <= 1.2
 
 

@@ -146,7 +146,7 @@ def test_command_flood_and_a_busy_executor_leave_the_keepalive_alone(rcl, emu,
         time.sleep(0.001)   # pacing: a flooding commander, ~1000 messages/s
     pub.publish(big)
     assert emu.wait_for(lambda: sides_since(emu, t0)[-1] == (777, 888), 5.0)  # latest wins
-    times = [r.time for r in emu.received if r.time >= t0]
+    times = [r.time for r in emu.received_since(t0)]
     gaps = [b - a for a, b in zip(times, times[1:])]
     assert max(gaps) < 0.2, max(gaps)       # the keepalive thread, whatever the executor does
     assert node_rss_kib(node.proc.pid) - rss0 < 20 * 1024

@@ -134,7 +134,8 @@ def test_use_sim_time_stamps_follow_clock_and_the_safety_clocks_do_not(rcl, emu,
         drive_until(emu, pub, 300)
         last_sent = time.monotonic()
         assert emu.wait_for(lambda: emu.last_command().is_stop, 2.0)
-        stop = next(r.time for r in emu.received if r.time > last_sent and r.command.is_stop)
+        stop = next(r.time for r in emu.received_since(last_sent)
+                    if r.time > last_sent and r.command.is_stop)
         assert stop - last_sent < 1.0           # cmd_timeout 0.5 s of monotonic time
         assert "unknown parameter" not in node.log(), node.log()
     finally:

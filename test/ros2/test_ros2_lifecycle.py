@@ -91,7 +91,7 @@ def test_active_obeys_and_deactivating_stops_within_a_keepalive_period(managed,
     assert life.set("deactivate")
     answered = time.monotonic()
     assert emu.wait_for(lambda: any(c.is_stop for c in emu.commands_since(asked)), 2.0)
-    first_stop = next(r.time for r in emu.received if r.time >= asked and r.command.is_stop)
+    first_stop = next(r.time for r in emu.received_since(asked) if r.command.is_stop)
     assert first_stop <= answered + 0.1, (first_stop - asked, answered - asked)
 
     def stopped() -> bool:

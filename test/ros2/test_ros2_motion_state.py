@@ -60,7 +60,7 @@ def test_a_blocked_wheel_stops_both_sides_until_zero_or_clear_fault(rcl, emu,
     t_block = block(emu, "LB")
     assert send_until(lambda: cmd(pub, (100, 600), (101, 600)),
                       reasons_are(log, motion.STALLED), 5.0), node.log()
-    stops = [r.time for r in emu.received if r.time >= t_block and r.command.is_stop]
+    stops = [r.time for r in emu.received_since(t_block) if r.command.is_stop]
     assert stops and stops[0] - t_block <= STALL_TIMEOUT + KEEPALIVE + SLACK
     assert "left side" in last(log).detail and "~/clear_fault" in last(log).detail
     t = time.monotonic()

@@ -33,10 +33,10 @@ def test_one_command_one_frame_at_once_then_the_timeout_stops(rcl, emu, start_no
     t0 = time.monotonic()
     cmd(pub, (100, 100), (101, 100))
     assert emu.wait_for(lambda: FORWARD_100 in frames_since(emu, t0), 3.0)
-    t_cmd = next(r.time for r in emu.received if r.time >= t0 and r.command.left_rpm == 100)
+    t_cmd = next(r.time for r in emu.received_since(t0) if r.command.left_rpm == 100)
     assert t_cmd - t0 < 0.5        # on arrival, not at the 1 s keepalive tick
     assert emu.wait_for(lambda: frames_since(emu, t_cmd)[-1] == STOP, 3.0)
-    t_stop = next(r.time for r in emu.received if r.time > t_cmd and r.command.is_stop)
+    t_stop = next(r.time for r in emu.received_since(0.0) if r.time > t_cmd and r.command.is_stop)
     assert 0.4 <= t_stop - t_cmd <= 1.0               # ~cmd_timeout 0.5 s
 
 

@@ -60,7 +60,7 @@ def test_live_parameters_change_and_bad_values_are_refused(rcl, emu, start_node2
     assert set_param(rcl, "cmd_timeout", 0.2).successful
     t1 = drive_until(emu, pub, 200)
     assert emu.wait_for(lambda: emu.last_command().is_stop, 2.0)
-    t_stop = next(r.time for r in emu.received if r.time > t1 and r.command.is_stop)
+    t_stop = next(r.time for r in emu.received_since(0.0) if r.time > t1 and r.command.is_stop)
     assert t_stop - t1 < 0.45        # the new 0.2 s timeout, not the old 0.5 s
 
 

@@ -79,8 +79,8 @@ def test_commands_from_the_first_match_in_wire_order(emu: emulator.Emulator) -> 
     with port(emu) as ser:
         ser.write(p.encode_command(400, 400) + p.encode_command(0, 0))   # one read
         assert emu.wait_for(lambda: len(emu.received) == 2, 1.0)
-    times = {r.time for r in emu.received}
-    stop = next(r.time for r in emu.received if r.command.is_stop)
+    times = {r.time for r in emu.received_since(0.0)}
+    stop = next(r.time for r in emu.received_since(0.0) if r.command.is_stop)
     after = [(c.left_rpm, c.right_rpm) for c in emu.commands_from(0.0, lambda c: c.is_stop)]
     assert after == [(0, 0)]
     if len(times) == 1:                              # read together: time cannot tell

@@ -85,11 +85,11 @@ def test_a_drive_key_reaches_the_wire_at_once_and_the_dead_man_stops(emu, panel)
     t0 = time.monotonic()
     panel.keys("Up")
     assert emu.wait_for(lambda: bool(runs(emu.commands_since(t0))), 2.0)
-    first = next(r for r in emu.received if r.time >= t0 and r.command.left_state == 1)
+    first = next(r for r in emu.received_since(t0) if r.command.left_state == 1)
     assert (first.command.left_rpm, first.command.right_rpm) == (100, 100)
     assert first.time - t0 < 0.15
     assert emu.wait_for(lambda: bool(emu.commands_since(t0 + DEADMAN + 0.1)), 2.0)
-    after = [r for r in emu.received if r.time >= t0 + DEADMAN + 0.1]
+    after = emu.received_since(t0 + DEADMAN + 0.1)
     assert after and all(r.command.is_stop for r in after)
     for key, want in (("Left", (-100, 100)), ("d", (100, -100)), ("x", (-100, -100))):
         t1 = time.monotonic()
