@@ -3,7 +3,7 @@
 Each method stores a command in the ``Drive``, pokes the keepalive writer so the frame
 goes out at once, and returns the warnings to log (throttled by the node, in its ROS's
 way), each as ``(key, text)``. Whether a command is obeyed is the ``Drive``'s to say
-(``Drive.refusal``); the intake turns its reason into the warning.
+(``Drive.gate``); the intake turns the reason it answers into the warning.
 """
 from __future__ import annotations
 
@@ -23,6 +23,8 @@ REFUSED = {
                             "true)",
     motion.STALLED: " ignored: the chassis is stalled, both sides stopped (send a zero "
                     "command, or call {private}clear_fault)",
+    # Finite wheel velocities may still make an infinite body velocity (1e308 rad/s).
+    motion.NOT_FINITE: " rejected: the command is not a finite velocity",
 }
 
 

@@ -94,6 +94,8 @@ def test_joint_commands_keep_cmd_vel_s_limits_nan_and_motors_switch() -> None:
     assert abs(v - s.max_linear_velocity) < 0.01   # the velocity limit holds it
     assert [k for k, _ in it.joint_commands(s.joint_names, [math.nan] * 4, s.joint_names,
                                             1.2)] == ["nonfinite"]
+    huge = it.joint_commands(s.joint_names, [1e308] * 4, s.joint_names, 1.25)  # inf m/s
+    assert [k for k, _ in huge] == ["not_finite"] and "joint_commands" in huge[0][1]
     it.set_enabled(False, 1.3)
     assert [k for k, _ in it.joint_commands(s.joint_names, [1.0] * 4, s.joint_names,
                                             1.4)] == ["motors_disabled"]
