@@ -1,5 +1,5 @@
 """The core assembled for a node: a claimed port that is not the parameters' own is
-released at once and said, never driven."""
+released at once and said, never driven; the capture tap says its size cap once."""
 from __future__ import annotations
 
 import logging
@@ -8,7 +8,8 @@ from typing import List
 
 import serial
 
-from mctrl_node.common.driver import CoreParts
+from mctrl_node.common.driver import CoreParts, capture_tap
+from mctrl_node.core.capture import CaptureWriter
 from mctrl_node.core.settings import make_settings
 
 
@@ -27,3 +28,13 @@ def test_a_claimed_port_other_than_the_parameters_is_released(tmp_path) -> None:
         core.close()
         os.close(master)
         os.close(slave)
+
+
+def test_the_capture_tap_says_once_when_the_cap_is_reached(tmp_path) -> None:
+    said: List[str] = []
+    cap = CaptureWriter(str(tmp_path / "c.cap"), max_bytes=600)
+    tap = capture_tap(cap, said.append)
+    for _ in range(50):
+        tap(">", b"\x66\xaa" * 8)
+    cap.close()
+    assert len(said) == 1 and "size cap" in said[0]

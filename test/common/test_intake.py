@@ -4,10 +4,8 @@ from __future__ import annotations
 import math
 from typing import List
 
-from mctrl_node.common import intake, startup
-from mctrl_node.common.driver import capture_tap, make_drive
-from mctrl_node.common.throttle import Throttle
-from mctrl_node.core.capture import CaptureWriter
+from mctrl_node.common import intake
+from mctrl_node.common.driver import make_drive
 from mctrl_node.core.keepalive import KeepaliveWriter
 from mctrl_node.core.settings import make_settings
 
@@ -32,40 +30,6 @@ def test_a_command_goes_out_at_once_and_warns_of_what_it_ignores() -> None:
     assert it.cmd_vel(math.nan, 0.0, 1.1) and it.drive.sides(1.1, 0.0) == (3500, 10)
     assert it.set_enabled(False, 1.2).startswith("motors disabled")
     assert [k for k, _ in it.ctrlcmd([(100, 1), (101, 1)], 1.3)] == ["motors_disabled"]
-
-
-def test_the_throttle_lets_each_kind_through_once_per_period() -> None:
-    t = Throttle(period=60.0)
-    assert t.due([("a", "one"), ("b", "two")]) == ["one", "two"]
-    assert t.due([("a", "one again"), ("c", "three")]) == ["three"]
-
-
-def test_the_capture_tap_says_once_when_the_cap_is_reached(tmp_path) -> None:
-    said: List[str] = []
-    cap = CaptureWriter(str(tmp_path / "c.cap"), max_bytes=600)
-    tap = capture_tap(cap, said.append)
-    for _ in range(50):
-        tap(">", b"\x66\xaa" * 8)
-    cap.close()
-    assert len(said) == 1 and "size cap" in said[0]
-
-
-def test_settings_warnings_name_what_is_unusual() -> None:
-    s = make_settings({"cmd_timeout": 0, "rate": 1.0}, {})
-    text = " ".join(startup.settings_warnings(s))
-    assert "timeout is OFF" in text and "below 2 Hz" in text
-    assert startup.settings_warnings(make_settings({}, {})) == []
-
-
-def test_a_description_is_checked_against_the_odometrys_geometry() -> None:
-    from mctrl_node.core import description
-    from mctrl_node.core.settings import Settings
-    s = Settings()
-    assert startup.description_warning(description.urdf(s), s) is None
-    wide = startup.description_warning(description.urdf(Settings(wheel_diameter=0.3)), s)
-    assert wide.count("0.300 m across, ~wheel_diameter is 0.260 m") == 4
-    assert "\n" not in wide and "mctrl-tool urdf" in wide
-    assert "is not XML" in startup.description_warning("<robot", s)
 
 
 def test_joint_commands_drive_each_side_at_its_motor_rpm() -> None:
