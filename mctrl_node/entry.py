@@ -35,13 +35,18 @@ def ros_side(name: str) -> Callable[[], ModuleType]:
 
 
 def run(command: str, module: str, usage: Optional[str] = None,
-        sides: Sequence[str] = ()) -> NoReturn:
+        sides: Sequence[str] = (), block_exit_signals: bool = False) -> NoReturn:
     """Import ``module`` and exit with its ``main()``'s status; given a ``usage``, a first
     argument -h or --help prints it before anything is imported (no ROS needed). Each
-    of ``sides`` is passed to ``main`` as a keyword: ``ros_side`` of that name."""
+    of ``sides`` is passed to ``main`` as a keyword: ``ros_side`` of that name. With
+    ``block_exit_signals`` (a ``main`` that waits for them in ``sigwait``), they are
+    blocked before the import, which may start threads (``common.signals``)."""
     if usage is not None and sys.argv[1:2] and sys.argv[1] in HELP:
         print(usage)
         sys.exit(0)
+    if block_exit_signals:
+        from .common import signals  # the standard library only: it cannot fail
+        signals.block()
     try:
         main = importlib.import_module(module).main
     except ImportError as err:

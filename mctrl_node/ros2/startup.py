@@ -25,15 +25,13 @@ from rclpy.node import Node
 from rclpy.qos_overriding_options import InvalidQosOverridesError
 from rclpy.signals import SignalHandlerOptions
 
-from ..common import parameters, startup
+from ..common import parameters, signals, startup
 from ..core.link import LinkError
 from ..core.settings import USAGE_ROS2, UsageError, make_settings
 from . import params, qos
 from .node import Driver
 
 USAGE = USAGE_ROS2
-#: What ends the node: Ctrl-C, a kill, the terminal closing; SIGUSR1 is our own "stop".
-EXIT_SIGNALS = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGUSR1}
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -49,9 +47,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         managed = is_managed(early)
     except UsageError as err:
         return startup.fail("{}. {}".format(err, USAGE), 2)
-    # Signals go to the main thread's sigwait only (threads started from now on inherit
-    # the mask): rclpy's executor sleeps in C, where a Python handler would not run.
-    signal.pthread_sigmask(signal.SIG_BLOCK, EXIT_SIGNALS)
+    # Signals go to the main thread's sigwait only (common/signals.py): rclpy's executor
+    # sleeps in C, where a Python handler would not run.
+    signals.block()
     try:
         opened = None if managed else claim(dict(early, **given))   # managed: on configure
     except LinkError as err:
@@ -144,7 +142,7 @@ def serve(maker: Maker, opened: Optional[serial.Serial]) -> int:
         try:
             spinner.start()
             freeze()
-            signal.sigwait(EXIT_SIGNALS)
+            signal.sigwait(signals.EXIT_SIGNALS)
         finally:
             end()                  # the stop frame first, whatever the state
             spinner.stop()

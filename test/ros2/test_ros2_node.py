@@ -1,6 +1,7 @@
 """The ROS 2 node against the emulator, started as `ros2 run MCtrlNode MCtrlNode` does."""
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import time
@@ -146,6 +147,30 @@ def test_stop_frame_last_on_every_exit_signal(rcl, emu, start_node2) -> None:
         n = len(emu.received)
         assert holds_for(lambda: len(emu.received) == n, 0.3)   # nothing after the stop
         assert "stop frame sent" in node.log()
+
+
+def blocked_signals(pid: int, tid: int) -> set:
+    """The signals thread ``tid`` of process ``pid`` blocks (its SigBlk mask)."""
+    with open("/proc/{}/task/{}/status".format(pid, tid)) as status:
+        mask = next(line for line in status if line.startswith("SigBlk:"))
+    bits = int(mask.split()[1], 16)
+    return {n for n in range(1, 65) if bits >> (n - 1) & 1}
+
+
+@pytest.mark.parametrize("ros", [(), ("--ros-args", "-p", "managed:=true")])
+def test_no_thread_but_the_main_one_can_take_an_exit_signal(emu, start_node2, ros) -> None:
+    """A thread that does not block SIGTERM takes it and dies of it with the node (no
+    stop frame); numpy's BLAS pool, started as the messages are imported, once did."""
+    from mctrl_node.common.signals import EXIT_SIGNALS
+    node = start_node2(emu.path, "115200", "1", "1", *ros)
+    ready = "managed node: unconfigured" if ros else "keepalive"
+    assert wait_until(lambda: ready in node.log(), 20.0), node.log()
+    pid = node.proc.pid
+    threads = [int(t) for t in os.listdir("/proc/{}/task".format(pid)) if int(t) != pid]
+    assert threads
+    open_to = {t: EXIT_SIGNALS - blocked_signals(pid, t) for t in threads}
+    assert not any(open_to.values()), open_to
+    assert node.stop(signal.SIGTERM) == 0, node.log()
 
 
 def test_bad_arguments_exit_2_with_one_line(emu) -> None:
