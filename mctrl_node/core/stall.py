@@ -57,6 +57,7 @@ class StallRule:
 
     @property
     def enabled(self) -> bool:
+        """``stall_timeout`` 0 turns the rule off."""
         return self.timeout > 0
 
     def reset(self) -> None:
@@ -69,7 +70,7 @@ class StallRule:
         """One frame at ``t``: the physical (left, right) command and each wheel's motor
         RPM (LF RF LB RB). A ``Stall`` when a side has not followed for the timeout,
         counted from the last frame that saw the wheel follow (it stopped after it)."""
-        if self.timeout <= 0:
+        if not self.enabled:
             return None
         seen_following = t if self._last_t is None else max(self._last_t, t - BACKDATE_MAX)
         self._last_t = t
