@@ -2,9 +2,12 @@
 long a wheel ran on after an event. Pure functions of ``Sample`` lists; no I/O, no ROS.
 
 Count speeds are least-squares slopes over many frames, so they are far finer than one
-frame period; a time a wheel "ran on" is the counts it made after the event divided by
-its steady speed before it (the time it would have taken at full speed), so it too does
-not depend on when frames happened to arrive.
+frame period. A frame's time is when it arrived, never before its counts were made: a
+busy machine that reads frames late, or a burst of them at once, would bend a plain fit
+by percents over a second, so the fit leaves out every frame that arrived later than the
+earliest-arriving ones say it could have (``prompt``). A time a wheel "ran on" is the
+counts it made after the event divided by its steady speed before it (the time it would
+have taken at full speed), so it too does not depend on when frames happened to arrive.
 """
 from __future__ import annotations
 
@@ -45,14 +48,17 @@ def unwrapped(samples: Sequence[Sample]) -> List[Tuple[float, List[int]]]:
     return out
 
 
-def slopes(samples: Sequence[Sample]) -> Tuple[List[float], List[float], float]:
-    """Per wheel the least-squares count speed (counts/s) and the count at ``t0`` (the
-    first sample's time, counts since it), and ``t0``."""
-    rows = unwrapped(samples)
-    if len(rows) < 3:
-        return [0.0] * 4, [0.0] * 4, rows[0][0] if rows else 0.0
-    t0 = rows[0][0]
-    ts = [t - t0 for t, _ in rows]
+#: A frame that arrived more than this after the earliest-arriving frames say it could
+#: have (s) was held up on its way: the fits leave it out. Well above a tty's jitter.
+LATE = 0.01
+#: Counts a frame may lack against the earliest-arriving ones for its wheels' counts
+#: being whole numbers: one per wheel.
+QUANTUM = 4
+
+
+def _fit(rows: Sequence[Tuple[float, List[int]]]) -> Tuple[List[float], List[float]]:
+    """Per wheel the least-squares count speed and the count at ``t = 0``."""
+    ts = [t for t, _ in rows]
     mean_t = sum(ts) / len(ts)
     var = sum((t - mean_t) ** 2 for t in ts) or 1e-12
     speeds, offsets = [], []
@@ -62,6 +68,53 @@ def slopes(samples: Sequence[Sample]) -> Tuple[List[float], List[float], float]:
         k = sum((t - mean_t) * (c - mean_c) for t, c in zip(ts, cs)) / var
         speeds.append(k)
         offsets.append(mean_c - k * mean_t)
+    return speeds, offsets
+
+
+def _upper_hull(points: Sequence[Tuple[float, float]]) -> List[Tuple[float, float]]:
+    """The upper convex hull of ``points`` (sorted by their first value), left to right."""
+    hull: List[Tuple[float, float]] = []
+    for pt in points:
+        while len(hull) >= 2 and (hull[-1][0] - hull[-2][0]) * (pt[1] - hull[-2][1]) \
+                - (hull[-1][1] - hull[-2][1]) * (pt[0] - hull[-2][0]) >= 0:
+            hull.pop()
+        hull.append(pt)
+    return hull
+
+
+def prompt(rows: Sequence[Tuple[float, List[int]]]) -> List[Tuple[float, List[int]]]:
+    """The rows (``unwrapped``'s, at a steady speed) whose frames were not held up.
+
+    A frame arrives after its counts were made, never before, so in the plane of arrival
+    time and travel (the counts summed along each wheel's direction) every row lies on
+    or below the line of the true motion: that line is the upper hull's edge across the
+    middle of the run, and a row far below it arrived late."""
+    speeds, _ = _fit(rows)
+    signs = [1 if k > 0 else -1 for k in speeds]
+    rate = sum(abs(k) for k in speeds)
+    points = [(t, float(sum(s * x for s, x in zip(signs, c)))) for t, c in rows]
+    hull = _upper_hull(points)
+    mid = (points[0][0] + points[-1][0]) / 2.0
+    edge = next(((a, b) for a, b in zip(hull, hull[1:]) if b[0] >= mid), None)
+    if edge is None or edge[1][0] <= edge[0][0]:
+        return list(rows)
+    (ta, ma), (tb, mb) = edge
+    slope = (mb - ma) / (tb - ta)
+    room = rate * LATE + QUANTUM
+    return [row for row, (t, m) in zip(rows, points) if ma + slope * (t - ta) - m <= room]
+
+
+def slopes(samples: Sequence[Sample]) -> Tuple[List[float], List[float], float]:
+    """Per wheel the least-squares count speed (counts/s) over the frames that arrived
+    on time (``prompt``) and the count at ``t0`` (the first sample's time, counts since
+    it), and ``t0``."""
+    rows = unwrapped(samples)
+    if len(rows) < 3:
+        return [0.0] * 4, [0.0] * 4, rows[0][0] if rows else 0.0
+    t0 = rows[0][0]
+    shifted = [(t - t0, c) for t, c in rows]
+    kept = prompt(shifted)
+    speeds, offsets = _fit(kept if len(kept) >= 3 else shifted)
     return speeds, offsets, t0
 
 

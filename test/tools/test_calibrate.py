@@ -82,6 +82,33 @@ def test_straight_rotate_and_umbmark_find_the_truth_and_close_the_square(tmp_pat
     assert after < before / 10.0, (before, after)
 
 
+def test_a_tool_held_up_in_the_cruise_still_finds_the_gear(tmp_path) -> None:
+    """The tool stopped for 0.3 s as its cruise is measured from (a busy machine): the
+    frames of that time arrive in one burst, and the gear ratio is still within 0.5 %
+    (a plain fit of the arrival times made it 27.6, 39 % off)."""
+    out = str(tmp_path / "c.json")
+    with Emulator(truth=FLOOR) as emu:
+        tech = Technician(["calibrate", emu.path, "--yes", "--distance", "1", "--turns",
+                           "0.25", "--json", out, "-c", ROOT + "/config/mctrl.yaml"] + FAST,
+                          start_pose_answers(emu))
+        assert wait_until(lambda: any(c.left_rpm or c.right_rpm
+                                      for c in emu.commands_since(0.0)), 30.0)
+        start = emu.firmware.pose
+
+        def driven(metres: float) -> bool:
+            pose = emu.firmware.pose
+            return math.hypot(pose.x - start.x, pose.y - start.y) >= metres
+        assert wait_until(lambda: driven(0.15), 30.0)      # where the cruise is measured from
+        tech.signal(signal.SIGSTOP)
+        try:
+            assert wait_until(lambda: driven(0.30), 5.0)      # about 0.3 s
+        finally:
+            tech.signal(signal.SIGCONT)
+        assert tech.wait(120.0) == 1, tech.transcript
+    got = json.load(open(out))["params"]
+    assert got["gear_ratio"] == pytest.approx(20.0 / ((1.01 + 1.0) / 2.0), rel=0.005)
+
+
 class Recorded:
     """A session's record, read back: samples in arrival order."""
 
@@ -92,23 +119,26 @@ class Recorded:
         return [x for x in self.samples if x.t >= t]
 
 
-def test_counts_per_turn_is_not_bent_by_frames_that_arrive_late() -> None:
+@pytest.mark.parametrize("seconds, hold", [(3.0, 0.06), (1.5, 0.2)])
+def test_counts_per_turn_is_not_bent_by_frames_that_arrive_late(seconds: float,
+                                                                 hold: float) -> None:
     """A busy machine reads frames late and unevenly: up to 5 ms each, and as the
-    cruise is measured from, the reader held for 60 ms (those frames arrive together).
-    The counts per motor turn stay within 0.5 %."""
+    cruise is measured from, the reader held for ``hold`` s (those frames arrive
+    together). The counts per motor turn stay within 0.5 %, in a long cruise and in one
+    as short as a 1 m run's (where a plain fit was 16 % off)."""
     from mctrl_node.tools.measure import Sample
     cpr, rpm, hz = 81.68, 300, 50.0
     rng = random.Random(7)
     frames = []
-    for i in range(int(3.0 * hz)):
+    for i in range(int(seconds * hz)):
         made = int(cpr * rpm / 60.0 * i / hz)
         t = i / hz + rng.uniform(0.0, 0.005)
-        if 0.6 <= i / hz < 0.66:                       # CRUISE_SETTLE after 0.1 s
-            t = 0.6599 + i * 1e-6
+        if 0.6 <= i / hz < 0.6 + hold:                  # CRUISE_SETTLE after 0.1 s
+            t = 0.6 + hold - 1e-4 + i * 1e-6
         frames.append(Sample(t, (made, made, made, made), 0x31))
     session = cast(Session, Recorded(sorted(frames)))      # all the driver reads of it
     driver = OdometryDriver(session, make_settings({}, {}), 0.5, 1.0)
-    driver.cruise = [(i / hz, rpm, rpm) for i in range(int(0.1 * hz), int(2.9 * hz))]
+    driver.cruise = [(i / hz, rpm, rpm) for i in range(int(0.1 * hz), int((seconds - 0.1) * hz))]
     assert driver.counts_per_turn() == pytest.approx(cpr, rel=0.005)
 
 
