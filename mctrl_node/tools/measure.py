@@ -30,10 +30,15 @@ STILL = 0.3
 
 
 def rate(samples: Sequence[Sample]) -> float:
-    """Feedback frames per second over the samples."""
+    """Feedback frames per second over the samples (a least-squares fit of the frame
+    count over the frames that arrived on time, as ``prompt``)."""
     if len(samples) < 2 or samples[-1].t <= samples[0].t:
         return 0.0
-    return (len(samples) - 1) / (samples[-1].t - samples[0].t)
+    points = [(s.t - samples[0].t, float(i)) for i, s in enumerate(samples)]
+    kept = [pt for pt, ok in zip(points, _on_time(points, 0.0)) if ok]
+    if len(kept) < 2:
+        kept = points
+    return _line([t for t, _ in kept], [n for _, n in kept])[0]
 
 
 def unwrapped(samples: Sequence[Sample]) -> List[Tuple[float, List[int]]]:
@@ -56,19 +61,19 @@ LATE = 0.01
 QUANTUM = 4
 
 
+def _line(xs: Sequence[float], ys: Sequence[float]) -> Tuple[float, float]:
+    """The least-squares line through the points: slope and value at ``x = 0``."""
+    mean_x, mean_y = sum(xs) / len(xs), sum(ys) / len(ys)
+    var = sum((x - mean_x) ** 2 for x in xs) or 1e-12
+    k = sum((x - mean_x) * (y - mean_y) for x, y in zip(xs, ys)) / var
+    return k, mean_y - k * mean_x
+
+
 def _fit(rows: Sequence[Tuple[float, List[int]]]) -> Tuple[List[float], List[float]]:
     """Per wheel the least-squares count speed and the count at ``t = 0``."""
     ts = [t for t, _ in rows]
-    mean_t = sum(ts) / len(ts)
-    var = sum((t - mean_t) ** 2 for t in ts) or 1e-12
-    speeds, offsets = [], []
-    for w in range(4):
-        cs = [c[w] for _, c in rows]
-        mean_c = sum(cs) / len(cs)
-        k = sum((t - mean_t) * (c - mean_c) for t, c in zip(ts, cs)) / var
-        speeds.append(k)
-        offsets.append(mean_c - k * mean_t)
-    return speeds, offsets
+    lines = [_line(ts, [c[w] for _, c in rows]) for w in range(4)]
+    return [k for k, _ in lines], [b for _, b in lines]
 
 
 def _upper_hull(points: Sequence[Tuple[float, float]]) -> List[Tuple[float, float]]:
@@ -82,26 +87,29 @@ def _upper_hull(points: Sequence[Tuple[float, float]]) -> List[Tuple[float, floa
     return hull
 
 
-def prompt(rows: Sequence[Tuple[float, List[int]]]) -> List[Tuple[float, List[int]]]:
-    """The rows (``unwrapped``'s, at a steady speed) whose frames were not held up.
-
-    A frame arrives after its counts were made, never before, so in the plane of arrival
-    time and travel (the counts summed along each wheel's direction) every row lies on
-    or below the line of the true motion: that line is the upper hull's edge across the
-    middle of the run, and a row far below it arrived late."""
-    speeds, _ = _fit(rows)
-    signs = [1 if k > 0 else -1 for k in speeds]
-    rate = sum(abs(k) for k in speeds)
-    points = [(t, float(sum(s * x for s, x in zip(signs, c)))) for t, c in rows]
+def _on_time(points: Sequence[Tuple[float, float]], quantum: float) -> List[bool]:
+    """Which of the points (arrival time, a quantity that grows steadily: travel, frames)
+    arrived on time. None arrived early, so every point lies on or below the line of
+    the truth: the upper hull's edge across the middle of the run. A point more than
+    ``LATE`` s of growth (and ``quantum``, what the quantity's whole numbers hide) below
+    it arrived late."""
     hull = _upper_hull(points)
     mid = (points[0][0] + points[-1][0]) / 2.0
     edge = next(((a, b) for a, b in zip(hull, hull[1:]) if b[0] >= mid), None)
     if edge is None or edge[1][0] <= edge[0][0]:
-        return list(rows)
-    (ta, ma), (tb, mb) = edge
-    slope = (mb - ma) / (tb - ta)
-    room = rate * LATE + QUANTUM
-    return [row for row, (t, m) in zip(rows, points) if ma + slope * (t - ta) - m <= room]
+        return [True] * len(points)
+    (ta, ya), (tb, yb) = edge
+    slope = (yb - ya) / (tb - ta)
+    room = abs(slope) * LATE + quantum
+    return [ya + slope * (t - ta) - y <= room for t, y in points]
+
+
+def prompt(rows: Sequence[Tuple[float, List[int]]]) -> List[Tuple[float, List[int]]]:
+    """The rows (``unwrapped``'s, at a steady speed) whose frames were not held up on
+    their way: judged by the travel, the counts summed along each wheel's direction."""
+    signs = [1 if k > 0 else -1 for k in _fit(rows)[0]]
+    points = [(t, float(sum(s * x for s, x in zip(signs, c)))) for t, c in rows]
+    return [row for row, ok in zip(rows, _on_time(points, QUANTUM)) if ok]
 
 
 def slopes(samples: Sequence[Sample]) -> Tuple[List[float], List[float], float]:

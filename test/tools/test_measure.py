@@ -53,3 +53,18 @@ def test_the_late_frames_are_the_ones_left_out() -> None:
     kept = {t for t, _ in measure.prompt(rows)}
     assert len(late) >= 4 and not late & kept
     assert len(kept) >= len(rows) - len(late) - 1
+
+
+@pytest.mark.parametrize("held", [(), (0.0,), (1.0,), (1.85,)])
+def test_the_feedback_rate_is_not_bent_by_frames_held_up(held) -> None:
+    """Two seconds of frames at 20 Hz, 0.15 s of them read together: within 1 % (the
+    frames over the time from the first to the last was up to 8 % off)."""
+    rng = random.Random(5)
+    samples = []
+    for i in range(40):
+        t = i / 20.0 + rng.uniform(0.0, 0.004)
+        for at in held:
+            if at <= i / 20.0 < at + 0.15:
+                t = at + 0.15 + i * 1e-6
+        samples.append(Sample(t, (0, 0, 0, 0), 0x31))
+    assert measure.rate(sorted(samples)) == pytest.approx(20.0, rel=0.01)
