@@ -83,9 +83,10 @@ def test_straight_rotate_and_umbmark_find_the_truth_and_close_the_square(tmp_pat
 
 
 def test_a_tool_held_up_in_the_cruise_still_finds_the_gear(tmp_path) -> None:
-    """The tool stopped for 0.3 s as its cruise is measured from (a busy machine): the
-    frames of that time arrive in one burst, and the gear ratio is still within 0.5 %
-    (a plain fit of the arrival times made it 27.6, 39 % off)."""
+    """The tool stopped for 0.3 s as its cruise is measured from (a busy machine), less
+    than the controller's watchdog: the frames of that time arrive in one burst, and the
+    gear ratio is still within 0.5 % (a plain fit of the arrival times made it 22.4 to
+    23.3, up to 17 % off)."""
     out = str(tmp_path / "c.json")
     with Emulator(truth=FLOOR) as emu:
         tech = Technician(["calibrate", emu.path, "--yes", "--distance", "1", "--turns",
@@ -101,7 +102,7 @@ def test_a_tool_held_up_in_the_cruise_still_finds_the_gear(tmp_path) -> None:
         assert wait_until(lambda: driven(0.15), 30.0)      # where the cruise is measured from
         tech.signal(signal.SIGSTOP)
         try:
-            assert wait_until(lambda: driven(0.30), 5.0)      # about 0.3 s
+            assert wait_until(lambda: driven(0.27), 5.0)      # about 0.3 s: the watchdog is 0.5
         finally:
             tech.signal(signal.SIGCONT)
         assert tech.wait(120.0) == 1, tech.transcript
