@@ -173,8 +173,8 @@ class OdometryDriver:
     def counts_per_turn(self) -> Optional[float]:
         """Counts per motor turn over the cruise of the last straight run (from
         ``CRUISE_SETTLE`` after it began to where it began to slow): each wheel's
-        least-squares count speed against the mean speed commanded meanwhile, so a frame
-        that arrives late does not bend it; None if it was too short."""
+        count speed (``measure.slopes``, frames read late left out) against the mean speed
+        commanded meanwhile; None if it was too short."""
         if not self.cruise:
             return None
         since, until = self.cruise[0][0] + CRUISE_SETTLE, self.cruise[-1][0]

@@ -35,9 +35,7 @@ def rate(samples: Sequence[Sample]) -> float:
     if len(samples) < 2 or samples[-1].t <= samples[0].t:
         return 0.0
     points = [(s.t - samples[0].t, float(i)) for i, s in enumerate(samples)]
-    kept = [pt for pt, ok in zip(points, _on_time(points, 0.0)) if ok]
-    if len(kept) < 2:
-        kept = points
+    kept = [pt for pt, ok in zip(points, _on_time(points, 0.0)) if ok]  # its hull edge's two ends
     return _line([t for t, _ in kept], [n for _, n in kept])[0]
 
 
@@ -120,9 +118,7 @@ def slopes(samples: Sequence[Sample]) -> Tuple[List[float], List[float], float]:
     if len(rows) < 3:
         return [0.0] * 4, [0.0] * 4, rows[0][0] if rows else 0.0
     t0 = rows[0][0]
-    shifted = [(t - t0, c) for t, c in rows]
-    kept = prompt(shifted)
-    speeds, offsets = _fit(kept if len(kept) >= 3 else shifted)
+    speeds, offsets = _fit(prompt([(t - t0, c) for t, c in rows]))
     return speeds, offsets, t0
 
 
