@@ -25,6 +25,8 @@
   <depend condition="$ROS_VERSION != 2">rospy</depend>
   <exec_depend condition="$ROS_VERSION != 2">rosgraph</exec_depend>
   <exec_depend condition="$ROS_VERSION != 2">roslaunch</exec_depend>
+  <!-- mctrl-tool calibrate reads a reference pose topic with it -->
+  <exec_depend condition="$ROS_VERSION != 2">rostopic</exec_depend>
   <exec_depend condition="$ROS_VERSION == 2">rclpy</exec_depend>
   <exec_depend condition="$ROS_VERSION == 2">rcl_interfaces</exec_depend>
   <exec_depend condition="$ROS_VERSION == 2">builtin_interfaces</exec_depend>
@@ -37,6 +39,8 @@
   <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>python3-serial</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- mctrl-tool writes parameter files with every other byte kept -->
+  <exec_depend>python3-ruamel.yaml</exec_depend>
   <!-- the launch files start it with the model (robot_state_publisher:=false does not) -->
   <exec_depend>robot_state_publisher</exec_depend>
   <test_depend condition="$ROS_VERSION != 2">roslaunch</test_depend>

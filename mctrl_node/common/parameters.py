@@ -32,6 +32,8 @@ import yaml
 from ..core.settings import NODE_NAME, UsageError
 
 ROS_ARGS = "--ros-args"
+#: Between a parameter's (or a remap's) name and its value on every command line.
+ASSIGN = ":="
 END_OF_ROS_ARGS = "--"
 PARAMS_KEY = "ros__parameters"
 ANY_NODE = "/**"
@@ -140,7 +142,7 @@ class RosArguments:
     def _remapped(self, keys: Tuple[str, ...]) -> Optional[str]:
         """The first remap rule of ``keys`` that applies to this node, its value."""
         for rule in self.remaps:
-            match, sep, value = rule.partition(":=")
+            match, sep, value = rule.partition(ASSIGN)
             if not sep:
                 continue
             node, colon, what = match.rpartition(":")
@@ -205,11 +207,21 @@ def valid_section(section: str) -> bool:
     return all(p in ("*", "**") or TOKEN.fullmatch(p) for p in parts)
 
 
+def assignment(word: str) -> Optional[Tuple[str, str]]:
+    """``NAME:=VALUE`` as (NAME, the value's text), None for a word that is not one: the
+    one reader of the form for ``-p``, rospy's ``_NAME:=VALUE`` and the tools' words."""
+    name, sep, text = word.partition(ASSIGN)
+    if not sep or not name or name.startswith("-"):
+        return None
+    return name, text
+
+
 def param_rule(rule: str) -> Tuple[str, Dict[str, Any]]:
     """``[NODE:]NAME:=VALUE`` as (section, {NAME: value})."""
-    match, sep, text = rule.partition(":=")
-    if not sep or not match:
+    got = assignment(rule)
+    if got is None:
         raise UsageError("-p takes NAME:=VALUE, got {!r}".format(rule))
+    match, text = got
     node, colon, name = match.rpartition(":")
     if not name or (colon and not TOKEN.fullmatch(node)):
         raise UsageError("-p takes NAME:=VALUE or NODE:NAME:=VALUE (NODE a plain node "
@@ -282,7 +294,7 @@ def private_words(argv: Sequence[str]) -> Dict[str, Any]:
     them (``__name:=`` and the other special keys are remaps, not parameters)."""
     out: Dict[str, Any] = {}
     for word in argv:
-        key, sep, text = word.partition(":=")
-        if sep and key.startswith("_") and not key.startswith("__"):
-            out[key[1:]] = yaml_value(text)
+        got = assignment(word)
+        if got is not None and got[0].startswith("_") and not got[0].startswith("__"):
+            out[got[0][1:]] = yaml_value(got[1])
     return out

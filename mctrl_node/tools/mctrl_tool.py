@@ -18,6 +18,7 @@ import time
 from types import ModuleType
 from typing import Callable, List, Optional, TextIO
 
+from ..common.parameters import assignment
 from ..core import chassis, motion
 from ..core import protocol as p
 from ..core.link import LinkError, SerialLink, Tap
@@ -319,12 +320,16 @@ def _reference(topic: str, reference: Optional[Callable[[], ModuleType]]):
 
 
 def measured_run(args: argparse.Namespace, out: TextIO, tool: str, procedure) -> int:
-    """Settings in, the procedure on the port, the report out; the exit status."""
-    from .report import Report, print_report, write_json, write_params
+    """Settings in, the procedure on the port, the report out; the exit status. A
+    ``--write`` file that cannot be written is refused before anything moves."""
+    from .params_file import ParamsError, ParamsFile
+    from .report import Report, print_report, write_json
     from .session import Aborted, Asker, PortRefused, Session, Signals
     try:
         report = Report(tool, _settings(args))
-    except ToolError as err:
+        if args.write:
+            ParamsFile.read(args.write, args.config).where(args.node)
+    except (ToolError, ParamsError) as err:
         print("mctrl-tool: {}".format(err), file=sys.stderr)
         return 2
     session = None
@@ -333,10 +338,7 @@ def measured_run(args: argparse.Namespace, out: TextIO, tool: str, procedure) ->
             session = Session(args.port, args.baud)
             with session:
                 procedure(session, Asker(sys.stdin, out), report)
-    except PortRefused as err:
-        print("mctrl-tool: {}".format(err), file=sys.stderr)
-        return 2
-    except ToolError as err:
+    except (PortRefused, ToolError) as err:
         print("mctrl-tool: {}".format(err), file=sys.stderr)
         return 2
     except Aborted as err:
@@ -348,12 +350,27 @@ def measured_run(args: argparse.Namespace, out: TextIO, tool: str, procedure) ->
     try:
         if args.json:
             write_json(args.json, report)
-        if args.write:
-            write_params(args.write, report.params, tool, args.config)
+        if args.write and report.params:
+            _write_params(args, report, tool, out)
     except OSError as err:
         print("mctrl-tool: cannot write: {}".format(err), file=sys.stderr)
         return 2
+    except ParamsError as err:
+        print("mctrl-tool: {}; nothing was written".format(err), file=sys.stderr)
+        return 2
     return report.status
+
+
+def _write_params(args: argparse.Namespace, report, tool: str, out: TextIO) -> None:
+    """The measured values into ``--write``'s file, in ``--node``'s section."""
+    from .params_file import ParamsFile
+    doc = ParamsFile.read(args.write, args.config)
+    where = doc.where(args.node)
+    doc.set(args.node, report.params, tool)
+    doc.check(args.node, report.params)
+    doc.save()
+    print("{}: {} measured value(s) written to {} of {}".format(
+        tool, len(report.params), where, args.write), file=out)
 
 
 def _settings(args: argparse.Namespace):
@@ -550,11 +567,25 @@ def _measuring(sub) -> None:
     ca.set_defaults(fn=cmd_calibrate)
 
 
+def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
+    """The command line; ``NAME:=VALUE`` may stand anywhere after the subcommand, as
+    rosrun takes ``_NAME:=VALUE`` (argparse alone stops taking positionals at an
+    option)."""
+    parser = build_parser()
+    args, extra = parser.parse_known_args(argv)
+    words = [w for w in extra if assignment(w) is not None]
+    if hasattr(args, "set") and len(words) == len(extra):
+        args.set += words
+    elif extra:
+        parser.parse_args(argv)         # argparse's own words for what it does not know
+    return args
+
+
 def main(argv: Optional[List[str]] = None,
          reference: Optional[Callable[[], ModuleType]] = None) -> int:
     """``reference``: the loader of a ROS generation's ``reference`` module, for
     ``calibrate --reference`` (handed in by scripts/mctrl-tool)."""
-    args = build_parser().parse_args(argv)
+    args = parse_args(argv)
     args.reference_side = reference
     try:
         return int(args.fn(args, sys.stdout))

@@ -11,7 +11,7 @@ from typing import Callable, Optional
 import pytest
 import yaml
 
-from helpers import LONG_ROS_FREE, ROOT, Technician, wait_until
+from helpers import LONG_ROS_FREE, Technician, wait_until
 from mctrl_node.core.link import open_port
 from mctrl_node.sim.emulator import Emulator
 from mctrl_node.sim.truth import Truth
@@ -75,19 +75,49 @@ def test_finds_every_value_of_a_chassis_unlike_the_manual(tmp_path) -> None:
     assert any("gear_ratio" in d for d in got["differences"])
 
 
+TWO_ROBOTS = """\
+# two robots, one file
+/robot1/MCtrlNode:
+  ros__parameters:
+    gear_ratio: 16.0   # the vendor's sticker
+    left_dir: 1
+/robot2/MCtrlNode:
+    ros__parameters:
+        gear_ratio: 20.0  # its 1:20 gearbox
+        left_dir: -1
+        swap_sides: true
+"""
+
+
 @LONG_ROS_FREE
-def test_the_manuals_chassis_agrees_and_the_file_is_written(tmp_path) -> None:
-    target = tmp_path / "robot.yaml"
+def test_the_manuals_chassis_agrees_and_only_its_robots_section_is_written(tmp_path) -> None:
+    target = tmp_path / "robots.yaml"
+    target.write_text(TWO_ROBOTS)
     code, got, tech, _ = commission(Truth(inverted_encoders=("LB",)), tmp_path, "--yes",
-                                    "--no-look", "-c", ROOT + "/config/mctrl.ros2.yaml",
-                                    "--write", str(target))
+                                    "--no-look", "-c", str(target), "--write", str(target),
+                                    "--node", "/robot1/MCtrlNode")
     assert code == 1                                      # the inverted encoder
     assert got["problems"] and "LB" in got["problems"][0] and "A and B" in got["problems"][0]
     assert "swap_sides" not in got["params"] and not got["differences"]
-    written = yaml.safe_load(target.read_text())["/**"]["ros__parameters"]
+    text = target.read_text()
+    assert text.endswith(TWO_ROBOTS[TWO_ROBOTS.index("/robot2/"):])   # byte for byte
+    written = yaml.safe_load(text)["/robot1/MCtrlNode"]["ros__parameters"]
     assert written["gear_ratio"] == pytest.approx(16.0, rel=0.005)
-    assert written["feedback_length_bytes"] == [0x2D] and written["wheel_diameter"] == 0.26
-    assert "# measured by mctrl-tool commission" in target.read_text()
+    assert written["feedback_length_bytes"] == [0x2D] and written["left_dir"] == 1
+    assert "# measured by mctrl-tool commission" in text and "the vendor's sticker" in text
+    assert "section /robot1/MCtrlNode" in tech.transcript
+
+
+def test_a_write_file_with_a_yaml_error_is_refused_before_anything_moves(tmp_path) -> None:
+    target = tmp_path / "robot.yaml"
+    broken = "/**:\n  ros__parameters:\n    gear_ratio: [16.0\n    rate: 10.0\n"
+    target.write_text(broken)
+    with Emulator() as emu:
+        tech = Technician(["commission", emu.path, "--yes", "--write", str(target)],
+                          lambda q: "yes")
+        assert tech.wait(30.0) == 2, tech.transcript
+        assert not any(c.left_rpm or c.right_rpm for c in emu.commands_since(0.0))
+    assert "robot.yaml:4:9" in tech.transcript and target.read_text() == broken
 
 
 @pytest.mark.parametrize("how", ["SIGINT", "SIGTERM", "SIGHUP", "EOF"])
