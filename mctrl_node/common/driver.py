@@ -9,11 +9,11 @@ node hands in its callbacks and its ways of logging. The calibration tool builds
 from __future__ import annotations
 
 import logging
-from typing import Callable, Dict, Optional
+from typing import Callable, Optional
 
 import serial
 
-from ..core import kinematics, protocol
+from ..core import kinematics, motion, protocol
 from ..core.capture import CaptureWriter
 from ..core.command import Drive
 from ..core.keepalive import KeepaliveWriter
@@ -62,8 +62,8 @@ class CoreParts:
     def __init__(self, s: Settings, on_frame: FrameCallback, on_connection: StateCallback,
                  warn: Callable[[str], None], link_log: logging.Logger,
                  opened: Optional[serial.Serial] = None,
-                 capture: Optional[CaptureWriter] = None, private: str = "~",
-                 refused: Optional[Dict[str, str]] = None) -> None:
+                 capture: Optional[CaptureWriter] = None,
+                 voice: motion.Voice = motion.DEFAULT_VOICE) -> None:
         self.drive = make_drive(s)
         self.capture = capture
         self.link = SerialLink(s.port, s.baud, on_frame=on_frame, on_connection=on_connection,
@@ -82,7 +82,7 @@ class CoreParts:
                                       lambda: self.link.connected_since, rate=s.rate,
                                       min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
         self.writer.start()
-        self.intake = Intake(self.drive, self.writer, private, refused)
+        self.intake = Intake(self.drive, self.writer, voice)
         self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
                                  right_dir=s.right_dir, max_rpm=self.drive.max_rpm,
                                  swap_sides=s.swap_sides)

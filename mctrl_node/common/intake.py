@@ -7,7 +7,7 @@ way), each as ``(key, text)``. Whether a command is obeyed is the ``Drive``'s to
 """
 from __future__ import annotations
 
-from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+from typing import Iterable, List, Optional, Sequence, Tuple
 
 from ..core import ctrlcmd, joints, motion
 from ..core.command import SOURCE_JOINTS, Drive
@@ -15,28 +15,15 @@ from ..core.keepalive import KeepaliveWriter
 from . import topics
 from .throttle import Warning
 
-#: After a command's topic, per reason it was not obeyed (``{private}`` is how the
-#: node writes its private names; a generation may say its own ``inactive``).
-REFUSED = {
-    motion.INACTIVE: " not obeyed: the node is inactive, its motors braked (activate it)",
-    motion.MOTORS_DISABLED: " ignored: motors are disabled (call {private}set_motors_enabled "
-                            "true)",
-    motion.STALLED: " ignored: the chassis is stalled, both sides stopped (send a zero "
-                    "command, or call {private}clear_fault)",
-    # Finite wheel velocities may still make an infinite body velocity (1e308 rad/s).
-    motion.NOT_FINITE: " rejected: the command is not a finite velocity",
-}
-
 
 class Intake:
     """CtrlCmd entries and cmd_vel velocities into the drive, the frame out at once."""
 
-    def __init__(self, drive: Drive, writer: KeepaliveWriter, private: str = "~",
-                 refused: Optional[Dict[str, str]] = None) -> None:
+    def __init__(self, drive: Drive, writer: KeepaliveWriter,
+                 voice: motion.Voice = motion.DEFAULT_VOICE) -> None:
         self.drive = drive
         self.writer = writer
-        self.refused = {k: v.format(private=private) for k, v in
-                        dict(REFUSED, **(refused or {})).items()}
+        self.refused = motion.refused(voice)
 
     def _stored(self, topic: str, reason: Optional[str]) -> List[Warning]:
         """The frame out when the command was stored; else the warning saying why not."""

@@ -11,15 +11,15 @@ from __future__ import annotations
 
 import threading
 import time
-from typing import Callable, Dict, Optional, Tuple
+from typing import Callable, Optional, Tuple
 
-from ..core import joints, kinematics, motion, protocol
+from ..core import health, motion, protocol
 from ..core.command import Drive
 from ..core.keepalive import KeepaliveWriter
 from ..core.link import SerialLink
 from ..core.odometry import Odometry
 from ..core.settings import Settings
-from ..core.stall import StallRule
+from ..core.stall import StallWatch
 
 Publish = Callable[[motion.MotionState], None]
 
@@ -29,48 +29,38 @@ class MotionWatch:
 
     def __init__(self, s: Settings, link: SerialLink, drive: Drive, writer: KeepaliveWriter,
                  odometry: Odometry, feedback: Callable[[], Optional[protocol.Feedback]],
-                 warn: Callable[[str], None], info: Callable[[str], None], private: str,
-                 texts: Dict[str, str]) -> None:
+                 warn: Callable[[str], None], info: Callable[[str], None],
+                 voice: motion.Voice) -> None:
         self.s, self.link, self.drive, self.writer = s, link, drive, writer
         self.odometry, self.feedback = odometry, feedback
         self._warn, self._info = warn, info
-        self._private, self._texts = private, texts
-        self.rule = StallRule(s.stall_rpm, s.stall_timeout)
+        self.voice = voice
+        self.stall = StallWatch(s.stall_rpm, s.stall_timeout)
         self.publish: Optional[Publish] = None
         self.state: Optional[motion.MotionState] = None
-        self._stall = ""
         self._key: Optional[Tuple] = None
         self._lock = threading.Lock()
 
     def on_frame(self, fb: protocol.Feedback, t: float) -> None:
         """One feedback frame (the reader's thread): the stall rule, then the state."""
-        if self.rule.enabled:
-            self._watch_stall(t)
+        stall = self.stall.on_frame(t, self.drive, self.odometry)
+        if stall is not None:
+            self.writer.poke()            # the stop frame at once
+            self._warn("stalled: {}: both sides stopped; commands are ignored until they "
+                       "return to zero (or the command timeout), or call {}clear_fault"
+                       .format(stall.sentence(), self.voice.private))
         gate = self.drive.gate
         key = (gate.stalled, gate.held, gate.enabled, fb.comm1, fb.obstacle)
         if key != self._key:              # the frames' path, nearly always: nothing new
             self._key = key
             self.check()
 
-    def _watch_stall(self, t: float) -> None:
-        gear = self.drive.geometry.gear_ratio
-        measured = [joints.motor_rpm(v, gear) for v in self.odometry.wheel_rate]
-        commanded = kinematics.wired(self.drive.last_sides, self.drive.swap_sides)
-        stall = self.rule.update(t, commanded, measured)
-        if stall is not None and not self.drive.gate.stalled:
-            self.drive.stall()
-            self.writer.poke()            # the stop frame at once
-            self._stall = stall.sentence()
-            self._warn("stalled: {}: both sides stopped; commands are ignored until they "
-                       "return to zero (or the command timeout), or call {}clear_fault"
-                       .format(self._stall, self._private))
-
     def clear(self) -> Tuple[bool, str]:
         """~clear_fault: whether the chassis can move now, and what was cleared and what
         still holds it."""
-        stall = self._stall
+        stall = self.stall.sentence(self.drive)
         cleared = self.drive.clear_stall()
-        self.rule.reset()
+        self.stall.reset()
         self.writer.poke()
         state = self.check()
         what = "cleared the stall ({})".format(stall) if cleared else "no fault to clear"
@@ -92,16 +82,14 @@ class MotionWatch:
     def assess(self) -> motion.MotionState:
         """Every reason the chassis will not move now (``motion.assess``)."""
         fb, gate, link = self.feedback(), self.drive.gate, self.link
-        heard = link.heard_at()
-        fresh = heard is not None and time.monotonic() - heard <= self.s.feedback_timeout
-        if not gate.stalled:
-            self._stall = ""
-        inputs = motion.from_feedback(fb, link.connected, fresh, gate, self._stall,
+        fresh = health.fresh(link.heard_at(), time.monotonic(), self.s.feedback_timeout)
+        inputs = motion.from_feedback(fb, link.connected, fresh, gate,
+                                      self.stall.sentence(self.drive),
                                       (self.s.front_bumper, self.s.rear_bumper))
-        return motion.assess(inputs, self._texts, self._private, self.s.port)
+        return motion.assess(inputs, self.voice, self.s.port)
 
     def _said(self, before: Optional[motion.MotionState], now: motion.MotionState) -> None:
         if before is not None and motion.STALLED in before.reasons and \
                 motion.STALLED not in now.reasons:
-            self.rule.reset()
+            self.stall.reset()
             self._info("stall cleared: commands are obeyed again")

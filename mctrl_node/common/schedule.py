@@ -11,6 +11,7 @@ import threading
 import time
 from typing import Callable, Optional
 
+from ..core import health
 from .status import OK, Tasks
 
 #: Past the stale moment, so the check that wakes for it finds the feedback stale, s.
@@ -68,7 +69,6 @@ class Schedule:
 
     def _stale_at(self) -> float:
         """When the link turns ERROR for silence if no frame comes (inf: it is not OK)."""
-        heard = self.tasks.link.heard_at()
-        if self.level != OK or heard is None:
+        if self.level != OK:
             return float("inf")
-        return heard + self.feedback_timeout + STALE_MARGIN
+        return health.stale_at(self.tasks.link.heard_at(), self.feedback_timeout) + STALE_MARGIN

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import platform
 import sys
-from typing import Callable, List, Optional
+from typing import Callable, List, Optional, Protocol
 
 import serial
 
@@ -24,7 +24,6 @@ from ..core.capture import CaptureWriter
 from ..core.link import LinkError, open_port
 from ..core.settings import NODE_NAME, Settings, UsageError, make_settings, positional
 from .driver import open_capture
-from .node import BaseDriver
 
 #: The GIL changes hands every 5 ms by default: the keepalive writer waiting that long
 #: behind another thread stretched its gaps beside two CPU hogs
@@ -98,10 +97,24 @@ def capture_for(settings: Settings, opened: Optional[serial.Serial],
                       "parameter)".format(settings.capture, err.strerror or err), 1) from err
 
 
+class Node(Protocol):
+    """What the start-up needs of a generation's node."""
+
+    @property
+    def settings(self) -> Settings: ...
+
+    def info(self, text: str) -> None: ...
+
+    def warn(self, text: str) -> None: ...
+
+    def start(self) -> None: ...
+
+    def shutdown(self, reason: str = "") -> None: ...
+
+
 def serve(settings: Settings, opened: Optional[serial.Serial],
-          make: Callable[[Settings, Optional[serial.Serial], Optional[CaptureWriter]],
-                         BaseDriver],
-          wait: Callable[[BaseDriver], None], say: Callable[[str], None],
+          make: Callable[[Settings, Optional[serial.Serial], Optional[CaptureWriter]], Node],
+          wait: Callable[[Node], None], say: Callable[[str], None],
           fatal: Callable[[str], None]) -> int:
     """Step 4: open the capture, make and start the node, ``wait`` until it should end,
     then shut it down (the stop frame last, whatever ended it)."""
@@ -120,7 +133,7 @@ def serve(settings: Settings, opened: Optional[serial.Serial],
     return 0
 
 
-def begin(node: BaseDriver) -> None:
+def begin(node: Node) -> None:
     """Start the node, with the warnings its settings deserve before and the line that
     says what it drives after."""
     for text in settings_warnings(node.settings):

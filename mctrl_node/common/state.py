@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any, Callable, Dict, List, NamedTuple, Optional
 
-from ..core import chassis, protocol
+from ..core import protocol
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.odometry import OdomState
 from ..core.settings import Settings
@@ -55,7 +55,7 @@ def feedback_warnings(prev, fb: protocol.Feedback) -> List[Warning]:
     if fb.rc_active and (prev is None or not prev.rc_active):
         out.append(("rc", "the RC transmitter has taken control of the chassis: ROS "
                     "commands are overridden"))
-    lost = [name for name, down in zip(chassis.WHEELS, fb.driver_lost) if down]
+    lost = fb.lost_wheels
     if lost:
         out.append(("driver", "motor driver(s) {} lost communication".format(", ".join(lost))))
     return out
@@ -96,7 +96,9 @@ class StateFeed:
         """Zero the pose at the next frame (applied in the reader thread, no lock needed)."""
         self._reset = True
 
-    def on_frame(self, fb: protocol.Feedback, t: float, stamp: Any) -> None:
+    def on_frame(self, fb: protocol.Feedback, t: float, stamp: Any) -> bool:
+        """Publish what one frame sets off; False when ROS is shutting down (a
+        generation's publisher says so)."""
         self._frames += 1
         sec, nsec = getattr(stamp, self._sec), getattr(stamp, self._nsec)
         pub = self._listened(ENCOUNTERS)
@@ -113,6 +115,7 @@ class StateFeed:
         if self._last_status is None or t - self._last_status >= self.s.status_period:
             self._last_status = t
             self._publish_status(fb, stamp)
+        return True
 
     def _listened(self, name: str) -> Optional[Any]:
         """The publisher of ``name`` when somebody listens to it, else None."""

@@ -10,7 +10,7 @@ import time
 from dataclasses import dataclass
 from typing import Any, Callable, List, NamedTuple, Optional, Tuple
 
-from ..core import chassis, protocol
+from ..core import chassis, health, protocol
 from ..core.command import SOURCE_NONE, Drive
 from ..core.link import SerialLink
 from ..core.motion import FAULTS, MotionState
@@ -116,12 +116,12 @@ class Tasks:
 
     def link_level(self) -> Tuple[int, str]:
         ln = self.link
-        heard = ln.heard_at()
+        heard, now = ln.heard_at(), time.monotonic()
         if heard is None:
             return ERROR, "serial port {} not open".format(ln.port)
-        since = time.monotonic() - heard
-        if since > self.s.feedback_timeout:
-            return ERROR, "no valid feedback for {:.1f} s: the controller is silent".format(since)
+        if not health.fresh(heard, now, self.s.feedback_timeout):
+            return ERROR, "no valid feedback for {:.1f} s: the controller is silent".format(
+                now - heard)
         return OK, "connected, feedback arriving"
 
     def link_status(self, stat: Status) -> Status:
@@ -155,7 +155,7 @@ class Tasks:
 
     @from_feedback
     def drivers(self, stat: Status, fb: protocol.Feedback) -> None:
-        lost = [n for n, down in zip(chassis.WHEELS, fb.driver_lost) if down]
+        lost = fb.lost_wheels
         if lost:
             stat.summary(ERROR, "communication lost: " + ", ".join(lost))
         else:

@@ -13,6 +13,13 @@ WHEELS: Tuple[str, str, str, str] = ("LF", "RF", "LB", "RB")
 #: The vendor's device address of each wheel, in ``WHEELS`` order.
 WHEEL_ADDRS: Tuple[int, int, int, int] = (100, 101, 102, 103)
 ADDR_LF, ADDR_RF, ADDR_LB, ADDR_RB = WHEEL_ADDRS
+#: The two sides, in the order every (left, right) pair has.
+SIDE_NAMES: Tuple[str, str] = ("left", "right")
+#: Each wheel's side (0 left, 1 right), in ``WHEELS`` order.
+SIDE_OF: Tuple[int, ...] = tuple(0 if name.startswith("L") else 1 for name in WHEELS)
+#: Each side's wheels (indices into ``WHEELS``), front first.
+WHEELS_OF: Tuple[Tuple[int, ...], ...] = tuple(
+    tuple(i for i, side in enumerate(SIDE_OF) if side == s) for s in range(2))
 #: In a command, the front wheel's address stands for its whole side.
 ADDR_LEFT = ADDR_LF
 ADDR_RIGHT = ADDR_RF

@@ -19,9 +19,9 @@ SIDE_TOLERANCE = 0.05
 #: The node's wheel topics, relative: commands in, states out.
 COMMAND_TOPIC = "joint_commands"
 STATE_TOPIC = "joint_states"
-SIDE_NAMES = ("left", "right")
+SIDE_NAMES = chassis.SIDE_NAMES
 #: Each wheel's side in ``chassis.WHEELS`` order (LF RF LB RB): 0 left, 1 right.
-SIDE_OF = tuple(0 if wheel.startswith("L") else 1 for wheel in chassis.WHEELS)
+SIDE_OF = chassis.SIDE_OF
 RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
 
 

@@ -58,6 +58,13 @@ class Geometry(NamedTuple):
         return rpm * self.m_per_motor_rev / 60.0 * scale
 
 
+def gear_ratio_from(counts_per_rev: float, wheel_diameter: float,
+                    mm_per_count: float) -> float:
+    """The gear ratio that counts per motor turn imply (``counts_per_motor_rev``'s
+    inverse), given the wheel and the encoder scale."""
+    return math.pi * wheel_diameter * 1000.0 / (mm_per_count * counts_per_rev)
+
+
 def wired(pair: Tuple[T, T], swap_sides: bool) -> Tuple[T, T]:
     """Physical (left, right) as the addresses' (100, 101), and back: the same swap both
     ways, when address 100 drives the right side."""

@@ -7,9 +7,9 @@ reason the chassis will not move and what to do.
 """
 from __future__ import annotations
 
-from typing import Dict, NamedTuple, Optional, Sequence, Tuple
+from typing import Dict, NamedTuple, Optional, Tuple
 
-from . import chassis, protocol
+from . import health, protocol
 
 #: The port is missing or unplugged.
 NO_LINK = "no_link"
@@ -82,26 +82,58 @@ class MotionState(NamedTuple):
     detail: str
 
 
-#: What each reason means and what to do; ``{private}`` is how the node writes its
-#: private names, ``{port}`` the serial port, ``{wheels}`` and ``{stall}`` the particulars.
-DETAILS: Dict[str, str] = {
-    NO_LINK: "serial port {port} is not open: check the cable and that the controller is "
-             "powered (the port is opened again by itself)",
-    NO_FEEDBACK: "the controller on {port} sends no feedback: check its power, the baud "
-                 "rate and the TX/RX wiring",
-    INACTIVE: "the node is inactive, its motors braked: activate it",
-    MOTORS_DISABLED: "the motors are disabled (coasting): call {private}set_motors_enabled "
-                     "true",
-    RC_OVERRIDE: "the RC transmitter has control of the chassis: switch it off to hand "
-                 "control back",
-    DRIVER_FAULT: "motor driver(s) {wheels} lost communication with the controller: check "
-                  "their cables and power",
-    STALLED: "stalled: {stall}; both sides stopped: free the wheel, then send a zero "
-             "command or call {private}clear_fault",
-    BUMPER_FRONT: "the front bumper is pressed: clear the obstacle (front_bumper false "
-                  "ignores it)",
-    BUMPER_REAR: "the rear bumper is pressed: clear the obstacle (rear_bumper false "
-                 "ignores it)",
+class Voice(NamedTuple):
+    """How one program words what differs in it: its private names (``~``, ``~/``),
+    the way to activate a managed node, and the way back from a stall."""
+
+    private: str = "~"
+    activate: str = "activate it"
+    unstall: str = "send a zero command or call {private}clear_fault"
+
+    def fill(self, text: str, **particulars: str) -> str:
+        return text.format(activate=self.activate,
+                           unstall=self.unstall.format(private=self.private),
+                           private=self.private, **particulars)
+
+
+#: The ROS 1 node's words, and everybody's where nothing differs.
+DEFAULT_VOICE = Voice()
+
+
+class Words(NamedTuple):
+    """A reason in words: ``detail`` what holds the chassis and what to do (the motion
+    state's line), ``refused`` what a command refused for it hears, after its topic's
+    name. ``{private}``, ``{activate}``, ``{unstall}`` are the ``Voice``'s; ``{port}``,
+    ``{wheels}``, ``{stall}`` the particulars."""
+
+    detail: str
+    refused: str = ""
+
+
+#: Every reason's words: the one table, for the motion state and for refused commands.
+WORDS: Dict[str, Words] = {
+    NO_LINK: Words("serial port {port} is not open: check the cable and that the controller "
+                   "is powered (the port is opened again by itself)"),
+    NO_FEEDBACK: Words("the controller on {port} sends no feedback: check its power, the baud "
+                       "rate and the TX/RX wiring"),
+    INACTIVE: Words("the node is inactive, its motors braked: {activate}",
+                    " not obeyed: the node is inactive, its motors braked ({activate})"),
+    MOTORS_DISABLED: Words("the motors are disabled (coasting): call {private}"
+                           "set_motors_enabled true",
+                           " ignored: motors are disabled (call {private}set_motors_enabled "
+                           "true)"),
+    RC_OVERRIDE: Words("the RC transmitter has control of the chassis: switch it off to "
+                       "hand control back"),
+    DRIVER_FAULT: Words("motor driver(s) {wheels} lost communication with the controller: "
+                        "check their cables and power"),
+    STALLED: Words("stalled: {stall}; both sides stopped: free the wheel, then {unstall}",
+                   " ignored: the chassis is stalled, both sides stopped ({unstall})"),
+    BUMPER_FRONT: Words("the front bumper is pressed: clear the obstacle (front_bumper false "
+                        "ignores it)"),
+    BUMPER_REAR: Words("the rear bumper is pressed: clear the obstacle (rear_bumper false "
+                       "ignores it)"),
+    # Finite wheel velocities may still make an infinite body velocity (1e308 rad/s).
+    NOT_FINITE: Words("", " rejected: the command is not a finite velocity"),
 }
 CAN_MOVE = "can move: commands are obeyed"
 
@@ -110,21 +142,19 @@ class Inputs(NamedTuple):
     """What the driver knows at a moment, for ``assess``."""
 
     linked: bool                     # the port is open
-    heard: bool                      # feedback arrived within feedback_timeout
+    heard: bool                      # feedback is fresh (``health.fresh``)
     gate: Gate
     rc_active: bool = False          # from the latest feedback frame
-    driver_lost: Sequence[bool] = (False,) * 4
-    front_pressed: bool = False      # pressed and enabled
+    lost_wheels: Tuple[str, ...] = ()
+    front_pressed: bool = False      # pressed and enabled (``health.pressed``)
     rear_pressed: bool = False
     stall: str = ""                  # the stall's sentence
 
 
-def assess(i: Inputs, texts: Dict[str, str], private: str = "~",
-           port: str = "") -> MotionState:
+def assess(i: Inputs, voice: Voice = DEFAULT_VOICE, port: str = "") -> MotionState:
     """Every reason the chassis will not move now, most fundamental first, and one line
-    for the first (``texts`` are the generation's own words for some reasons). Without
-    the link or fresh feedback, what the last frame said is not current, so it is left
-    out."""
+    for the first, in ``voice``. Without the link or fresh feedback, what the last frame
+    said is not current, so it is left out."""
     reasons = []
     if not i.linked:
         reasons.append(NO_LINK)
@@ -135,7 +165,7 @@ def assess(i: Inputs, texts: Dict[str, str], private: str = "~",
     if not i.gate.enabled:
         reasons.append(MOTORS_DISABLED)
     current = i.linked and i.heard
-    lost = [w for w, down in zip(chassis.WHEELS, i.driver_lost) if down] if current else []
+    lost = i.lost_wheels if current else ()
     for key, holds in ((RC_OVERRIDE, current and i.rc_active), (DRIVER_FAULT, bool(lost)),
                        (STALLED, i.gate.stalled), (BUMPER_FRONT, current and i.front_pressed),
                        (BUMPER_REAR, current and i.rear_pressed)):
@@ -143,12 +173,16 @@ def assess(i: Inputs, texts: Dict[str, str], private: str = "~",
             reasons.append(key)
     if not reasons:
         return MotionState(True, (), CAN_MOVE)
-    words = dict(DETAILS, **texts)
-    detail = words[reasons[0]].format(private=private, port=port, wheels=", ".join(lost),
-                                      stall=i.stall or "a wheel did not turn")
+    detail = voice.fill(WORDS[reasons[0]].detail, port=port, wheels=", ".join(lost),
+                        stall=i.stall or "a wheel did not turn")
     if len(reasons) > 1:
         detail += " (also: {})".format(", ".join(reasons[1:]))
     return MotionState(False, tuple(reasons), detail)
+
+
+def refused(voice: Voice) -> Dict[str, str]:
+    """What a refused command hears, by reason, after its topic's name."""
+    return {key: voice.fill(w.refused) for key, w in WORDS.items() if w.refused}
 
 
 def line(state: MotionState) -> str:
@@ -163,8 +197,8 @@ def from_feedback(fb: Optional[protocol.Feedback], linked: bool, heard: bool,
                   bumpers: Tuple[bool, bool] = (True, True)) -> Inputs:
     """``Inputs`` from the latest feedback frame (None: none yet) and the link; a pressed
     bumper counts where ``bumpers`` (front, rear) enables it."""
+    front, rear = health.pressed(fb, bumpers)
     return Inputs(linked=linked, heard=heard, gate=gate or Gate(),
                   rc_active=bool(fb and fb.rc_active),
-                  driver_lost=fb.driver_lost if fb else (False,) * 4,
-                  front_pressed=bool(fb and fb.front_bumper and bumpers[0]),
-                  rear_pressed=bool(fb and fb.rear_bumper and bumpers[1]), stall=stall)
+                  lost_wheels=fb.lost_wheels if fb else (), front_pressed=front,
+                  rear_pressed=rear, stall=stall)

@@ -22,6 +22,8 @@ from typing import (
     Union,
 )
 
+from . import chassis
+
 BAUD_DEFAULT = 115200
 #: Bits per byte on the wire at 8N1 (start + 8 data + stop).
 BITS_PER_BYTE = 10
@@ -195,6 +197,12 @@ class Feedback(NamedTuple):
         """LF, RF, LB, RB: True where that motor driver lost communication."""
         c = self.comm1
         return tuple(bool(c & bit) for bit in COMM1_DRIVER_BITS)  # type: ignore[return-value]
+
+    @property
+    def lost_wheels(self) -> Tuple[str, ...]:
+        """The names of the wheels (``chassis.WHEELS``) whose motor driver lost
+        communication."""
+        return tuple(name for name, down in zip(chassis.WHEELS, self.driver_lost) if down)
 
     @property
     def rc_active(self) -> bool:

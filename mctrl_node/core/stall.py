@@ -9,9 +9,13 @@ reversal, an encoder's wrap and a reconnect are the odometry's to read, not ours
 """
 from __future__ import annotations
 
-from typing import List, NamedTuple, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, List, NamedTuple, Optional, Sequence, Tuple
 
-from . import chassis
+from . import chassis, joints, kinematics
+
+if TYPE_CHECKING:
+    from .command import Drive
+    from .odometry import Odometry
 
 #: A wheel slower than this fraction of its side's command is not following it. Far below
 #: any speed error a wrong gear ratio or encoder scale makes (16 for 20 is 0.8).
@@ -20,9 +24,8 @@ STALL_FRACTION = 0.25
 #: before the frame that saw it stopped (two frames at 20 Hz): after a silence of the
 #: feedback, what the wheel did in it is not known.
 BACKDATE_MAX = 0.1
-SIDES = ("left", "right")
-#: Each wheel's side (LF RF LB RB: left, right, left, right).
-SIDE_OF = tuple(0 if name.startswith("L") else 1 for name in chassis.WHEELS)
+SIDES = chassis.SIDE_NAMES
+SIDE_OF = chassis.SIDE_OF
 
 
 class Stall(NamedTuple):
@@ -36,8 +39,7 @@ class Stall(NamedTuple):
 
     def sentence(self) -> str:
         """One line for the log: what, and what the encoders read."""
-        k = SIDES.index(self.side)
-        front, back = chassis.WHEELS[k], chassis.WHEELS[k + 2]
+        front, back = (chassis.WHEELS[i] for i in chassis.WHEELS_OF[SIDES.index(self.side)])
         return ("the {} side was commanded {:+d} RPM and wheel(s) {} did not follow for "
                 "{:.1f} s (encoders: {} {:+.0f}, {} {:+.0f} RPM)".format(
                     self.side, self.commanded, ", ".join(self.wheels), self.seconds, front,
@@ -91,5 +93,46 @@ class StallRule:
         wheels = tuple(chassis.WHEELS[i] for i, _ in late if SIDE_OF[i] == side)
         seconds = t - min(began for _, began in late)
         self.reset()
-        return Stall(SIDES[side], int(commanded[side]), (measured[side], measured[side + 2]),
+        front, back = chassis.WHEELS_OF[side]
+        return Stall(SIDES[side], int(commanded[side]), (measured[front], measured[back]),
                      wheels, seconds)
+
+
+class StallWatch:
+    """The stall rule as the node and the panel run it: each frame, the physical sides'
+    command (``swap_sides`` applied) against each wheel's speed from the odometry (the
+    directions applied), and the drive stopped when a side stalls. ``sentence`` is the
+    latest stall's, "" once the drive is no longer stalled."""
+
+    def __init__(self, stall_rpm: float, stall_timeout: float) -> None:
+        self.rule = StallRule(stall_rpm, stall_timeout)
+        self._sentence = ""
+
+    @property
+    def enabled(self) -> bool:
+        return self.rule.enabled
+
+    def on_frame(self, t: float, drive: "Drive", odometry: "Odometry") -> Optional[Stall]:
+        """The frame the odometry has just read, at ``t``: the new stall (the drive is
+        stopped: send its stop frame), None when nothing new stalled."""
+        if not self.rule.enabled:
+            return None
+        gear = drive.geometry.gear_ratio
+        measured = [joints.motor_rpm(v, gear) for v in odometry.wheel_rate]
+        commanded = kinematics.wired(drive.last_sides, drive.swap_sides)
+        stall = self.rule.update(t, commanded, measured)
+        if stall is None or drive.gate.stalled:
+            return None
+        drive.stall()
+        self._sentence = stall.sentence()
+        return stall
+
+    def sentence(self, drive: "Drive") -> str:
+        """What stalled, while ``drive`` is still stalled."""
+        if not drive.gate.stalled:
+            self._sentence = ""
+        return self._sentence
+
+    def reset(self) -> None:
+        """Forget what was watched (a reconnect, a cleared stall)."""
+        self.rule.reset()

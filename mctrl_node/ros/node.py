@@ -10,7 +10,7 @@ module holds what is rospy's (the start-up is ``ros.startup``'s).
 from __future__ import annotations
 
 import logging
-from typing import Any, Callable, List, Optional
+from typing import Any, List, Optional
 
 import rospy
 import serial
@@ -20,17 +20,16 @@ from std_srvs.srv import Empty, EmptyResponse, SetBool, SetBoolResponse, Trigger
 from dgvmsg.msg import DriverVelocity, MotionState
 
 from ..common import messages, startup, topics
-from ..common.node import BaseDriver
-from ..common.state import StateFeed
-from ..common.status import Tasks
+from ..common.node import GOODBYE, NodeCore, Outputs, Ways
 from ..core import motion
 from ..core.capture import CaptureWriter
 from ..core.settings import Settings
 from .master_watch import MasterWatch
 
 
-class Driver(BaseDriver):
-    """``common.node.BaseDriver`` on rospy: its log, clock, topics and services."""
+class Driver:
+    """The node on rospy: a ``common.node.NodeCore`` with rospy's log, clock, topics
+    and services."""
 
     def __init__(self, settings: Settings, opened: Optional[serial.Serial] = None,
                  capture: Optional[CaptureWriter] = None) -> None:
@@ -38,7 +37,14 @@ class Driver(BaseDriver):
         self._subs: List[rospy.Subscriber] = []
         self._services: List[rospy.Service] = []
         self.master_watch = MasterWatch()
-        super().__init__(settings, opened, capture)
+        self.core = NodeCore(settings, opened, capture, Ways(
+            rospy.loginfo, rospy.logwarn, logging.getLogger("rosout.mctrl_link"),
+            rospy.Time.now))
+        self.core.attach(self._outputs)
+
+    @property
+    def settings(self) -> Settings:
+        return self.core.settings
 
     def info(self, text: str) -> None:
         rospy.loginfo(text)
@@ -46,24 +52,9 @@ class Driver(BaseDriver):
     def warn(self, text: str) -> None:
         rospy.logwarn(text)
 
-    def goodbye(self, text: str) -> None:
-        self.log.info(text)
-
-    def link_logger(self) -> logging.Logger:
-        return logging.getLogger("rosout.mctrl_link")
-
-    def now(self) -> Any:
-        return rospy.Time.now()
-
-    def make_state(self) -> StateFeed:
-        from .state import StatePublisher  # after the first frame: the message modules
-        return StatePublisher(self.settings, self.odometry)  # take tens of ms to import
-
-    def make_diagnostics(self, tasks: Tasks) -> Callable[[], None]:
-        from .diagnostics import Diagnostics
-        return Diagnostics(tasks).publish
-
-    def make_motion_publisher(self) -> Callable[[motion.MotionState], None]:
+    def _outputs(self, core: NodeCore) -> Outputs:
+        from .diagnostics import Diagnostics  # after the first frame: the message
+        from .state import StatePublisher  # modules take tens of ms to import
         pub = rospy.Publisher(topics.MOTION_STATE, MotionState, queue_size=1, latch=True)
 
         def publish(state: motion.MotionState) -> None:
@@ -72,32 +63,35 @@ class Driver(BaseDriver):
                                                   self.settings))
             except rospy.ROSException:
                 pass                # shutting down
-        return publish
+        return Outputs(StatePublisher(core.settings, core.odometry), publish,
+                       Diagnostics(core.tasks).publish)
 
-    def before_start(self) -> None:
+    def start(self) -> None:
         self._check_description()
         rospy.on_shutdown(self.shutdown)
+        self.core.start(self._subscribe)
 
-    def subscribe(self) -> None:
+    def _subscribe(self) -> None:
+        core = self.core
         self._subs = [
             rospy.Subscriber(topics.CTRLCMD, DriverVelocity,
-                             lambda m: self.on_ctrlcmd([(d.add, d.VRPM) for d in m.driver]),
+                             lambda m: core.on_ctrlcmd([(d.add, d.VRPM) for d in m.driver]),
                              queue_size=1, tcp_nodelay=True),
             rospy.Subscriber(topics.CMD_VEL, Twist,
-                             lambda m: self.on_cmd_vel(m.linear.x, m.angular.z),
+                             lambda m: core.on_cmd_vel(m.linear.x, m.angular.z),
                              queue_size=1, tcp_nodelay=True),
         ]
         self._services = [
             rospy.Service("~set_motors_enabled", SetBool, lambda req: SetBoolResponse(
-                success=True, message=self.set_motors_enabled(bool(req.data)))),
+                success=True, message=core.set_motors_enabled(bool(req.data)))),
             rospy.Service("~reset_odometry", Empty, self._on_reset_odometry),
             rospy.Service("~clear_fault", Trigger,
-                          lambda _req: TriggerResponse(*self.clear_fault())),
+                          lambda _req: TriggerResponse(*core.clear_fault())),
         ]
         self.master_watch.start()
 
     def _on_reset_odometry(self, _req: Any) -> EmptyResponse:
-        self.reset_odometry()
+        self.core.reset_odometry()
         return EmptyResponse()
 
     def _check_description(self) -> None:
@@ -110,14 +104,14 @@ class Driver(BaseDriver):
             if warning:
                 rospy.logwarn(warning)
 
-    def publish_frame(self, fb: Any, t: float) -> bool:
-        try:
-            return super().publish_frame(fb, t)
-        except rospy.ROSException:
-            return False  # shutting down
-
-    def after_stop(self) -> None:
+    def shutdown(self, reason: str = "") -> None:
+        """The stop frame, then the master watch and the subscriptions; the last line
+        through Python's log (rospy's may be shut down already)."""
+        sent = self.core.shutdown()
+        if sent is None:
+            return
         self.master_watch.stop()
         for sub in self._subs:
             sub.unregister()
-
+        if sent:
+            self.log.info(GOODBYE)

@@ -60,6 +60,12 @@ class StatePublisher(state.StateFeed):
                        for name, _ in messages.FLAGS})
         super().__init__(s, odometry, TYPES, pubs, lambda p: p.get_num_connections() > 0)
 
+    def on_frame(self, fb: Any, t: float, stamp: Any) -> bool:
+        try:
+            return super().on_frame(fb, t, stamp)
+        except rospy.ROSException:
+            return False  # shutting down
+
     def missed(self) -> int:
         """Messages that subscribers not reading missed (see .publish)."""
         return sum(p.missed for p in self._direct)

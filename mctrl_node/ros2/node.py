@@ -9,7 +9,7 @@ executor, signals, managed or not) is ``ros2.startup``'s.
 from __future__ import annotations
 
 import logging
-from typing import Any, Callable, Dict, List, Optional
+from typing import Any, List, Optional
 
 import serial
 from geometry_msgs.msg import Twist, TwistStamped
@@ -23,9 +23,7 @@ from std_srvs.srv import Empty, SetBool, Trigger
 from dgvmsg.msg import DriverVelocity, MotionState
 
 from ..common import messages, parameters, topics
-from ..common.node import BaseDriver
-from ..common.state import StateFeed
-from ..common.status import Tasks
+from ..common.node import GOODBYE, NodeCore, Outputs, Ways
 from ..core import motion
 from ..core.capture import CaptureWriter
 from ..core.settings import Settings
@@ -60,11 +58,9 @@ class ToRclpy(logging.Handler):
             self._logger.debug(text)
 
 
-class Driver(BaseDriver):
-    """``common.node.BaseDriver`` on one rclpy node: its log, clock, topics, services
-    and live parameters."""
-
-    PRIVATE = "~/"
+class Driver:
+    """The node on one rclpy node: a ``common.node.NodeCore`` with rclpy's log, clock,
+    topics, services and live parameters."""
 
     def __init__(self, node: Node, s: Settings, opened: Optional[serial.Serial],
                  capture: Optional[CaptureWriter]) -> None:
@@ -77,16 +73,17 @@ class Driver(BaseDriver):
             "Set {}:={}".format(parameters.STAMPED_CMD_VEL, str(not self.stamped).lower()))
         #: What this driver made on the node, by kind: destroyed by ``destroy_handles``.
         self.handles: List[Any] = []
-        super().__init__(s, opened, capture)
-        self.live = params.LiveParameters(node, lambda: self.settings, self.apply_settings)
+        activate = "ros2 lifecycle set {} activate".format(node.get_fully_qualified_name())
+        self.core = NodeCore(s, opened, capture, Ways(
+            self.log.info, self.log.warning, self._link_logger(), self.now,
+            motion.Voice(private="~/", activate=activate)))
+        self.core.attach(self._outputs)
+        self.live = params.LiveParameters(node, lambda: self.core.settings,
+                                          self.core.apply_settings)
 
-    def refusal_texts(self) -> Dict[str, str]:
-        return {motion.INACTIVE: " not obeyed: the node is inactive, its motors braked (ros2 "
-                "lifecycle set {} activate)".format(self.node.get_fully_qualified_name())}
-
-    def motion_texts(self) -> Dict[str, str]:
-        return {motion.INACTIVE: "the node is inactive, its motors braked: ros2 lifecycle set "
-                "{} activate".format(self.node.get_fully_qualified_name())}
+    @property
+    def settings(self) -> Settings:
+        return self.core.settings
 
     def info(self, text: str) -> None:
         self.log.info(text)
@@ -94,7 +91,10 @@ class Driver(BaseDriver):
     def warn(self, text: str) -> None:
         self.log.warning(text)
 
-    def link_logger(self) -> logging.Logger:
+    def set_active(self, active: bool) -> None:
+        self.core.set_active(active)
+
+    def _link_logger(self) -> logging.Logger:
         log = logging.getLogger("mctrl.link")
         log.setLevel(logging.INFO)
         log.propagate = False
@@ -104,39 +104,42 @@ class Driver(BaseDriver):
     def now(self) -> Any:
         return self._clock.now().to_msg()
 
-    def make_state(self) -> StateFeed:
-        state = StatePublisher(self.node, self.settings, self.odometry)
+    def _outputs(self, core: NodeCore) -> Outputs:
+        state = StatePublisher(self.node, core.settings, core.odometry)
         self.handles += state.topics.values()
-        return state
-
-    def make_diagnostics(self, tasks: Tasks) -> Callable[[], None]:
-        diagnostics = Diagnostics(self.node, tasks, self.now, self._on_diagnostics)
+        diagnostics = Diagnostics(self.node, core.tasks, self.now, self._on_diagnostics)
         self.handles.append(diagnostics.publisher)
-        return diagnostics.publish
-
-    def make_motion_publisher(self) -> Callable[[motion.MotionState], None]:
         pub = self.node.create_publisher(MotionState, topics.MOTION_STATE, qos.LATCHED)
         self.handles.append(pub)
-        return lambda state: pub.publish(messages.motion_state(MotionState(), state,
-                                                               self.now(), self.settings))
+        return Outputs(state, lambda st: pub.publish(messages.motion_state(
+            MotionState(), st, self.now(), self.core.settings)), diagnostics.publish)
 
-    def subscribe(self) -> None:
-        n = self.node
+    def start(self) -> None:
+        self.core.start(self._subscribe)
+
+    def _subscribe(self) -> None:
+        n, core = self.node, self.core
         cmd_vel = ((TwistStamped, self._on_cmd_vel_stamped) if self.stamped else
-                   (Twist, lambda m: self.on_cmd_vel(m.linear.x, m.angular.z)))
+                   (Twist, lambda m: core.on_cmd_vel(m.linear.x, m.angular.z)))
         self.handles += [
-            n.create_subscription(DriverVelocity, topics.CTRLCMD, lambda m: self.on_ctrlcmd(
+            n.create_subscription(DriverVelocity, topics.CTRLCMD, lambda m: core.on_ctrlcmd(
                 [(d.add, d.vrpm) for d in m.driver]), qos.COMMAND),
             n.create_subscription(cmd_vel[0], topics.CMD_VEL, cmd_vel[1], qos.COMMAND),
             n.create_subscription(JointState, topics.JOINT_COMMANDS,
-                                  lambda m: self.on_joint_commands(m.name, m.velocity),
+                                  lambda m: core.on_joint_commands(m.name, m.velocity),
                                   qos.COMMAND),
             n.create_service(SetBool, "~/set_motors_enabled", self._on_set_enabled),
             n.create_service(Empty, "~/reset_odometry", self._on_reset_odometry),
             n.create_service(Trigger, "~/clear_fault", self._on_clear_fault)]
 
-    def after_stop(self) -> None:
+    def shutdown(self, reason: str = "") -> None:
+        """The stop frame, then the live parameters' callback gone."""
+        sent = self.core.shutdown()
+        if sent is None:
+            return
         self.live.close()
+        if sent:
+            self.info(GOODBYE)
 
     def destroy_handles(self) -> None:
         """Destroy every publisher, subscription and service this driver made (a managed
@@ -150,7 +153,7 @@ class Driver(BaseDriver):
         age = None
         if stamp.sec or stamp.nanosec:    # a zero stamp is "now", as diff_drive_controller
             age = (self._clock.now().nanoseconds - stamp.sec * NS - stamp.nanosec) / NS
-        self.on_cmd_vel(msg.twist.linear.x, msg.twist.angular.z, age)
+        self.core.on_cmd_vel(msg.twist.linear.x, msg.twist.angular.z, age)
 
     def _on_diagnostics(self) -> None:
         """Once per diagnostics period, on its thread: the graph checks."""
@@ -158,15 +161,15 @@ class Driver(BaseDriver):
             self.warn(text)
 
     def _on_set_enabled(self, req: Any, resp: Any) -> Any:
-        resp.message = self.set_motors_enabled(bool(req.data))
+        resp.message = self.core.set_motors_enabled(bool(req.data))
         resp.success = True
         return resp
 
     def _on_clear_fault(self, _req: Any, resp: Any) -> Any:
-        resp.success, resp.message = self.clear_fault()
+        resp.success, resp.message = self.core.clear_fault()
         return resp
 
     def _on_reset_odometry(self, _req: Any, resp: Any) -> Any:
-        self.reset_odometry()
+        self.core.reset_odometry()
         return resp
 

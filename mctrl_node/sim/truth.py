@@ -74,6 +74,8 @@ class Truth:
 
     def counts_per_motor_rev(self, wheel: int) -> float:
         """Encoder counts per motor turn of wheel ``wheel`` (LF RF LB RB)."""
+        # Stated here again on purpose: the emulated chassis' physics must not share the
+        # driver's formula (kinematics.gear_ratio_from), or a wrong one would pass.
         return (math.pi * self.wheel_diameter * 1000.0
                 / (self.gear_ratio * self.mm_per_count[wheel]))
 

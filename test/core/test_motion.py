@@ -22,7 +22,7 @@ def test_the_gate_refuses_with_the_first_reason_and_a_zero_command_ends_a_stall(
 def assess(**kw: Any) -> motion.MotionState:
     fields: Dict[str, Any] = dict(linked=True, heard=True, gate=motion.Gate())
     fields.update(kw)
-    return motion.assess(motion.Inputs(**fields), {}, "~", "/dev/ttyUSB0")
+    return motion.assess(motion.Inputs(**fields), motion.DEFAULT_VOICE, "/dev/ttyUSB0")
 
 
 def test_an_idle_node_can_move_with_no_reasons() -> None:
@@ -32,11 +32,11 @@ def test_an_idle_node_can_move_with_no_reasons() -> None:
 def test_every_reason_in_order_and_the_detail_of_the_first() -> None:
     g = motion.Gate()
     g.held, g.enabled, g.stalled = True, False, True
-    st = assess(gate=g, rc_active=True, driver_lost=(False, True, False, True),
+    st = assess(gate=g, rc_active=True, lost_wheels=("RF", "RB"),
                 front_pressed=True, rear_pressed=True, stall="the left side ...")
     assert st.reasons == motion.REASONS[2:] and not st.can_move
     assert st.detail.startswith("the node is inactive") and "also: motors_disabled" in st.detail
-    only = assess(driver_lost=(False, True, False, True))
+    only = assess(lost_wheels=("RF", "RB"))
     assert only.reasons == (motion.DRIVER_FAULT,) and "RF, RB" in only.detail
     stalled = motion.Gate()
     stalled.stalled = True
@@ -46,12 +46,30 @@ def test_every_reason_in_order_and_the_detail_of_the_first() -> None:
 def test_without_the_link_or_fresh_feedback_the_last_frame_is_not_believed() -> None:
     st = assess(linked=False, rc_active=True, front_pressed=True)
     assert st.reasons == (motion.NO_LINK,) and "/dev/ttyUSB0" in st.detail
-    st = assess(heard=False, driver_lost=(True, False, False, False))
+    st = assess(heard=False, lost_wheels=("LF",))
     assert st.reasons == (motion.NO_FEEDBACK,)
 
 
-def test_a_generation_may_say_a_reason_its_own_way() -> None:
+def test_a_program_says_in_its_own_voice_only_what_differs_in_it() -> None:
     g = motion.Gate()
     g.held = True
-    st = motion.assess(motion.Inputs(True, True, g), {motion.INACTIVE: "ros2 lifecycle"})
-    assert st.detail == "ros2 lifecycle"
+    voice = motion.Voice(private="~/", activate="ros2 lifecycle set /x activate")
+    st = motion.assess(motion.Inputs(True, True, g), voice)
+    assert st.detail == "the node is inactive, its motors braked: ros2 lifecycle set /x activate"
+    refused = motion.refused(voice)
+    assert refused[motion.INACTIVE] == (" not obeyed: the node is inactive, its motors braked "
+                                        "(ros2 lifecycle set /x activate)")
+    assert "~/set_motors_enabled" in refused[motion.MOTORS_DISABLED]
+    assert "~/clear_fault" in refused[motion.STALLED]
+    g.held, g.stalled = False, True
+    panel = motion.Voice(unstall="press space (stop)")
+    st = motion.assess(motion.Inputs(True, True, g, stall="LB did not follow"), panel)
+    assert st.detail == ("stalled: LB did not follow; both sides stopped: free the wheel, "
+                         "then press space (stop)")
+
+
+def test_every_reason_has_its_words_and_every_refusal_its_sentence() -> None:
+    assert set(motion.WORDS) == set(motion.REASONS + (motion.NOT_FINITE,))
+    assert all(motion.WORDS[r].detail for r in motion.REASONS)
+    assert set(motion.refused(motion.DEFAULT_VOICE)) == set(motion.REFUSALS +
+                                                            (motion.NOT_FINITE,))
