@@ -18,7 +18,7 @@ import math
 from typing import Callable, Dict, List, Optional, Tuple
 
 from ..common.driver import geometry_of, make_drive
-from ..core import protocol
+from ..core import kinematics, protocol
 from ..core.kinematics import Geometry
 from ..core.odometry import Odometry, OdomState
 from ..core.settings import Settings
@@ -227,7 +227,7 @@ class Calibration:
         cpr = d.counts_per_turn()
         gear = geo.gear_ratio
         if cpr:
-            gear = math.pi * geo.wheel_diameter * 1000.0 / (mm * cpr)
+            gear = kinematics.gear_ratio_from(cpr, geo.wheel_diameter, mm)
             self.report.found("gear_ratio", round(gear, 3))
             self.report.measured["counts_per_motor_rev"] = round(cpr, 3)
         d.set_geometry(geo._replace(mm_per_count=mm, gear_ratio=gear))

@@ -13,7 +13,7 @@ from typing import Dict, List, Optional, Sequence, TextIO, Tuple
 from ..core import chassis
 from ..core import protocol as p
 from ..core.capture import FROM_CONTROLLER, TO_CONTROLLER, Chunk, load_capture
-from .explain import STATES, lost_drivers
+from .explain import STATES
 
 #: Longest interval between control frames the manual allows, s (it asks for 50..200 ms).
 MAX_COMMAND_INTERVAL = 0.2
@@ -28,9 +28,10 @@ def command_text(c: p.Command) -> str:
         "F" if c.front_bumper_enabled else "-", "R" if c.rear_bumper_enabled else "-")
 
 
-def feedback_text(fb: p.Feedback) -> str:
-    lost = lost_drivers(fb)
-    return ("feedback  enc {} | bat {}% {:.1f}V {:+.2f}A | bump {}{} | rc {} | lost {} | "
+def feedback_text(fb: p.Feedback, head: str = "feedback  ") -> str:
+    """One line of every field a person watches (the capture's and monitor's)."""
+    lost = fb.lost_wheels
+    return (head + "enc {} | bat {}% {:.1f}V {:+.2f}A | bump {}{} | rc {} | lost {} | "
             "{}C {}%").format(" ".join(str(e) for e in fb.encoders), fb.soc, fb.voltage,
                               fb.current, "F" if fb.front_bumper else "-",
                               "R" if fb.rear_bumper else "-", "ON" if fb.rc_active else "off",

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from typing import Dict, List, Optional, Tuple
 
-from ..core import chassis
+from ..core import chassis, kinematics
 from . import measure
 from .report import Report
 from .session import Aborted, Asker, Session
@@ -39,9 +39,9 @@ WHEELS_AGREE = 0.01
 #: A side reaches the command when within this share of it.
 REACHED = 0.97
 #: The wheels of each address in the node's reading of the frame: LF LB, RF RB.
-EXPECTED = ([0, 2], [1, 3])
+EXPECTED = [list(wheels) for wheels in chassis.WHEELS_OF]
 ADDRESSES = (chassis.ADDR_LEFT, chassis.ADDR_RIGHT)
-SIDES = ("left", "right")
+SIDES = chassis.SIDE_NAMES
 #: The manual's watchdog, for the note.
 MANUAL_WATCHDOG = chassis.CONTROLLER_WATCHDOG
 
@@ -274,5 +274,5 @@ def counts_per_turn(r: Report, cpr: Dict[int, float]) -> None:
                   "gearbox".format(", ".join("{} {:.2f}".format(chassis.WHEELS[w],
                                                                 cpr[w])
                                              for w in sorted(odd)), mean))
-    gear = math.pi * r.settings.wheel_diameter * 1000.0 / (r.settings.mm_per_count * mean)
+    gear = kinematics.gear_ratio_from(mean, r.settings.wheel_diameter, r.settings.mm_per_count)
     r.found("gear_ratio", round(gear, 3))

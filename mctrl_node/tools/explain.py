@@ -63,11 +63,6 @@ def explain_command(frame: bytes) -> List[str]:
             tail]
 
 
-def lost_drivers(fb: p.Feedback) -> List[str]:
-    """The names of the wheels whose motor driver lost communication."""
-    return [name for name, down in zip(chassis.WHEELS, fb.driver_lost) if down]
-
-
 def battery_text(fb: p.Feedback) -> str:
     """``87 %  39.2 V  -1.50 A (discharging)  12 cycles``."""
     flow = ("charging" if fb.current_raw > 0 else "discharging" if fb.current_raw < 0
@@ -80,7 +75,7 @@ def explain_feedback(frame: bytes) -> List[str]:
     """A feedback frame (controller -> host), field by field."""
     tail = _checksum_line(frame, p.FEEDBACK_LEN)
     fb = p.unpack_feedback(frame)
-    lost = lost_drivers(fb)
+    lost = fb.lost_wheels
     return ["feedback frame (controller -> host): " + p.hexdump(frame),
             "length     0x{:02X}  {}".format(fb.length_byte, "ok" if fb.length_byte in
                                              p.FEEDBACK_LENGTH_BYTES else "NOT ACCEPTED"),

@@ -12,7 +12,6 @@ from __future__ import annotations
 import curses
 import logging
 import os
-import signal
 import threading
 import time
 from typing import Any, List, Optional
@@ -21,8 +20,10 @@ from ..core import chassis
 from ..core import protocol as p
 from ..core.keepalive import KeepaliveWriter
 from ..core.link import SerialLink
+from ..core.settings import Settings
 from .capture import command_text
 from .explain import battery_text
+from .guard import SignalGuard
 from .panel_model import DEADMAN, DriveControl, FeedbackView
 
 MIN_WIDTH, MIN_HEIGHT = 80, 24
@@ -79,8 +80,9 @@ def render(port: str, baud: int, link: SerialLink, view: FeedbackView, ctl: Driv
                                    st.bytes_skipped, st.resyncs))
     out.append(" sent       " + (p.hexdump(sent) if sent else "nothing yet"))
     out.append("            " + (command_text(p.unpack_command(sent)) if sent else ""))
-    out.append(" motion     " + view.motion.line(ctl.drive, fb, link.connected, view.age(now),
-                                                 (ctl.front_bumper, ctl.rear_bumper)))
+    out.append(" motion     " + view.motion.line(
+        ctl.drive, fb, link.connected, view.latest.fresh(ctl.settings, now),
+        (ctl.front_bumper, ctl.rear_bumper)))
     out.append(" drive      {}  step {} RPM (+/-)  at rest: {} (b)  bumper sensors "
                "F {} R {} (f/r)".format("LATCHED (l)" if ctl.latched else "dead-man (l)",
                                         ctl.step, ctl.idle_mode,
@@ -111,10 +113,10 @@ class ToMessageLine(logging.Handler):
 class Panel:
     """The curses loop: keys in, screen out; owns the link and the frame writer."""
 
-    def __init__(self, port: str, baud: int) -> None:
+    def __init__(self, port: str, baud: int, settings: Settings) -> None:
         self.port, self.baud = port, baud
-        self.view = FeedbackView()
-        self.ctl = DriveControl()
+        self.view = FeedbackView(settings)
+        self.ctl = DriveControl(settings)
         log = logging.getLogger("mctrl.panel.link")
         log.propagate = False
         log.setLevel(logging.INFO)
@@ -130,9 +132,10 @@ class Panel:
 
     def _on_frame(self, fb: p.Feedback, t: float) -> None:
         self.view(fb, t)
-        if self.view.motion.on_frame(self.ctl.drive, self.view.speeds, t):
+        stall = self.view.motion.on_frame(self.ctl.drive, fb, t)
+        if stall is not None:
             self.writer.poke()
-            self.view.note("stalled: " + self.view.motion.stall)
+            self.view.note("stalled: " + stall)
 
     def _write(self, frame: bytes) -> bool:
         ok = self.link.write(frame)
@@ -141,8 +144,10 @@ class Panel:
         return ok
 
     def run(self) -> int:
-        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-            signal.signal(sig, lambda *_: self.quit.set())
+        with SignalGuard(event=self.quit):
+            return self._run()
+
+    def _run(self) -> int:
         # ncurses believes exported LINES/COLUMNS over the terminal's real size; a stale
         # pair (some shells and test runners export them) would cut the screen.
         for name in ("LINES", "COLUMNS"):
@@ -213,5 +218,5 @@ class Panel:
         screen.refresh()
 
 
-def run_panel(port: str, baud: int) -> int:
-    return Panel(port, baud).run()
+def run_panel(port: str, baud: int, settings: Settings) -> int:
+    return Panel(port, baud, settings).run()

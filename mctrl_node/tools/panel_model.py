@@ -5,8 +5,9 @@ the feedback shown (no ROS).
 whose command timeout is the dead-man (no drive key for ``DEADMAN`` s: stop).
 ``FeedbackView`` keeps the latest frame, the wheel speeds it implies, the frame rate and
 the data log that ``c`` clears and ``s`` saves. ``MotionView`` says why the chassis will
-not move, from the feedback and the panel's own commands: it runs the node's stall rule
-over them, so a blocked wheel stops the panel's drive as it would stop the node's.
+not move, from the feedback and the panel's own commands: it runs the node's stall watch
+with the robot's settings (``-c``, ``NAME:=VALUE``), so a blocked wheel stops the
+panel's drive as it would stop the node's.
 """
 from __future__ import annotations
 
@@ -15,14 +16,17 @@ import datetime
 import os
 import threading
 import time
-from typing import Deque, List, Optional, Sequence, Tuple
+from typing import Deque, List, Optional, Tuple
 
-from ..core import chassis, kinematics, motion
+from ..common.driver import geometry_of
+from ..core import motion
 from ..core import protocol as p
 from ..core.command import Drive
+from ..core.odometry import Odometry
 from ..core.settings import Settings
-from ..core.stall import StallRule
+from ..core.stall import StallWatch
 from .capture import feedback_text
+from .feed import LatestFeedback
 
 #: No drive key for this long: stop (terminal key repeat keeps a held key alive), s.
 DEADMAN = 0.5
@@ -30,6 +34,8 @@ SPEED_STEPS = (50, 100, 200, 300, 500, 800, 1000, 1500, 2000, 3000)
 DEFAULT_STEP = 100
 LOG_LINES = 5000
 #: Key -> (left, right) in speed steps: forward, back, turn on the spot.
+#: The node's defaults, for a panel given no parameters.
+DEFAULTS = Settings()
 DRIVE_KEYS = {"up": (1, 1), "down": (-1, -1), "left": (-1, 1), "right": (1, -1)}
 
 
@@ -39,22 +45,27 @@ def stamp_now() -> str:
 
 
 class DriveControl:
-    """The command the panel sends, and the switches that shape its frames."""
+    """The command the panel sends, and the switches that shape its frames. The keys
+    drive addresses 100 and 101 as a /CtrlCmd does (the settings' directions applied)."""
 
-    def __init__(self) -> None:
+    def __init__(self, settings: Settings = DEFAULTS) -> None:
+        self.settings = settings
         self.step = DEFAULT_STEP
         self.latched = False
         self.idle_mode = "brake"
-        self.front_bumper = True
-        self.rear_bumper = True
+        self.front_bumper = settings.front_bumper
+        self.rear_bumper = settings.rear_bumper
         self.sides: Tuple[int, int] = (0, 0)
         self._stamp: Optional[float] = None
         self.drive = self._make_drive()
 
     def _make_drive(self) -> Drive:
-        drive = Drive(cmd_timeout=0.0 if self.latched else DEADMAN,
+        s = self.settings
+        drive = Drive(left_dir=s.left_dir, right_dir=s.right_dir, max_rpm=s.max_rpm,
+                      cmd_timeout=0.0 if self.latched else DEADMAN,
                       front_bumper=self.front_bumper, rear_bumper=self.rear_bumper,
-                      idle_mode=self.idle_mode)
+                      idle_mode=self.idle_mode, geometry=geometry_of(s),
+                      swap_sides=s.swap_sides)
         if self._stamp is not None:
             drive.set_wheel_rpm(*self.sides, stamp=self._stamp)
         return drive
@@ -84,29 +95,32 @@ class DriveControl:
 
 
 class FeedbackView:
-    """The latest feedback, wheel speeds, frames/s and the data log; fed by the reader."""
+    """The latest feedback (``feed.LatestFeedback``), the raw wheel speeds, and the
+    data log; fed by the reader."""
 
-    def __init__(self, mm_per_count: float = chassis.MM_PER_COUNT) -> None:
-        self.mm_per_count = mm_per_count
-        self.last: Optional[p.Feedback] = None
+    def __init__(self, settings: Settings = DEFAULTS) -> None:
+        self.mm_per_count = settings.mm_per_count
+        self.latest = LatestFeedback()
         self.speeds: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
-        self.count = 0
         self.log: Deque[str] = collections.deque(maxlen=LOG_LINES)
-        self.motion = MotionView()
-        self._times: Deque[float] = collections.deque(maxlen=300)
+        self.motion = MotionView(settings)
         self._last_t: Optional[float] = None
         self._lock = threading.Lock()
 
+    @property
+    def last(self) -> Optional[p.Feedback]:
+        return self.latest.last
+
     def __call__(self, fb: p.Feedback, t: float) -> None:
+        last = self.latest.last
         with self._lock:
-            if self.last is not None and self._last_t is not None and t > self._last_t:
+            if last is not None and self._last_t is not None and t > self._last_t:
                 dt = t - self._last_t
                 self.speeds = tuple(p.encoder_delta(n, o) * self.mm_per_count / 1000.0 / dt
-                                    for n, o in zip(fb.encoders, self.last.encoders))
-            self.last, self._last_t = fb, t
-            self.count += 1
-            self._times.append(t)
+                                    for n, o in zip(fb.encoders, last.encoders))
+            self._last_t = t
             self.log.append(stamp_now() + " " + feedback_text(fb))
+        self.latest(fb, t)
 
     def note(self, text: str) -> None:
         """A line of the panel's own (the link's state) in the data log."""
@@ -114,13 +128,11 @@ class FeedbackView:
             self.log.append(stamp_now() + " -- " + text)
 
     def rate(self, now: float) -> float:
-        with self._lock:
-            return float(sum(1 for t in self._times if now - t <= 1.0))
+        return self.latest.rate(now)
 
     def age(self, now: float) -> float:
         """Seconds since the latest frame (inf before the first)."""
-        with self._lock:
-            return now - self._times[-1] if self._times else float("inf")
+        return self.latest.age(now)
 
     def clear(self) -> None:
         with self._lock:
@@ -142,32 +154,29 @@ class FeedbackView:
 
 
 class MotionView:
-    """The panel's motion line; the stall rule over its commands (addresses 100 and 101,
-    as the panel drives them) and the wheel speeds the feedback implies."""
+    """The panel's motion line: the node's stall watch over the panel's commands and
+    the odometry of the frames, with the settings' directions, ``swap_sides`` and
+    thresholds, so the panel and the node judge a wheel alike."""
 
     #: How the panel's way back from a stall reads: space is a zero command.
-    TEXTS = {motion.STALLED: "stalled: {stall}; stopped: free the wheel, then space (stop)"}
+    VOICE = motion.Voice(unstall="press space (stop)")
 
-    def __init__(self, geometry: kinematics.Geometry = kinematics.Geometry()) -> None:
-        s = Settings()
-        self.rule = StallRule(s.stall_rpm, s.stall_timeout)
-        self.feedback_timeout = s.feedback_timeout
-        self.rpm_per_m_s = 60.0 / geometry.m_per_motor_rev
-        self.stall = ""
+    def __init__(self, settings: Settings = DEFAULTS) -> None:
+        s = self.settings = settings
+        self.stall = StallWatch(s.stall_rpm, s.stall_timeout)
+        self.odometry = Odometry(geometry_of(s), left_dir=s.left_dir, right_dir=s.right_dir,
+                                 max_rpm=s.max_rpm, swap_sides=s.swap_sides)
 
-    def on_frame(self, drive: Drive, speeds: Sequence[float], t: float) -> bool:
-        """One frame (the reader's thread): True when the drive stalled now (send its stop
-        frame)."""
-        got = self.rule.update(t, drive.last_sides, [v * self.rpm_per_m_s for v in speeds])
-        if got is None or drive.gate.stalled:
-            return False
-        drive.stall()
-        self.stall = got.sentence()
-        return True
+    def on_frame(self, drive: Drive, fb: p.Feedback, t: float) -> Optional[str]:
+        """One frame (the reader's thread): the stall's sentence when the drive stalled
+        now (send its stop frame), else None."""
+        self.odometry.update(fb.encoders, t)
+        stall = self.stall.on_frame(t, drive, self.odometry)
+        return None if stall is None else stall.sentence()
 
-    def line(self, drive: Drive, fb: Optional[p.Feedback], linked: bool, age: float,
+    def line(self, drive: Drive, fb: Optional[p.Feedback], linked: bool, fresh: bool,
              bumpers: Tuple[bool, bool]) -> str:
-        """``can move``, or the reasons and what to do."""
-        heard = age <= self.feedback_timeout
-        inputs = motion.from_feedback(fb, linked, heard, drive.gate, self.stall, bumpers)
-        return motion.line(motion.assess(inputs, self.TEXTS))
+        """``can move``, or the reasons and what to do; ``fresh``: ``health.fresh``."""
+        inputs = motion.from_feedback(fb, linked, fresh, drive.gate,
+                                      self.stall.sentence(drive), bumpers)
+        return motion.line(motion.assess(inputs, self.VOICE, self.settings.port))

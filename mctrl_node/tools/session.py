@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import bisect
 import collections
-import signal
 import threading
 import time
 from typing import Callable, Deque, List, Optional, TextIO
@@ -28,7 +27,6 @@ PERIOD = 1.0 / chassis.KEEPALIVE_RATE
 FEEDBACK_LOST = 1.0
 #: Every length byte: the session records what the controller sends, right or wrong.
 ANY_LENGTH = range(256)
-SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 class Aborted(Exception):
@@ -189,22 +187,3 @@ class Asker:
 
     def say(self, text: str) -> None:
         print(text, file=self.out, flush=True)
-
-
-class Signals:
-    """SIGINT, SIGTERM and SIGHUP raise Aborted in the main thread (a blocking read of
-    stdin included), so the run unwinds through ``Session.close()``."""
-
-    def __enter__(self) -> "Signals":
-        self._old = [(sig, signal.getsignal(sig)) for sig in SIGNALS]
-        for sig in SIGNALS:
-            signal.signal(sig, self._raise)
-        return self
-
-    @staticmethod
-    def _raise(signum: int, _frame: object) -> None:
-        raise Aborted("signal {}".format(signal.Signals(signum).name))
-
-    def __exit__(self, *exc: object) -> None:
-        for sig, old in self._old:
-            signal.signal(sig, old)

@@ -7,12 +7,14 @@ import shutil
 import signal
 import subprocess
 import time
-from typing import Iterator, List
+from typing import Iterator, List, Optional
 
 import pytest
 
 from helpers import ROOT, holds_for, wait_until
+from mctrl_node.common.driver import geometry_of
 from mctrl_node.core import protocol as p
+from mctrl_node.core.settings import Settings, make_settings
 from mctrl_node.sim import emulator
 from mctrl_node.tools.panel_model import DEADMAN, DriveControl, MotionView
 
@@ -184,33 +186,99 @@ def test_drive_control_keys_without_a_terminal() -> None:
     assert ctl.step == 3000
 
 
-def test_a_blocked_wheel_stalls_the_panels_drive_until_it_stops() -> None:
-    """The panel runs the node's stall rule over its own commands: LB still while the
-    left side is driven at 500 RPM stops the panel's frames; space clears it."""
-    ctl, view = DriveControl(), MotionView()
-    for _ in range(4):
-        ctl.faster(True)                                          # 500 RPM steps
-    at = 500 / view.rpm_per_m_s                                   # m/s of a following wheel
-    fb = p.make_feedback((0, 0, 0, 0))
-    stalled_at = None
-    for k in range(40):
-        t = 1.0 + 0.05 * k
+def frames_with_lb_still(settings: Settings, rpm: int, start: float, count: int,
+                         inverted_lb: bool = False):
+    """Frames at 20 Hz of a chassis whose address-100 side turns at ``rpm`` motor RPM
+    (the settings' directions applied), the wheel of encoder field LB still."""
+    geo = geometry_of(settings)
+    counts_per_s = geo.wheel_speed(rpm) * 1000.0 / settings.mm_per_count
+    for k in range(count):
+        t = start + 0.05 * k
+        n = int(counts_per_s * 0.05 * k)
+        left = settings.left_dir * n
+        enc = (left, n * settings.right_dir, 0, n * settings.right_dir)
+        yield t, p.make_feedback(tuple(e & 0xFFFFFFFF for e in enc))
+
+
+def stall_time(ctl: DriveControl, view: MotionView, frames) -> Optional[float]:
+    for t, fb in frames:
         ctl.command("up", t)
         ctl.drive.frame(t, 0.0)
-        if view.on_frame(ctl.drive, (at, at, 0.0, at), t):
-            stalled_at = t
-            break
+        if view.on_frame(ctl.drive, fb, t) is not None:
+            return t
+    return None
+
+
+def test_a_blocked_wheel_stalls_the_panels_drive_until_it_stops() -> None:
+    """The panel runs the node's stall watch over its own commands: LB still while the
+    left side is driven at 800 RPM stops the panel's frames; space clears it."""
+    s = Settings()
+    ctl, view = DriveControl(s), MotionView(s)
+    for _ in range(4):
+        ctl.faster(True)                                          # 800 RPM steps
+    stalled_at = stall_time(ctl, view, frames_with_lb_still(s, ctl.step, 1.0, 40))
     assert stalled_at is not None and 1.95 <= stalled_at <= 2.1
     assert ctl.drive.frame(stalled_at, 0.0) == p.stop_frame()
-    line = view.line(ctl.drive, fb, True, 0.0, (True, True))
+    fb = p.make_feedback((0, 0, 0, 0))
+    line = view.line(ctl.drive, fb, True, True, (True, True))
     assert line.startswith("CANNOT MOVE (stalled)") and "LB" in line and "space" in line
     ctl.command("up", stalled_at + 0.05)                          # refused: still stopped
     assert ctl.drive.frame(stalled_at + 0.05, 0.0) == p.stop_frame()
     ctl.command("stop", stalled_at + 0.1)                         # a zero command clears it
-    assert view.line(ctl.drive, fb, True, 0.0, (True, True)) == "can move"
+    assert view.line(ctl.drive, fb, True, True, (True, True)) == "can move"
     rc = p.make_feedback((0, 0, 0, 0), comm1=p.COMM1_RC)
-    assert "rc_override" in view.line(ctl.drive, rc, True, 0.0, (True, True))
-    assert "no_link" in view.line(ctl.drive, fb, False, 0.0, (True, True))
+    assert "rc_override" in view.line(ctl.drive, rc, True, True, (True, True))
+    assert "no_link" in view.line(ctl.drive, fb, False, True, (True, True))
+    assert "no_feedback" in view.line(ctl.drive, fb, True, False, (True, True))
+
+
+@pytest.mark.parametrize("params", [{"left_dir": -1}, {"swap_sides": True},
+                                    {"stall_rpm": 900.0}, {"stall_timeout": 0.0}])
+def test_the_panel_judges_a_wheel_with_the_robots_settings(params) -> None:
+    """The robot's directions, swap_sides and thresholds, as the node reads them: with
+    ``left_dir`` -1 the following wheels count backwards and still follow; with the sides
+    swapped the still LB is the right side's; above ``stall_rpm`` or with the rule off
+    nothing stalls. The settings the node would have judge the same frames alike."""
+    s = make_settings(params, {})
+    ctl, view = DriveControl(s), MotionView(s)
+    for _ in range(4):
+        ctl.faster(True)
+    got = stall_time(ctl, view, frames_with_lb_still(s, ctl.step, 1.0, 40))
+    node = MotionWatchLike(s, ctl.step)
+    expected = node.stall_time(frames_with_lb_still(s, ctl.step, 1.0, 40))
+    assert got == expected
+    if "stall_rpm" in params or "stall_timeout" in params:
+        assert got is None
+    else:
+        assert got is not None and 1.95 <= got <= 2.1
+        still = "RB" if s.swap_sides else "LB"
+        sentence = view.stall.sentence(ctl.drive)
+        assert "wheel(s) {} did not".format(still) in sentence, sentence
+
+
+class MotionWatchLike:
+    """The node's own parts on the same frames: its drive (``make_drive``), odometry and
+    stall watch, commanded ``rpm`` on address 100 and 101 as a /CtrlCmd."""
+
+    def __init__(self, s: Settings, rpm: int) -> None:
+        self.rpm = rpm
+        from mctrl_node.common.driver import make_drive
+        from mctrl_node.core.odometry import Odometry
+        from mctrl_node.core.stall import StallWatch
+        self.drive = make_drive(s)
+        self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
+                                 right_dir=s.right_dir, max_rpm=s.max_rpm,
+                                 swap_sides=s.swap_sides)
+        self.watch = StallWatch(s.stall_rpm, s.stall_timeout)
+
+    def stall_time(self, frames) -> Optional[float]:
+        for t, fb in frames:
+            self.drive.set_wheel_rpm(self.rpm, self.rpm, t)
+            self.drive.frame(t, 0.0)
+            self.odometry.update(fb.encoders, t)
+            if self.watch.on_frame(t, self.drive, self.odometry) is not None:
+                return t
+        return None
 
 
 def test_the_panel_shows_the_motion_line(emu, panel) -> None:

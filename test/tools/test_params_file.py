@@ -162,7 +162,9 @@ def test_parameters_are_taken_anywhere_on_the_line() -> None:
     with pytest.raises(SystemExit):
         mctrl_tool.parse_args(["calibrate", "/dev/x", "--umbmark", "stray"])
     with pytest.raises(SystemExit):
-        mctrl_tool.parse_args(["monitor", "/dev/x", "gear_ratio:=3"])
+        mctrl_tool.parse_args(["stop", "/dev/x", "gear_ratio:=3"])     # takes no parameters
+    panel = mctrl_tool.parse_args(["panel", "/dev/x", "--baud", "9600", "swap_sides:=true"])
+    assert panel.set == ["swap_sides:=true"] and panel.baud == 9600
 
 
 def test_a_template_is_copied_and_left_alone(tmp_path) -> None:
