@@ -18,7 +18,7 @@ import math
 from typing import Callable, Dict, List, Optional, Tuple
 
 from ..common.driver import geometry_of, make_drive
-from ..core import kinematics, protocol
+from ..core import chassis, kinematics, protocol
 from ..core.kinematics import Geometry
 from ..core.odometry import Odometry, OdomState
 from ..core.settings import Settings
@@ -128,22 +128,18 @@ class OdometryDriver:
         self.cruise.clear()
         self.update()
         x0, y0, h0 = self.pose()
-        plan = self.session.clock() + OVERTIME * (distance / self.speed + 2.0)
-        while True:
-            self.update()
-            x, y, th = self.pose()
-            left = distance - ((x - x0) * math.cos(h0) + (y - y0) * math.sin(h0))
-            if left <= 0.0:
-                break
-            if self.session.clock() > plan:
-                raise Aborted("the straight run did not reach {:.2f} m".format(distance))
-            v = max(CREEP, min(self.speed, math.sqrt(2.0 * DECEL * left)))
-            err = math.atan2(math.sin(th - h0), math.cos(th - h0))
-            self.command(v, -HEADING_GAIN * err)
-            self.session.wait(0.02)
-        self.settle()
-        x, y, _ = self.pose()
-        return (x - x0) * math.cos(h0) + (y - y0) * math.sin(h0)
+
+        def along() -> float:
+            x, y, _ = self.pose()
+            return (x - x0) * math.cos(h0) + (y - y0) * math.sin(h0)
+
+        def step(left: float) -> Tuple[float, float]:
+            err = math.atan2(math.sin(self.pose()[2] - h0), math.cos(self.pose()[2] - h0))
+            return (max(CREEP, min(self.speed, math.sqrt(2.0 * DECEL * left))),
+                    -HEADING_GAIN * err)
+        self._go(lambda: distance - along(), step, distance / self.speed,
+                 "the straight run did not reach {:.2f} m".format(distance))
+        return along()
 
     def pose(self) -> Tuple[float, float, float]:
         """The odometry's pose now (after ``start()``)."""
@@ -156,19 +152,31 @@ class OdometryDriver:
         self.update()
         h0 = self.heading
         sign = 1.0 if angle >= 0 else -1.0
-        plan = self.session.clock() + OVERTIME * (abs(angle) / self.turn_rate + 2.0)
+
+        def step(left: float) -> Tuple[float, float]:
+            w = max(CREEP_TURN, min(self.turn_rate, math.sqrt(2.0 * ANGULAR_DECEL * left)))
+            return 0.0, sign * w
+        self._go(lambda: abs(angle) - sign * (self.heading - h0), step,
+                 abs(angle) / self.turn_rate,
+                 "the turn did not reach {:.0f} deg".format(math.degrees(angle)))
+        return self.heading - h0
+
+    def _go(self, remaining: Callable[[], float], step: Callable[[float], Tuple[float, float]],
+            planned: float, failure: str) -> None:
+        """The one drive-by-odometry loop: ``step(left)``'s (v, w) while ``remaining()``
+        is above zero, then at rest; Aborted(``failure``) after ``OVERTIME`` times the
+        ``planned`` seconds (and two more)."""
+        until = self.session.clock() + OVERTIME * (planned + 2.0)
         while True:
             self.update()
-            left = abs(angle) - sign * (self.heading - h0)
+            left = remaining()
             if left <= 0.0:
                 break
-            if self.session.clock() > plan:
-                raise Aborted("the turn did not reach {:.0f} deg".format(math.degrees(angle)))
-            w = max(CREEP_TURN, min(self.turn_rate, math.sqrt(2.0 * ANGULAR_DECEL * left)))
-            self.command(0.0, sign * w)
+            if self.session.clock() > until:
+                raise Aborted(failure)
+            self.command(*step(left))
             self.session.wait(0.02)
         self.settle()
-        return self.heading - h0
 
     def counts_per_turn(self) -> Optional[float]:
         """Counts per motor turn over the cruise of the last straight run (from
@@ -192,7 +200,8 @@ class OdometryDriver:
             span += dt
         if min(rpm_s) <= 0:
             return None
-        return sum(abs(speeds[w]) * 60.0 * span / rpm_s[w % 2] for w in range(4)) / 4.0
+        return sum(abs(speeds[w]) * 60.0 * span / rpm_s[chassis.SIDE_OF[w]]
+                   for w in range(4)) / 4.0
 
 
 class Calibration:

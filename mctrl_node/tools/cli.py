@@ -41,6 +41,20 @@ def parameters_parent() -> argparse.ArgumentParser:
     return ap
 
 
+EPILOG = ("Exit 0: all agrees with the settings; 1: something differs; 2: a usage error or "
+          "an unusable port; 3: stopped (stop frame sent).")
+
+
+def measuring_parent() -> argparse.ArgumentParser:
+    """The outputs and the consent of a measuring subcommand."""
+    ap = argparse.ArgumentParser(add_help=False)
+    ap.add_argument("--json", metavar="FILE", help="write params, measured and problems")
+    ap.add_argument("--write", metavar="FILE", help="set the measured values in this "
+                    "parameter file (made from --config when it does not exist)")
+    ap.add_argument("--yes", action="store_true", help="do not ask before moving")
+    return ap
+
+
 def settings_of(args: argparse.Namespace) -> Settings:
     """The settings of --config's sections for --node, with NAME:=VALUE over them (the
     defaults for a subcommand that takes none)."""

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from typing import List, NamedTuple, Optional, Sequence, Tuple
 
+import numpy
+
 from ..core import protocol as p
 
 
@@ -36,7 +38,9 @@ def rate(samples: Sequence[Sample]) -> float:
         return 0.0
     points = [(s.t - samples[0].t, float(i)) for i, s in enumerate(samples)]
     kept = [pt for pt, ok in zip(points, _on_time(points, 0.0)) if ok]  # its hull edge's two ends
-    return _line([t for t, _ in kept], [n for _, n in kept])[0]
+    design = numpy.array([(t, 1.0) for t, _ in kept])
+    (slope, _), *_ = numpy.linalg.lstsq(design, numpy.array([n for _, n in kept]), rcond=None)
+    return float(slope)
 
 
 def unwrapped(samples: Sequence[Sample]) -> List[Tuple[float, List[int]]]:
@@ -59,19 +63,14 @@ LATE = 0.01
 QUANTUM = 4
 
 
-def _line(xs: Sequence[float], ys: Sequence[float]) -> Tuple[float, float]:
-    """The least-squares line through the points: slope and value at ``x = 0``."""
-    mean_x, mean_y = sum(xs) / len(xs), sum(ys) / len(ys)
-    var = sum((x - mean_x) ** 2 for x in xs) or 1e-12
-    k = sum((x - mean_x) * (y - mean_y) for x, y in zip(xs, ys)) / var
-    return k, mean_y - k * mean_x
-
-
 def _fit(rows: Sequence[Tuple[float, List[int]]]) -> Tuple[List[float], List[float]]:
-    """Per wheel the least-squares count speed and the count at ``t = 0``."""
-    ts = [t for t, _ in rows]
-    lines = [_line(ts, [c[w] for _, c in rows]) for w in range(4)]
-    return [k for k, _ in lines], [b for _, b in lines]
+    """Per wheel the least-squares count speed and the count at ``t = 0``: one
+    least-squares solve of the line for all four wheels."""
+    t = numpy.array([r[0] for r in rows], dtype=float)
+    counts = numpy.array([r[1] for r in rows], dtype=float)
+    design = numpy.column_stack((t, numpy.ones_like(t)))
+    (speed, offset), *_ = numpy.linalg.lstsq(design, counts, rcond=None)
+    return [float(k) for k in speed], [float(b) for b in offset]
 
 
 def _upper_hull(points: Sequence[Tuple[float, float]]) -> List[Tuple[float, float]]:

@@ -16,20 +16,6 @@ from .session import Aborted, Asker, PortRefused, Session
 
 #: The procedure of one tool: the session on the port, the questions, the findings.
 Procedure = Callable[[Session, Asker, Report], None]
-EPILOG = ("Exit 0: all agrees with the settings; 1: something differs; 2: a usage error or "
-          "an unusable port; 3: stopped (stop frame sent).")
-
-
-def measuring_parent() -> argparse.ArgumentParser:
-    """The outputs and the consent of a measuring subcommand."""
-    ap = argparse.ArgumentParser(add_help=False)
-    ap.add_argument("--json", metavar="FILE", help="write params, measured and problems")
-    ap.add_argument("--write", metavar="FILE", help="set the measured values in this "
-                    "parameter file (made from --config when it does not exist)")
-    ap.add_argument("--yes", action="store_true", help="do not ask before moving")
-    return ap
-
-
 def measured_run(args: argparse.Namespace, out: TextIO, tool: str,
                  procedure: Procedure) -> int:
     """Settings in, the procedure on the port, the report out; the exit status. A

@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from typing import List, NamedTuple, Sequence, Tuple
 
+import numpy
+
 #: Gauss-Newton: steps at most, the finite difference, and when it has converged.
 ITERATIONS = 20
 DELTA = 1e-6
@@ -69,30 +71,21 @@ def residuals(runs: Sequence[Run], track: float, errors: Errors) -> List[float]:
 
 
 def solve(runs: Sequence[Run], track: float) -> Errors:
-    """The errors that best explain every run's end point (least squares)."""
-    est = [1.0, 1.0]
+    """The errors that best explain every run's end point: Gauss-Newton, each step
+    numpy's least-squares solve of the residuals' forward-difference Jacobian."""
+    est = numpy.array([1.0, 1.0])
     for _ in range(ITERATIONS):
-        r0 = residuals(runs, track, Errors(*est))
-        jac = []
+        r0 = numpy.array(residuals(runs, track, Errors(*est)))
+        jac = numpy.empty((len(r0), 2))
         for k in range(2):
-            moved = list(est)
+            moved = est.copy()
             moved[k] += DELTA
-            jac.append([(a - b) / DELTA for a, b in zip(residuals(runs, track, Errors(*moved)),
-                                                        r0)])
-        # normal equations of the 2-parameter problem
-        a11 = sum(v * v for v in jac[0])
-        a12 = sum(u * v for u, v in zip(jac[0], jac[1]))
-        a22 = sum(v * v for v in jac[1])
-        g1 = sum(u * r for u, r in zip(jac[0], r0))
-        g2 = sum(u * r for u, r in zip(jac[1], r0))
-        det = a11 * a22 - a12 * a12
-        if det == 0:
+            jac[:, k] = (numpy.array(residuals(runs, track, Errors(*moved))) - r0) / DELTA
+        step, *_ = numpy.linalg.lstsq(jac, r0, rcond=None)
+        est = est - step
+        if float(step @ step) < CONVERGED:
             break
-        step = ((a22 * g1 - a12 * g2) / det, (a11 * g2 - a12 * g1) / det)
-        est = [est[0] - step[0], est[1] - step[1]]
-        if step[0] ** 2 + step[1] ** 2 < CONVERGED:
-            break
-    return Errors(*est)
+    return Errors(float(est[0]), float(est[1]))
 
 
 def centroid(ends: Sequence[Tuple[float, float]]) -> Tuple[float, float]:

@@ -3,13 +3,12 @@ from __future__ import annotations
 
 import argparse
 from types import ModuleType
-from typing import Any, Callable, Optional, TextIO
+from typing import TYPE_CHECKING, Any, Callable, Optional, TextIO
 
-from ..calibrate import Reference
-from ..cli import ToolError, above_zero, port_parent
-from ..measured import EPILOG, measured_run, measuring_parent
-from ..report import Report
-from ..session import Aborted, Asker, Session
+from ..cli import EPILOG, ToolError, above_zero, measuring_parent, port_parent
+
+if TYPE_CHECKING:
+    from ..calibrate import Reference
 
 HELP = "calibrate the odometry on the floor, in clear space"
 
@@ -36,6 +35,9 @@ def register(sub: Any, parameters: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace, out: TextIO) -> int:
     """The guided part, on the floor."""
     from ..calibrate import Calibration, OdometryDriver
+    from ..measured import measured_run
+    from ..report import Report
+    from ..session import Aborted, Asker, Session
 
     def procedure(session: Session, asker: Asker, report: Report) -> None:
         reference = (None if args.reference is None else
@@ -57,7 +59,7 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     return measured_run(args, out, "calibrate", procedure)
 
 
-def pose_reference(topic: str, side: Optional[Callable[[], ModuleType]]) -> Reference:
+def pose_reference(topic: str, side: Optional[Callable[[], ModuleType]]) -> "Reference":
     """The pose topic's reader of the ROS the environment names."""
     if side is None:
         raise ToolError("--reference needs ROS: run scripts/mctrl-tool")

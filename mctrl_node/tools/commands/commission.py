@@ -4,10 +4,7 @@ from __future__ import annotations
 import argparse
 from typing import Any, TextIO
 
-from ..cli import above_zero, port_parent
-from ..measured import EPILOG, measured_run, measuring_parent
-from ..report import Report
-from ..session import Asker, Session
+from ..cli import EPILOG, above_zero, measuring_parent, port_parent
 
 HELP = "measure a new chassis on blocks, wheels off the ground"
 
@@ -26,6 +23,9 @@ def register(sub: Any, parameters: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace, out: TextIO) -> int:
     """The automatic part, wheels off the ground."""
     from ..commission import Commission
+    from ..measured import measured_run
+    from ..report import Report
+    from ..session import Asker, Session
 
     def procedure(session: Session, asker: Asker, report: Report) -> None:
         Commission(session, asker, report, args.max_rpm, look=not args.no_look).run(args.yes)
