@@ -1,4 +1,5 @@
-# The two commands of the README, and their helpers. Each target does its own set-up.
+# The README's commands (demo, test, lint, view and their ROS 2 twins), the CI legs, the
+# bench and the soak. Each target does its own set-up.
 SHELL := /bin/bash
 RUN := bash dev/rosenv
 PYTEST := .venv/bin/python -m pytest
@@ -16,14 +17,14 @@ lint:
 	@bash dev/lint.sh
 
 demo: setup
-	@$(RUN) python3 -m mctrl_node.ros.demo
+	@$(RUN) python3 -m mctrl_node.ros_io.demo
 
 sim: setup
-	@$(RUN) python3 -m mctrl_node.ros.demo --hold
+	@$(RUN) python3 -m mctrl_node.ros_io.demo --hold
 
 # The emulated chassis driving in RViz (needs a display): view.launch on a private roscore.
 view: setup
-	@$(RUN) python3 -m mctrl_node.ros.view
+	@$(RUN) python3 -m mctrl_node.sim.view
 
 test: setup
 	@$(RUN) $(PYTEST) test -n $(TEST_JOBS)
@@ -58,10 +59,10 @@ setup-ros2:
 	@bash dev/ros2_setup.sh
 
 demo-ros2: setup-ros2
-	@$(RUN2) python3 -m mctrl_node.ros2.demo
+	@$(RUN2) python3 -m mctrl_node.ros2_io.demo
 
 sim-ros2: setup-ros2
-	@$(RUN2) python3 -m mctrl_node.ros2.demo --hold
+	@$(RUN2) python3 -m mctrl_node.ros2_io.demo --hold
 
 test-ros2: setup-ros2
 	@$(RUN2) python3 -m pytest test -n $(TEST_JOBS)

@@ -27,6 +27,11 @@
   <exec_depend condition="$ROS_VERSION != 2">roslaunch</exec_depend>
   <!-- mctrl-tool calibrate reads a reference pose topic with it -->
   <exec_depend condition="$ROS_VERSION != 2">rostopic</exec_depend>
+  <!-- mctrl-tool plot reads a ROS 1 bag with it where rosbags (pip) is missing -->
+  <exec_depend condition="$ROS_VERSION != 2">rosbag</exec_depend>
+  <!-- make demo finds the installed parameter file with them -->
+  <exec_depend condition="$ROS_VERSION != 2">python3-rospkg</exec_depend>
+  <exec_depend condition="$ROS_VERSION == 2">ament_index_python</exec_depend>
   <exec_depend condition="$ROS_VERSION == 2">rclpy</exec_depend>
   <exec_depend condition="$ROS_VERSION == 2">rcl_interfaces</exec_depend>
   <exec_depend condition="$ROS_VERSION == 2">builtin_interfaces</exec_depend>
@@ -41,6 +46,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <!-- mctrl-tool writes parameter files with every other byte kept -->
   <exec_depend>python3-ruamel.yaml</exec_depend>
+  <!-- mctrl-tool's fits (commission, calibrate) and its plot -->
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
   <!-- the launch files start it with the model (robot_state_publisher:=false does not) -->
   <exec_depend>robot_state_publisher</exec_depend>
   <test_depend condition="$ROS_VERSION != 2">roslaunch</test_depend>

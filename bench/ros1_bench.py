@@ -40,8 +40,8 @@ from drivers import (  # noqa: E402
 from mctrl_node.core import chassis  # noqa: E402
 from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.core.settings import Settings  # noqa: E402
-from mctrl_node.ros.roscore import RosCore  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
+from mctrl_node.sim.roscore import RosCore  # noqa: E402
 from report import Goal, goal_lines, goal_records, ros1_goals, table  # noqa: E402
 
 LINE_FPS = p.BAUD_DEFAULT / (p.FEEDBACK_LEN * p.BITS_PER_BYTE)     # 221.5 frames/s

@@ -26,10 +26,11 @@ HELP = ("-h", "--help")
 
 
 def ros_side(name: str) -> Callable[[], ModuleType]:
-    """A loader of ``mctrl_node.ros.NAME``, or ``mctrl_node.ros2.NAME`` when ROS_VERSION
-    is 2: imported only when called, so the program runs without ROS until it is."""
+    """A loader of ``mctrl_node.ros_io.NAME``, or ``mctrl_node.ros2_io.NAME`` when
+    ROS_VERSION is 2: imported only when called, so the program runs without ROS until
+    it is."""
     def load() -> ModuleType:
-        generation = "ros2" if os.environ.get("ROS_VERSION") == "2" else "ros"
+        generation = "ros2_io" if os.environ.get("ROS_VERSION") == "2" else "ros_io"
         return importlib.import_module("mctrl_node.{}.{}".format(generation, name))
     return load
 

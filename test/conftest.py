@@ -11,9 +11,10 @@ from typing import Callable, Dict, Iterator, List, Optional
 
 import pytest
 
-from helpers import ROOT, NodeProcess  # noqa: F401  (ROOT: the repository on sys.path)
-from mctrl_node.ros.roscore import RosCore
+from helpers import ROOT  # noqa: F401  (ROOT: the repository on sys.path)
 from mctrl_node.sim import emulator, harness
+from mctrl_node.sim.roscore import RosCore
+from processes import NodeProcess
 
 #: One ROS generation per run: `make test` (ROS 1) leaves test/ros2 to `make test-ros2`,
 #: which runs test/ros2 and the ROS-free folders in the ROS 2 venv (dev/ros2env).

@@ -7,7 +7,7 @@ import os
 import re
 import subprocess
 import sys
-from typing import Dict, Iterator, List, Tuple
+from typing import Dict, Iterator, List, Set, Tuple
 
 import pytest
 
@@ -143,7 +143,8 @@ def test_no_class_of_the_runtime_code_is_over_200_lines() -> None:
 
 #: Each subpackage's layer: a module imports only from its own layer or those below
 #: (function-level imports too). ``entry`` is above all: it hands the ROS side down.
-LAYERS = {"core": 0, "common": 1, "sim": 1, "tools": 2, "ros": 3, "ros2": 3, "entry": 4,
+LAYERS = {"core": 0, "common": 1, "sim": 1, "tools": 2, "ros": 3, "ros2": 3, "ros_io": 3,
+          "ros2_io": 3, "entry": 4,
           "__init__": 4}
 
 
@@ -233,12 +234,19 @@ def repeats(one: List[List[str]], two: List[List[str]], n: int = 6) -> List[Tupl
     return sorted(runs(one) & runs(two))
 
 
-def test_no_shape_of_six_lines_is_repeated_between_ros_and_ros2() -> None:
-    def folder(name: str) -> List[List[str]]:
-        base = os.path.join(ROOT, "mctrl_node", name)
-        return [ros_lines(os.path.join(base, f)) for f in sorted(os.listdir(base))
-                if f.endswith(".py")]
-    assert not repeats(folder("ros"), folder("ros2"))
+def test_no_run_of_six_lines_is_repeated_anywhere_in_the_package() -> None:
+    """Any two modules of mctrl_node, or two places of one: code written twice is a
+    fact with two owners."""
+    files = {path: ros_lines(path) for _, path in modules()}
+    twice = []
+    paths = sorted(files)
+    for i, a in enumerate(paths):
+        within = [tuple(files[a][k:k + 6]) for k in range(len(files[a]) - 5)]
+        twice += ["{}: {}".format(a, run) for run in set(within) if within.count(run) > 1]
+        for b in paths[i + 1:]:
+            twice += ["{} ~ {}: {}".format(a, b, run) for run in repeats([files[a]],
+                                                                         [files[b]])]
+    assert not twice, "\n".join(twice)
     six = ["a = {}".format(i) for i in range(6)]
     assert repeats([["x"] + six], [six + ["y"]]) == [tuple(six)]     # the check sees one
 
@@ -246,14 +254,17 @@ def test_no_shape_of_six_lines_is_repeated_between_ros_and_ros2() -> None:
 def test_the_development_tree_lists_every_module_with_one_line() -> None:
     text = open(os.path.join(ROOT, "docs", "development.md"), encoding="utf-8").read()
     tree = text.split("```\nmctrl_node/\n", 1)[1].split("\nscripts/", 1)[0]
-    listed, section = set(), ""
+    listed: Set[str] = set()
+    folders: List[str] = []              # the folders above the line, by depth (2 spaces)
     for line in tree.splitlines():
-        m = re.match(r"^  (\w+)/\s", line)
+        m = re.match(r"^( +)(\w+)/\s", line)
         if m:
-            section = m.group(1)
-        m = re.match(r"^ {2,4}(\w+\.py)\s+\S", line)
+            depth = len(m.group(1)) // 2
+            folders = folders[:depth - 1] + [m.group(2)]
+        m = re.match(r"^( +)(\w+\.py)\s+\S", line)
         if m:
-            listed.add((section if line.startswith("    ") else "") + "/" + m.group(1))
-    have = {("" if m.count(".") == 1 else m.split(".")[1]) + "/" + m.split(".")[-1] + ".py"
-            for m, p in modules() if not p.endswith("__init__.py")}
+            depth = len(m.group(1)) // 2
+            listed.add("/".join(folders[:depth - 1] + [m.group(2)]))
+    have = {os.path.relpath(p, os.path.join(ROOT, "mctrl_node")).replace(os.sep, "/")
+            for _, p in modules() if not p.endswith("__init__.py")}
     assert listed == have, (sorted(have - listed), sorted(listed - have))

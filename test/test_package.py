@@ -1,10 +1,13 @@
 """The package itself: message compatibility, Python 3.8 syntax, layout, build errors."""
 from __future__ import annotations
 
+import ast
 import os
 import shutil
 import subprocess
+import sys
 import xml.etree.ElementTree as ET
+from typing import Dict, Set
 
 import pytest
 
@@ -67,6 +70,60 @@ def test_package_xml_names_the_vendor_package() -> None:
     assert {"dgvmsg", "rospy", "python3-serial"} <= deps
     msgs = ET.parse(os.path.join(ROOT, "dgvmsg", "package.xml")).getroot()
     assert msgs.findtext("name") == "dgvmsg"
+
+
+#: An import's rosdep key where it is not the import's own name.
+ROSDEP_KEYS = {"serial": "python3-serial", "yaml": "python3-yaml",
+               "ruamel": "python3-ruamel.yaml", "numpy": "python3-numpy",
+               "matplotlib": "python3-matplotlib", "rospkg": "python3-rospkg"}
+#: Imports no rosdep key stands for: plot reads a bag with rosbags where pip installed it
+#: (Python >= 3.10), else with ROS 1's rosbag.
+PIP_ONLY = ("rosbags",)
+#: The generation of the code in each folder; the others' runs on both.
+GENERATION = {"ros": "1", "ros_io": "1", "ros2": "2", "ros2_io": "2"}
+#: Imports that exist on one generation only, whoever imports them (plot's ROS 1 bags).
+ONE_GENERATION = {"rosbag": "1"}
+
+
+def third_party_imports() -> Dict[str, Set[str]]:
+    """Each module mctrl_node imports from outside it and the standard library (function
+    level too), with the generations whose code imports it."""
+    stdlib = set(getattr(sys, "stdlib_module_names", ()))
+    out: Dict[str, Set[str]] = {}
+    for folder, _, names in os.walk(os.path.join(ROOT, "mctrl_node")):
+        part = os.path.relpath(folder, os.path.join(ROOT, "mctrl_node")).split(os.sep)[0]
+        for name in (n for n in names if n.endswith(".py")):
+            tree = ast.parse(open(os.path.join(folder, name), encoding="utf-8").read())
+            for node in ast.walk(tree):
+                found = ([a.name for a in node.names] if isinstance(node, ast.Import) else
+                         [node.module or ""] if isinstance(node, ast.ImportFrom) and
+                         node.level == 0 else [])
+                for top in (m.split(".")[0] for m in found):
+                    if top not in stdlib and top not in ("mctrl_node", "__future__"):
+                        gens = ONE_GENERATION.get(top, GENERATION.get(part, "12"))
+                        out.setdefault(top, set()).update(gens)
+    return out
+
+
+def declared() -> Dict[str, Set[str]]:
+    """Each run-time dependency of package.xml with the generations it is declared for."""
+    out: Dict[str, Set[str]] = {}
+    for dep in ET.parse(os.path.join(ROOT, "package.xml")).getroot():
+        if dep.tag in ("depend", "exec_depend"):
+            cond = dep.get("condition", "")
+            gens = "1" if "!= 2" in cond else "2" if "== 2" in cond else "12"
+            out.setdefault(dep.text or "", set()).update(gens)
+    return out
+
+
+@pytest.mark.skipif(sys.version_info < (3, 10), reason="needs sys.stdlib_module_names")
+def test_every_runtime_import_is_declared_for_its_generation() -> None:
+    have = declared()
+    missing = ["{} ({}) for ROS {}".format(ROSDEP_KEYS.get(m, m), m, "/".join(sorted(gens)))
+               for m, gens in sorted(third_party_imports().items()) if m not in PIP_ONLY
+               and not gens <= have.get(ROSDEP_KEYS.get(m, m), set())]
+    assert not missing, missing
+    assert {"rospy", "rclpy", "numpy", "ruamel"} <= set(third_party_imports())  # it looked
 
 
 def test_missing_dgvmsg_link_gives_a_clear_cmake_error(tmp_path) -> None:

@@ -69,7 +69,7 @@ check_space() {
     grep -q "process\[robot_state_publisher" "$log" \
       || { tail -20 "$log" >&2; fail "sim.launch did not start robot_state_publisher"; }
     if [ "${2:-}" = demo ]; then
-      python3 -m mctrl_node.ros.demo >"$log" 2>&1 || { tail -20 "$log" >&2; fail "the demo"; }
+      python3 -m mctrl_node.ros_io.demo >"$log" 2>&1 || { tail -20 "$log" >&2; fail "the demo"; }
       grep -q "last frame on the wire: .* (stop)" "$log" || fail "the demo did not end on a stop"
     fi
   )

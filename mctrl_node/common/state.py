@@ -47,7 +47,8 @@ class MessageTypes(NamedTuple):
 
 
 
-def feedback_warnings(prev, fb: protocol.Feedback) -> List[Warning]:
+def feedback_warnings(prev: Optional[protocol.Feedback],
+                      fb: protocol.Feedback) -> List[Warning]:
     """The RC transmitter taking over, or a motor driver lost: once per change."""
     if prev is not None and prev.comm1 == fb.comm1:
         return []

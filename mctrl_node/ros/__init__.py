@@ -1,1 +1,1 @@
-"""The MCtrlNode ROS node: binds the core to topics, services and diagnostics."""
+"""The ROS 1 (rospy) node: what is rospy's and nothing else, on ``common.node.NodeCore``."""

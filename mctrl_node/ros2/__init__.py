@@ -1,1 +1,1 @@
-"""The ROS 2 (rclpy) node: what is rclpy and nothing else, on the same core as ``ros``."""
+"""The ROS 2 (rclpy) node: what is rclpy's and nothing else, on ``common.node.NodeCore``."""

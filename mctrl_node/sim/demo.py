@@ -1,7 +1,7 @@
 """The demo's run, the same on both generations: the node driving an emulated
 controller, no hardware, while a live table shows what it does.
 
-A generation's side (``ros.demo.Ros1``: a private roscore and rosrun; ``ros2.demo.Ros2``)
+A generation's side (``ros_io.demo.Ros1``: a private roscore and rosrun; ``ros2_io.demo.Ros2``)
 starts ROS and the node's command line; ``run`` starts the emulator and the node,
 drives a short script over ``/CtrlCmd``, compares odometry with the emulator's true
 pose, and stops the node (the last frame on the wire is a stop). ``--hold`` leaves
@@ -77,11 +77,11 @@ class Monitor:
         self._lock = threading.Lock()
         self.messages = 0
 
-    def on_odom(self, msg) -> None:
+    def on_odom(self, msg: Any) -> None:
         p, q = msg.pose.pose.position, msg.pose.pose.orientation
         self.pose = (p.x, p.y, 2.0 * math.atan2(q.z, q.w))
 
-    def on_encounters(self, msg) -> None:
+    def on_encounters(self, msg: Any) -> None:
         now = time.monotonic()
         with self._lock:
             self.encoders = tuple(e.encounter for e in msg.cnt)
@@ -104,7 +104,7 @@ def _interrupt(signum: int, _frame: object) -> None:
 
 
 def run(hold: bool, side_of: Callable[[str], Any]) -> int:
-    """The demo on one ROS generation (``side_of(workdir)``: ros.demo's or ros2.demo's)."""
+    """The demo on one ROS generation (``side_of(workdir)``: ros_io.demo's or ros2_io.demo's)."""
     # Ctrl-C, SIGTERM and a closed terminal all end in the same clean-up below, even when
     # a non-interactive shell started us with SIGINT ignored.
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):

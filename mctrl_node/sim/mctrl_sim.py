@@ -19,7 +19,7 @@ import sys
 import threading
 import time
 from types import ModuleType
-from typing import Callable, List, Optional
+from typing import Any, Callable, List, Optional
 
 from ..core.capture import CaptureError, load_capture
 from . import emulator
@@ -133,7 +133,7 @@ def truth_of(args: argparse.Namespace) -> Truth:
 
 
 def start_pose(topic: str, emu: emulator.Emulator,
-               truth_pose: Optional[Callable[[], ModuleType]]):
+               truth_pose: Optional[Callable[[], ModuleType]]) -> Any:
     """The true pose publisher of the ROS the environment names (ROS_VERSION)."""
     if truth_pose is None:
         raise SystemExit("mctrl-sim: --pose-topic needs ROS: run scripts/mctrl-sim")

@@ -2,7 +2,7 @@
 
 For looking at the robot (``view.launch``, ``make view``): the emulated chassis drives a
 closed tour that stays in view. No ROS here: ``step`` says what to command at a time;
-``mctrl_node.ros.tour`` and ``mctrl_node.ros2.tour`` publish it. Speeds stay inside the
+``mctrl_node.ros_io.tour`` and ``mctrl_node.ros2_io.tour`` publish it. Speeds stay inside the
 node's default cmd_vel limits, so what RViz shows is what was asked.
 """
 from __future__ import annotations

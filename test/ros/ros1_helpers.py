@@ -7,10 +7,8 @@ import threading
 import time
 from typing import Any, Dict, List, Optional, Tuple
 
-from helpers import (
-    twist,
-)
 from mctrl_node.core import kinematics
+from ros_messages import twist
 
 GEO = kinematics.Geometry()
 

@@ -15,9 +15,12 @@ import pytest
 pytest.importorskip("rosbags", reason="rosbags needs Python >= 3.10")
 from rosbags.rosbag1 import Reader  # noqa: E402
 
-from helpers import diff, encounter_lines, holds_for, inject_all, matched_both_ways, up, wait_until  # noqa: E402
+from helpers import holds_for, wait_until  # noqa: E402
 from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.sim import emulator  # noqa: E402
+from processes import up  # noqa: E402
+from ros_messages import diff, encounter_lines  # noqa: E402
+from wire import inject_all, matched_both_ways  # noqa: E402
 
 BAGS = Path(__file__).resolve().parent / "bags"
 MD5 = {"/CtrlCmd": "97330beae4312907dc78de56d0603bd5",

@@ -8,11 +8,14 @@ import threading
 import time
 from typing import List, Tuple
 
-from helpers import ROOT, cmd, holds_for, matched_both_ways, send_until, sides_since, up, wait_until
+from helpers import ROOT, holds_for, send_until, wait_until
 from mctrl_node.core import protocol as p
 from mctrl_node.core.capture import FROM_CONTROLLER, TO_CONTROLLER, load_capture
 from mctrl_node.sim import emulator
 from mctrl_node.sim.replay import Replay
+from processes import up
+from ros_messages import cmd
+from wire import matched_both_ways, sides_since
 
 CAPTURES = os.path.join(ROOT, "test", "ros", "captures")
 Encounters = Tuple[int, int, int, int, str]

@@ -69,8 +69,8 @@ def _no_master_env():
 
 
 def test_waits_for_the_master_then_starts(tmp_path, emu) -> None:
-    from mctrl_node.ros.roscore import RosCore
     from mctrl_node.sim import harness
+    from mctrl_node.sim.roscore import RosCore
     core = RosCore(log_dir=str(tmp_path))
     proc = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200", "1", "1"],
                          core.env(), str(tmp_path / "node.log"))

@@ -4,19 +4,16 @@ from __future__ import annotations
 
 import time
 
+from helpers import wait_until
+from mctrl_node.core import protocol as p
+from processes import up
 from ros1_helpers import (
     GEO,
     call,
     drive_for,
 )
-
-from helpers import (
-    sides_since,
-    twist,
-    up,
-    wait_until,
-)
-from mctrl_node.core import protocol as p
+from ros_messages import twist
+from wire import sides_since
 
 
 # --- limits --------------------------------------------------------------------------------

@@ -6,7 +6,7 @@ import re
 import socket
 import subprocess
 
-from helpers import HeldDemo, run_demo
+from processes import HeldDemo, run_demo
 
 
 def master_port_closed(uri: str) -> bool:
@@ -16,13 +16,13 @@ def master_port_closed(uri: str) -> bool:
 
 
 def test_demo_drives_and_ends_with_a_stop(tmp_path) -> None:
-    text = run_demo("mctrl_node.ros.demo")
+    text = run_demo("mctrl_node.ros_io.demo")
     assert "\x1b[K" not in text                      # not a terminal: plain lines
     assert master_port_closed(re.search(r"roscore on (\S+)", text).group(1))
 
 
 def test_sim_holds_until_interrupted_and_cleans_up(tmp_path) -> None:
-    with HeldDemo("mctrl_node.ros.demo", str(tmp_path / "sim.log")) as sim:
+    with HeldDemo("mctrl_node.ros_io.demo", str(tmp_path / "sim.log")) as sim:
         uri = re.search(r"ROS_MASTER_URI=(\S+)", sim.read()).group(1)
         env = dict(os.environ, ROS_MASTER_URI=uri)
         topics = subprocess.run(["rostopic", "list"], env=env, capture_output=True, text=True,

@@ -16,21 +16,13 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from helpers import (
-    cmd,
-    holds_for,
-    matched_both_ways,
-    node_rss_kib,
-    seeded_stream,
-    send_until,
-    sides_since,
-    unplug_while_driving,
-    up,
-    wait_until,
-)
+from helpers import holds_for, send_until, wait_until
 from mctrl_node.core import protocol as p
-from mctrl_node.ros.roscore import RosCore
 from mctrl_node.sim import emulator, harness
+from mctrl_node.sim.roscore import RosCore
+from processes import node_rss_kib, up
+from ros_messages import cmd
+from wire import matched_both_ways, seeded_stream, sides_since, unplug_while_driving
 
 SOAK = os.environ.get("MCTRL_SOAK") == "1"
 RUNS = 100 if SOAK else 10

@@ -9,12 +9,13 @@ import random
 import time
 from typing import Callable, List, Optional
 
-from ros1_helpers import Diag, Latest, call
-
-from helpers import emulated_causes, send_until, up, wait_until
+from helpers import send_until, wait_until
 from mctrl_node.core import motion
 from mctrl_node.core import protocol as p
 from mctrl_node.sim import emulator
+from processes import up
+from ros1_helpers import Diag, Latest, call
+from wire import emulated_causes
 
 STALL_TIMEOUT = 1.0
 KEEPALIVE = 0.1

@@ -10,7 +10,10 @@ from typing import List, Optional
 
 import pytest
 
-from helpers import ROOT, cmd, frames_since, holds_for, sides_since, up, wait_until
+from helpers import ROOT, holds_for, wait_until
+from processes import up
+from ros_messages import cmd
+from wire import frames_since, sides_since
 
 FORWARD_100 = "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"
 STOP = "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"

@@ -10,6 +10,10 @@ import subprocess
 import sys
 
 import pytest
+
+from helpers import ROOT, wait_until
+from mctrl_node.sim import emulator, harness
+from processes import NodeProcess, up
 from ros1_helpers import (
     PUBLISHERS,
     SUBSCRIBERS,
@@ -21,14 +25,6 @@ from ros1_helpers import (
     xmlrpc_delete,
     yaw,
 )
-
-from helpers import (
-    ROOT,
-    NodeProcess,
-    up,
-    wait_until,
-)
-from mctrl_node.sim import emulator, harness
 
 
 # --- odometry on a 2 m square, with an encoder wrap in the middle --------------------------

@@ -5,8 +5,9 @@ from __future__ import annotations
 import threading
 from typing import List
 
-from helpers import StalledSubscriber, wait_until
+from helpers import wait_until
 from mctrl_node.ros.publish import DirectPublisher
+from ros_messages import StalledSubscriber
 
 PAYLOAD = 16 * 1024
 # How much a loopback socket takes before it is full depends on the kernel's buffer

@@ -8,8 +8,9 @@ import sys
 
 import pytest
 
-from helpers import ROOT, Technician, wait_until
+from helpers import ROOT, wait_until
 from mctrl_node.sim import harness
+from technician import Technician
 
 
 def test_calibrate_reads_the_straight_and_the_turn_off_a_pose_topic(roscore, tmp_path) -> None:

@@ -17,10 +17,11 @@ from typing import Any, Dict, List, Tuple
 
 import pytest
 
-from helpers import ROOT, twist, wait_until
+from helpers import ROOT, wait_until
 from mctrl_node.core import description
 from mctrl_node.core.settings import Settings
 from mctrl_node.sim import harness, tour
+from ros_messages import twist
 
 MODEL = os.path.join(ROOT, "urdf", "fourdriver.urdf")
 
@@ -191,7 +192,7 @@ def test_make_view_shows_the_chassis_driving_in_rviz_until_ctrl_c(tmp_path) -> N
         env.pop("ROS_MASTER_URI", None)                   # make view brings its own
         for attempt in range(2):
             log = str(tmp_path / "view{}.log".format(attempt))
-            proc = harness.spawn([sys.executable, "-m", "mctrl_node.ros.view"], env, log)
+            proc = harness.spawn([sys.executable, "-m", "mctrl_node.sim.view"], env, log)
             try:
                 shots = [body(display.pixels())]
 
@@ -244,7 +245,7 @@ def test_the_node_says_when_robot_description_disagrees_with_its_odometry(
         roscore, emu, start_node, separation: float, warned: bool) -> None:
     import xmlrpc.client
 
-    from helpers import up
+    from processes import up
     master = xmlrpc.client.ServerProxy(roscore.uri)
     model = description.urdf(Settings(wheel_separation=separation))
     master.setParam("/mctrl_test", "/robot_description", model)
@@ -264,7 +265,7 @@ def test_the_node_says_when_robot_description_disagrees_with_its_odometry(
 
 def test_make_view_without_a_display_says_so_in_one_line() -> None:
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    out = subprocess.run([sys.executable, "-m", "mctrl_node.ros.view"], env=env,
+    out = subprocess.run([sys.executable, "-m", "mctrl_node.sim.view"], env=env,
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 2 and out.stdout == ""
     assert out.stderr.count("\n") == 1 and "no display (DISPLAY is not set)" in out.stderr

@@ -9,21 +9,16 @@ import subprocess
 import time
 
 import pytest
+
+from helpers import holds_for, send_until, wait_until
+from mctrl_node.core import protocol as p
+from mctrl_node.sim import emulator
+from processes import up
 from ros1_helpers import (
     Diag,
     Latest,
 )
-
-from helpers import (
-    StalledSubscriber,
-    holds_for,
-    send_until,
-    twist,
-    up,
-    wait_until,
-)
-from mctrl_node.core import protocol as p
-from mctrl_node.sim import emulator
+from ros_messages import StalledSubscriber, twist
 
 
 def test_unknown_parameters_are_warned(roscore, emu, start_node) -> None:

@@ -9,8 +9,8 @@ from typing import Callable, Dict, Iterator, List, Optional
 
 import pytest
 
-from helpers import NodeProcess
 from mctrl_node.sim import harness
+from processes import NodeProcess
 
 
 def run_domain() -> int:

@@ -5,8 +5,9 @@ import threading
 import time
 from typing import Any, List
 
-from helpers import cmd, send_until, wait_until
+from helpers import send_until, wait_until
 from mctrl_node.sim import emulator
+from ros_messages import cmd
 
 
 class Recorder:

@@ -11,19 +11,12 @@ from typing import List, Tuple
 import pytest
 
 from bags2 import STORAGES, convert, store  # noqa: E402  (after helpers: sys.path)
-from helpers import (
-    ROOT,
-    cmd,
-    diff,
-    encounter_lines,
-    holds_for,
-    inject_all,
-    matched_both_ways,
-    send_until,
-    up,
-)
+from helpers import ROOT, holds_for, send_until
 from mctrl_node.core import protocol as p
+from processes import up
 from ros2_helpers import Recorder, command_publisher, drive_until
+from ros_messages import cmd, diff, encounter_lines
+from wire import inject_all, matched_both_ways
 
 
 def read2(path: Path) -> List[Tuple[str, bytes]]:

@@ -11,10 +11,12 @@ import xml.etree.ElementTree as ET
 
 import yaml
 
-from helpers import ROOT, holds_for, send_until, sides_since, subscribers, up, wait_until
+from helpers import ROOT, holds_for, send_until, wait_until
 from mctrl_node.common import parameters
 from mctrl_node.core import control, joints
 from mctrl_node.core.settings import Settings
+from processes import subscribers, up
+from wire import sides_since
 
 NAMES = list(Settings().joint_names)                # LF RF LB RB
 LAUNCH = os.path.join(ROOT, "launch", "control.launch.xml")

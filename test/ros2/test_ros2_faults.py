@@ -6,19 +6,12 @@ import threading
 import time
 from typing import List, Tuple
 
-from helpers import (
-    cmd,
-    matched_both_ways,
-    node_rss_kib,
-    seeded_stream,
-    send_until,
-    sides_since,
-    unplug_while_driving,
-    up,
-    wait_until,
-)
+from helpers import send_until, wait_until
 from mctrl_node.core import protocol as p
+from processes import node_rss_kib, up
 from ros2_helpers import Recorder, command_publisher, drive_until
+from ros_messages import cmd
+from wire import matched_both_ways, seeded_stream, sides_since, unplug_while_driving
 
 STREAM, STREAM_FRAMES = seeded_stream(frames=300, size=512 * 1024)
 

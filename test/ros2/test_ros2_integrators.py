@@ -10,8 +10,9 @@ import time
 import pytest
 import yaml
 
-from helpers import ROOT, holds_for, send_until, up, wait_until
+from helpers import ROOT, holds_for, send_until, wait_until
 from mctrl_node.sim import emulator
+from processes import up
 from ros2_helpers import Recorder, command_publisher, drive_until, send_twist, twist_publisher
 
 CONFIG = os.path.join(ROOT, "config", "mctrl.ros2.yaml")

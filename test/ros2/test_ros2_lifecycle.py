@@ -9,9 +9,12 @@ import time
 
 import pytest
 
-from helpers import cmd, frames_in_window, holds_for, sides_since, subscribers, wait_until
+from helpers import holds_for, wait_until
 from mctrl_node.common import startup
+from processes import subscribers
 from ros2_helpers import Lifecycle, Recorder, command_publisher, drive_until
+from ros_messages import cmd
+from wire import frames_in_window, sides_since
 
 MANAGED = ("--ros-args", "-p", "managed:=true")
 #: Each test's node in a namespace of its own: a service of the previous test's node,

@@ -8,10 +8,13 @@ import dataclasses
 import time
 from typing import Callable, List
 
-from helpers import cmd, emulated_causes, send_until, up, wait_until
+from helpers import send_until, wait_until
 from mctrl_node.core import motion
 from mctrl_node.sim import emulator
+from processes import up
 from ros2_helpers import Lifecycle, Recorder, call, command_publisher, drive_until
+from ros_messages import cmd
+from wire import emulated_causes
 
 STALL_TIMEOUT = 1.0
 KEEPALIVE = 0.1

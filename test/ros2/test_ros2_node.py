@@ -8,18 +8,12 @@ import time
 
 import pytest
 
-from helpers import (
-    cmd,
-    frames_in_window,
-    frames_since,
-    holds_for,
-    send_until,
-    sides_since,
-    up,
-    wait_until,
-)
+from helpers import holds_for, send_until, wait_until
 from mctrl_node.core import protocol as p
+from processes import up
 from ros2_helpers import Recorder, command_publisher, drive_until, reader_matched
+from ros_messages import cmd
+from wire import frames_in_window, frames_since, sides_since
 
 FORWARD_100 = "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"
 STOP = "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"
@@ -252,8 +246,46 @@ def test_port_and_baud_as_parameters_and_claimed_before_the_node(rcl, emu, start
     assert first.proc.poll() is None
 
 
+def test_nothing_is_published_while_nobody_subscribes(rcl) -> None:
+    """The node's own state publisher on a real rclpy node: frames with no subscription
+    call no per-frame publisher's ``publish`` (the flags, latched, go out on a change
+    whoever reads); once a subscription has matched, the next frame reaches it."""
+    import rclpy
+    from nav_msgs.msg import Odometry
+
+    from mctrl_node.common import messages, topics
+    from mctrl_node.core.kinematics import Geometry
+    from mctrl_node.core.odometry import Odometry as EncoderOdometry
+    from mctrl_node.core.settings import Settings
+    from mctrl_node.ros2.state import StatePublisher
+    node = rclpy.create_node("state_under_test", context=rcl.context)
+    try:
+        feed = StatePublisher(node, Settings(), EncoderOdometry(Geometry()))
+        sent = {name: 0 for name in feed.topics}
+        for name, pub in feed.topics.items():
+            def counting(msg, name=name, publish=pub.publish) -> None:
+                sent[name] += 1
+                publish(msg)
+            pub.publish = counting
+        stamp = node.get_clock().now().to_msg()
+        for k in range(5):
+            feed.on_frame(p.make_feedback((10 * k,) * 4), 0.05 * k, stamp)
+        flags = {name for name, _ in messages.FLAGS}
+        assert {n: c for n, c in sent.items() if c and n not in flags} == {}
+        assert len(sent) - len(flags) >= 6                    # it counted every topic
+        late = Recorder(rcl, Odometry, "/odom")
+        assert wait_until(lambda: feed.topics[topics.ODOM].get_subscription_count() > 0, 10.0)
+        feed.on_frame(p.make_feedback((60,) * 4), 0.3, stamp)
+        assert sent[topics.ODOM] == 1
+        assert late.wait(1, 10.0)[-1].pose.pose.position.x > 0  # counted on meanwhile
+        late.close()
+    finally:
+        node.destroy_node()
+
+
 def test_a_subscriber_that_comes_later_gets_the_next_frame(rcl, emu, start_node2) -> None:
-    """Nothing is published while nobody subscribes; one who comes gets data at once."""
+    """A subscriber that comes to a running node gets data at once, on every per-frame
+    topic (that nothing went out before it: the test above)."""
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import JointState
     from tf2_msgs.msg import TFMessage

@@ -5,8 +5,11 @@ from __future__ import annotations
 import os
 import time
 
-from helpers import ROOT, cmd, send_until, sides_since, up, wait_until
+from helpers import ROOT, send_until, wait_until
+from processes import up
 from ros2_helpers import Recorder, call, command_publisher, drive_until
+from ros_messages import cmd
+from wire import sides_since
 
 PARAMS_FILE = os.path.join(ROOT, "config", "mctrl.ros2.yaml")
 

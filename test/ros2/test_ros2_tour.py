@@ -5,8 +5,9 @@ from __future__ import annotations
 import os
 import signal
 
-from helpers import NodeProcess, up, wait_until
+from helpers import wait_until
 from mctrl_node.sim import harness, tour
+from processes import NodeProcess, up
 
 
 def test_the_tour_drives_the_chassis_and_stops_on_ctrl_c(emu, start_node2, tmp_path) -> None:

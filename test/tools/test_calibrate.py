@@ -12,7 +12,7 @@ from typing import Optional, cast
 
 import pytest
 
-from helpers import LONG_ROS_FREE, ROOT, Technician, start_pose_answers, wait_until
+from helpers import LONG_ROS_FREE, ROOT, wait_until
 from mctrl_node.core.settings import make_settings
 from mctrl_node.sim.emulator import Emulator
 from mctrl_node.sim.truth import Truth
@@ -20,6 +20,7 @@ from mctrl_node.tools import umbmark
 from mctrl_node.tools.calibrate import OdometryDriver
 from mctrl_node.tools.params_file import read_params
 from mctrl_node.tools.session import Session
+from technician import Technician, start_pose_answers
 
 #: Half a millimetre per count, gear 20, a skid of 1.6, a left wheel 1 % larger.
 FLOOR = Truth(gear_ratio=20.0, mm_per_count=(0.5,) * 4, skid=1.6,

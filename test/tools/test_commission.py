@@ -11,10 +11,11 @@ from typing import Callable, Optional
 import pytest
 import yaml
 
-from helpers import LONG_ROS_FREE, Technician, wait_until
+from helpers import LONG_ROS_FREE, wait_until
 from mctrl_node.core.link import open_port
 from mctrl_node.sim.emulator import Emulator
 from mctrl_node.sim.truth import Truth
+from technician import Technician
 
 #: These drive the emulated chassis for a minute in real time: once per Python and OS
 #: (make test, the 3.8 and Debian 13 legs), not again beside the ROS 2 node.

@@ -11,15 +11,15 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from typing import List, Optional
+from typing import Any, List, Optional
 
 from ..core import chassis
 from ..core.settings import NODE_NAME
 from ..sim import demo
-from .roscore import RosCore
+from ..sim.roscore import RosCore
 
 
-def command(pub, left: int, right: int) -> None:
+def command(pub: Any, left: int, right: int) -> None:
     from dgvmsg.msg import DriverNode, DriverVelocity
     pub.publish(DriverVelocity(driver=[DriverNode(add=chassis.ADDR_LEFT, VRPM=left),
                                        DriverNode(add=chassis.ADDR_RIGHT, VRPM=right)]))

@@ -10,7 +10,7 @@ import time
 import xmlrpc.client
 from typing import Any, Dict, Optional
 
-from ..sim.harness import free_port, stop_process
+from .harness import free_port, stop_process
 
 
 class RosCore:
