@@ -9,6 +9,10 @@ import sys
 
 from helpers import ROOT, wait_until
 
+#: The suite's fixtures and the helper modules they import.
+SUPPORT = ("conftest.py", "helpers.py", "processes.py", "wire.py", "technician.py",
+           "ros_messages.py")
+
 HOLD = '''
 import os
 import threading
@@ -32,7 +36,7 @@ def alive(pid: int) -> bool:
 
 
 def test_sigterm_tears_the_fixtures_down(tmp_path) -> None:
-    for name in ("conftest.py", "helpers.py"):
+    for name in SUPPORT:
         shutil.copy(os.path.join(ROOT, "test", name), str(tmp_path / name))
     (tmp_path / "test_hold.py").write_text(HOLD)
     pid_file = tmp_path / "roscore.pid"
