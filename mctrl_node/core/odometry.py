@@ -9,6 +9,7 @@ from collections import deque
 from typing import Deque, List, NamedTuple, Optional, Sequence, Tuple
 
 from . import protocol
+from .covariance import NO_ERRORS, ZERO, Block, ErrorModel, propagated, twist_variances
 from .kinematics import Geometry
 
 #: How late the reader may be: frames that queued meanwhile arrive together, 0 s apart,
@@ -31,6 +32,9 @@ class OdomState(NamedTuple):
     w: float            # rad/s
     wheel_pos: Tuple[float, float, float, float]   # rad, LF RF LB RB
     wheel_vel: Tuple[float, float, float, float]   # rad/s
+    cov: Block = ZERO   # the pose's x/y/yaw covariance
+    var_v: float = 0.0  # (m/s)^2
+    var_w: float = 0.0  # (rad/s)^2
 
 
 class _Sample(NamedTuple):
@@ -38,6 +42,9 @@ class _Sample(NamedTuple):
     travel: float                  # m, signed, since the start
     heading: float                 # rad, not wrapped
     wheel_pos: Tuple[float, ...]
+    left: float                    # m each side travelled, each step's size summed
+    right: float
+    turned: float                  # rad, each step's size summed
 
 
 class Odometry:
@@ -51,12 +58,16 @@ class Odometry:
     delta implying more than twice the possible wheel speed (over its arrival gap plus
     ``READ_LATENESS``) is dropped and counted, not integrated. Velocities are taken over
     ``VELOCITY_WINDOW``; ``wheel_rate`` is each wheel's over the last frame alone (the
-    stall rule's: it must not wait for a window to notice a wheel that stopped).
+    stall rule's: it must not wait for a window to notice a wheel that stopped). The
+    pose's covariance is propagated from ``model`` (``covariance``), the twist's taken
+    over the velocity window.
     """
 
     def __init__(self, geometry: Geometry, *, left_dir: int = 1, right_dir: int = 1,
-                 max_rpm: float = protocol.RPM_MAX, swap_sides: bool = False) -> None:
+                 max_rpm: float = protocol.RPM_MAX, swap_sides: bool = False,
+                 model: ErrorModel = NO_ERRORS) -> None:
         self.geo = geometry
+        self.model = model
         self.dirs = (left_dir, right_dir, left_dir, right_dir)
         #: The encoder field of each physical wheel, LF RF LB RB.
         self.fields = SWAPPED if swap_sides else STRAIGHT
@@ -65,6 +76,7 @@ class Odometry:
         self._last: Optional[Sequence[int]] = None
         self._last_t = 0.0
         self._travel = self._heading = 0.0
+        self._left = self._right = self._turned = 0.0
         self._window: Deque[_Sample] = deque()
         self.reset()
 
@@ -75,6 +87,8 @@ class Odometry:
         self.wheel_pos: List[float] = [0.0, 0.0, 0.0, 0.0]
         self.wheel_vel: List[float] = [0.0, 0.0, 0.0, 0.0]
         self.wheel_rate: List[float] = [0.0, 0.0, 0.0, 0.0]
+        self.cov = ZERO
+        self.var_v = self.var_w = 0.0
         self._window.clear()
 
     def update(self, counts: Sequence[int], t: float) -> Optional[OdomState]:
@@ -95,13 +109,18 @@ class Odometry:
         dl = (d[0] + d[2]) / 2.0 * geo.left_radius_multiplier
         dr = (d[1] + d[3]) / 2.0 * geo.right_radius_multiplier
         ds = (dl + dr) / 2.0
-        dth = (dr - dl) / self.geo.track
+        track = geo.track
+        dth = (dr - dl) / track
         mid = self.theta + dth / 2.0
         self.x += ds * math.cos(mid)
         self.y += ds * math.sin(mid)
         self.theta = math.atan2(math.sin(self.theta + dth), math.cos(self.theta + dth))
+        self.cov = propagated(self.cov, ds, dth, mid, dl, dr, track, self.model)
         self._travel += ds
         self._heading += dth
+        self._left += abs(dl)
+        self._right += abs(dr)
+        self._turned += abs(dth)
         radius = self.geo.wheel_diameter / 2.0
         gap = t - last_t
         for i in range(4):
@@ -114,7 +133,8 @@ class Odometry:
     def _velocities(self, t: float) -> None:
         """Body and wheel velocities over the window that ends with this frame."""
         window = self._window
-        window.append(_Sample(t, self._travel, self._heading, tuple(self.wheel_pos)))
+        window.append(_Sample(t, self._travel, self._heading, tuple(self.wheel_pos),
+                              self._left, self._right, self._turned))
         while len(window) > 1 and window[1].t <= t - VELOCITY_WINDOW:
             window.popleft()            # the oldest left is the newest a window ago
         base = window[0]
@@ -123,9 +143,16 @@ class Odometry:
             return                      # read together with the first: nothing to go on
         self.v = (self._travel - base.travel) / span
         self.w = (self._heading - base.heading) / span
+        geo = self.geo
+        self.var_v, self.var_w = twist_variances(
+            span, self._left - base.left, self._right - base.right,
+            self._turned - base.turned, geo.track,
+            geo.mm_per_count / 1000.0 * max(geo.left_radius_multiplier,
+                                            geo.right_radius_multiplier), self.model)
         for i in range(4):
             self.wheel_vel[i] = (self.wheel_pos[i] - base.wheel_pos[i]) / span
 
     def state(self) -> OdomState:
         return OdomState(self.x, self.y, self.theta, self.v, self.w,
-                         tuple(self.wheel_pos), tuple(self.wheel_vel))  # type: ignore[arg-type]
+                         tuple(self.wheel_pos), tuple(self.wheel_vel),  # type: ignore[arg-type]
+                         self.cov, self.var_v, self.var_w)

@@ -16,6 +16,7 @@ from typing import List, NamedTuple, Optional, Sequence, Tuple
 import numpy
 
 from ..core import protocol as p
+from ..core.frame_clock import on_time
 
 
 class Sample(NamedTuple):
@@ -37,7 +38,8 @@ def rate(samples: Sequence[Sample]) -> float:
     if len(samples) < 2 or samples[-1].t <= samples[0].t:
         return 0.0
     points = [(s.t - samples[0].t, float(i)) for i, s in enumerate(samples)]
-    kept = [pt for pt, ok in zip(points, _on_time(points, 0.0)) if ok]  # its hull edge's two ends
+    # at least its hull edge's two ends
+    kept = [pt for pt, ok in zip(points, on_time(points, LATE, 0.0)) if ok]
     design = numpy.array([(t, 1.0) for t, _ in kept])
     (slope, _), *_ = numpy.linalg.lstsq(design, numpy.array([n for _, n in kept]), rcond=None)
     return float(slope)
@@ -73,40 +75,12 @@ def _fit(rows: Sequence[Tuple[float, List[int]]]) -> Tuple[List[float], List[flo
     return [float(k) for k in speed], [float(b) for b in offset]
 
 
-def _upper_hull(points: Sequence[Tuple[float, float]]) -> List[Tuple[float, float]]:
-    """The upper convex hull of ``points`` (sorted by their first value), left to right."""
-    hull: List[Tuple[float, float]] = []
-    for pt in points:
-        while len(hull) >= 2 and (hull[-1][0] - hull[-2][0]) * (pt[1] - hull[-2][1]) \
-                - (hull[-1][1] - hull[-2][1]) * (pt[0] - hull[-2][0]) >= 0:
-            hull.pop()
-        hull.append(pt)
-    return hull
-
-
-def _on_time(points: Sequence[Tuple[float, float]], quantum: float) -> List[bool]:
-    """Which of the points (arrival time, a quantity that grows steadily: travel, frames)
-    arrived on time. None arrived early, so every point lies on or below the line of
-    the truth: the upper hull's edge across the middle of the run. A point more than
-    ``LATE`` s of growth (and ``quantum``, what the quantity's whole numbers hide) below
-    it arrived late."""
-    hull = _upper_hull(points)
-    mid = (points[0][0] + points[-1][0]) / 2.0
-    edge = next(((a, b) for a, b in zip(hull, hull[1:]) if b[0] >= mid), None)
-    if edge is None or edge[1][0] <= edge[0][0]:
-        return [True] * len(points)
-    (ta, ya), (tb, yb) = edge
-    slope = (yb - ya) / (tb - ta)
-    room = abs(slope) * LATE + quantum
-    return [ya + slope * (t - ta) - y <= room for t, y in points]
-
-
 def prompt(rows: Sequence[Tuple[float, List[int]]]) -> List[Tuple[float, List[int]]]:
     """The rows (``unwrapped``'s, at a steady speed) whose frames were not held up on
     their way: judged by the travel, the counts summed along each wheel's direction."""
     signs = [1 if k > 0 else -1 for k in _fit(rows)[0]]
     points = [(t, float(sum(s * x for s, x in zip(signs, c)))) for t, c in rows]
-    return [row for row, ok in zip(rows, _on_time(points, QUANTUM)) if ok]
+    return [row for row, ok in zip(rows, on_time(points, LATE, QUANTUM)) if ok]
 
 
 def slopes(samples: Sequence[Sample]) -> Tuple[List[float], List[float], float]:
