@@ -8,6 +8,7 @@ frames at a fixed rate through the ``Faults`` switches. Give the node ``emulator
 from __future__ import annotations
 
 import collections
+import math
 import select
 import threading
 import time
@@ -29,6 +30,49 @@ class Received(NamedTuple):
 
     time: float          # time.monotonic()
     command: protocol.Command
+
+
+class Made(NamedTuple):
+    """A feedback frame as the controller made it: when (its counts were read then,
+    ``time.monotonic()``) and what it said."""
+
+    time: float
+    feedback: protocol.Feedback
+
+
+class Adapter:
+    """The USB serial adapter between the controller and the host: each frame's bytes
+    take their time on the wire at ``baud`` (0: none), then wait for the latency timer
+    (a free-running ``latency`` s period; 0: none) to be handed over together."""
+
+    def __init__(self, latency: float, baud: int) -> None:
+        self.latency = latency
+        self.baud = baud
+        self.held: Deque[Tuple[float, bytes]] = collections.deque()
+
+    @property
+    def direct(self) -> bool:
+        return not (self.latency or self.baud)
+
+    def take(self, now: float, data: bytes) -> None:
+        wire = protocol.frame_time(len(data), self.baud) if self.baud else 0.0
+        self.held.append((now + wire, data))
+
+    def due(self) -> float:
+        """When the next bytes are handed over (inf: none held)."""
+        if not self.held:
+            return float("inf")
+        ready = self.held[0][0]
+        if not self.latency:
+            return ready
+        return math.ceil(ready / self.latency) * self.latency
+
+    def release(self, now: float) -> List[bytes]:
+        """What is handed over at ``now``."""
+        out: List[bytes] = []
+        while self.held and self.due() <= now:
+            out.append(self.held.popleft()[1])
+        return out
 
 
 class Emulator:
@@ -57,6 +101,10 @@ class Emulator:
         self.parser = protocol.CommandParser()
         self.received: Deque[Received] = collections.deque(maxlen=history)
         self.raw_rx = bytearray()           # every byte received, for wire-level checks
+        self.adapter = Adapter(truth.adapter_latency, truth.line_baud)
+        #: Every feedback frame the controller made, in order (the truth of a stamp).
+        self.made: Deque[Made] = collections.deque(maxlen=history)
+        self.period = (1.0 / truth.feedback_rate) * (1.0 + truth.clock_ppm * 1e-6)
         self.frames_sent = 0
         self.bytes_dropped = 0              # feedback the pty could not take (nobody reading)
 
@@ -143,6 +191,11 @@ class Emulator:
         start = next((i for i, c in enumerate(since) if first(c)), len(since))
         return since[start:]
 
+    def made_since(self, t: float) -> List[Made]:
+        """The feedback frames made at or after ``t``, in order."""
+        with self._cond:
+            return [m for m in self.made if m.time >= t]
+
     def last_command(self) -> Optional[protocol.Command]:
         with self._cond:
             return self.received[-1].command if self.received else None
@@ -156,7 +209,8 @@ class Emulator:
                 self._stop.wait(TICK)
                 self.firmware.advance(self._clock())
                 continue
-            wait = max(0.0, min(next_fb - self._clock(), TICK))
+            wait = max(0.0, min(next_fb - self._clock(), TICK,
+                                self.adapter.due() - self._clock()))
             try:
                 ready, _, _ = select.select([fd], [], [], wait)
             except (OSError, ValueError):
@@ -168,20 +222,27 @@ class Emulator:
                 else:   # readable but nothing to read: the pty is going away
                     self._stop.wait(TICK)
             now = self._clock()
-            self.firmware.advance(now)
             if now >= next_fb:
-                next_fb = self._emit(now, next_fb)
+                # The controller's own timer: the frame is made when it is due (its
+                # counts as they were then), however late this thread woke.
+                made = next_fb if self.replay is None else now
+                self.firmware.advance(made)
+                next_fb = self._emit(now, next_fb, made)
+            self.firmware.advance(now)
+            for data in self.adapter.release(self._clock()):
+                self.bytes_dropped += self.port.write(data)
 
-    def _emit(self, now: float, due: float) -> float:
-        """Send what is due at ``now``; return when the next feedback is due."""
+    def _emit(self, now: float, due: float, made: float) -> float:
+        """Send what is due at ``now`` (the feedback made at ``made``); return when the
+        next feedback is due."""
         if self.replay is not None:
             for chunk in self.replay.take(now):
                 self.bytes_dropped += self.port.write(chunk)
             upcoming = self.replay.next_due()
             return now + TICK if upcoming is None else upcoming
         if not self.faults.silent:
-            self._send_feedback()
-        period = 1.0 / self.feedback_rate
+            self._send_feedback(made)
+        period = self.period
         return due + period if due + period > now else now + period
 
     def _receive(self, data: bytes) -> None:
@@ -195,10 +256,16 @@ class Emulator:
                 self.firmware.receive(commands[-1], now)
             self._cond.notify_all()
 
-    def _send_feedback(self) -> None:
-        pieces = self.faults.shape(protocol.encode_feedback(self.firmware.feedback()))
-        for i, piece in enumerate(pieces):
-            if i:
-                time.sleep(SPLIT_PAUSE)
-            self.bytes_dropped += self.port.write(piece)
+    def _send_feedback(self, now: float) -> None:
+        fb = self.firmware.feedback()
+        with self._cond:
+            self.made.append(Made(now, fb))
+        pieces = self.faults.shape(protocol.encode_feedback(fb))
+        if not self.adapter.direct:
+            self.adapter.take(now, b"".join(pieces))
+        else:
+            for i, piece in enumerate(pieces):
+                if i:
+                    time.sleep(SPLIT_PAUSE)
+                self.bytes_dropped += self.port.write(piece)
         self.frames_sent += 1

@@ -13,6 +13,7 @@ watchdog time.
 from __future__ import annotations
 
 import math
+import random
 from typing import List, NamedTuple, Optional, Tuple
 
 from ..core import chassis, protocol
@@ -34,6 +35,36 @@ class Pose(NamedTuple):
     theta: float
 
 
+class Floor:
+    """The floor's random errors: each side's ground travel and the heading err by
+    random walks of the truth's variances (per metre, per radian). One draw per
+    ``STEP`` of travel (or of turn), from a stream of its own, so that a seed makes the
+    same errors for the same path whatever the emulator's ticks."""
+
+    STEP = 0.001          # m of a side's travel, rad of turn, per draw
+
+    def __init__(self, travel: float, turn: float, seed: int) -> None:
+        self.rough = bool(travel or turn)
+        self._sigma = (math.sqrt(travel * self.STEP),) * 2 + (math.sqrt(turn * self.STEP),)
+        self._streams = [random.Random(seed * 3 + k) for k in range(3)]
+        self._left_over = [0.0, 0.0, 0.0]
+
+    def _walk(self, k: int, amount: float) -> float:
+        self._left_over[k] += abs(amount)
+        steps = int(self._left_over[k] / self.STEP)
+        self._left_over[k] -= steps * self.STEP
+        gauss, sigma = self._streams[k].gauss, self._sigma[k]
+        return sum(gauss(0.0, sigma) for _ in range(steps)) if sigma else 0.0
+
+    def travel(self, side: int, d: float) -> float:
+        """The error of the physical side's (0 left) ground travel ``d`` m, m."""
+        return self._walk(side, d)
+
+    def turn(self, dth: float) -> float:
+        """The heading's own error in a turn of ``dth`` rad, rad."""
+        return self._walk(2, dth)
+
+
 class Firmware:
     """What the F407 does with the commands it receives, step by step in time."""
 
@@ -49,6 +80,8 @@ class Firmware:
         #: Encoder counts, unrounded, LF RF LB RB (set them to start elsewhere).
         self.counts = [float(e) for e in encoders]
         self.pose = Pose(0.0, 0.0, 0.0)
+        self.floor = Floor(truth.floor_travel_variance, truth.floor_turn_variance,
+                           truth.floor_seed)
         self._last_step: Optional[float] = None
         for name, value in REPORTED_DEFAULTS.items():
             setattr(self, name, value)
@@ -89,8 +122,10 @@ class Firmware:
     def advance(self, now: float) -> None:
         """Advance motors, encoders and the true pose to ``now``."""
         last = self._last_step
+        if last is not None and now <= last:
+            return                      # time never runs back: already there
         self._last_step = now
-        if last is None or now <= last:
+        if last is None:
             return
         dt = now - last
         self._check_watchdog(now)
@@ -141,8 +176,12 @@ class Firmware:
             travel[side] += (turns * truth.motor_sign(wheel % 2) / truth.gear_ratio
                              * math.pi * truth.diameter(side))
         dl, dr = travel[0] / 2.0, travel[1] / 2.0
-        ds = (dl + dr) / 2.0
         dth = (dr - dl) / (truth.skid * truth.track)
+        if self.floor.rough:        # the wheels' turn draws the turn's error, not the slip
+            slip = self.floor.turn(dth)
+            dl, dr = dl + self.floor.travel(0, dl), dr + self.floor.travel(1, dr)
+            dth = (dr - dl) / (truth.skid * truth.track) + slip
+        ds = (dl + dr) / 2.0
         x, y, th = self.pose
         mid = th + dth / 2.0
         self.pose = Pose(x + ds * math.cos(mid), y + ds * math.sin(mid), th + dth)

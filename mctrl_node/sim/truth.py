@@ -63,6 +63,21 @@ class Truth:
     coast: float = COAST_RPM_S                      # RPM/s when coasting
     deadband: float = 0.0                           # RPM: a command below it does not turn
     top_rpm: float = float(protocol.RPM_MAX)        # RPM the motors reach at most
+    #: The floor's random errors: each side's ground travel errs from its wheels' by a
+    #: random walk of this variance per metre (m^2/m), the heading by one per radian
+    #: turned (rad^2/rad); drawn from ``floor_seed``.
+    floor_travel_variance: float = 0.0
+    floor_turn_variance: float = 0.0
+    floor_seed: int = 1
+    #: The USB serial adapter's latency timer, s (an FTDI's default: 0.016): the bytes
+    #: it holds are delivered together when it runs out; 0: at once.
+    adapter_latency: float = 0.0
+    #: The line's speed between the controller and the adapter, baud: a frame's bytes
+    #: take their time on it (0: none, the bytes are there at once).
+    line_baud: int = 0
+    #: The controller's crystal against the host's clock, parts per million (its frames
+    #: come that much slower).
+    clock_ppm: float = 0.0
 
     def __post_init__(self) -> None:
         check(self)
@@ -103,6 +118,9 @@ def check(t: Truth) -> None:
         raise TruthError("truth: mm_per_count must be one number > 0 or four (LF RF LB RB)")
     if t.left_wheel_diameter < 0 or t.right_wheel_diameter < 0 or t.deadband < 0:
         raise TruthError("truth: diameters and deadband must be >= 0")
+    for name in ("floor_travel_variance", "floor_turn_variance", "adapter_latency", "line_baud"):
+        if getattr(t, name) < 0:
+            raise TruthError("truth: {} must be >= 0, got {!r}".format(name, getattr(t, name)))
     for wheel in t.inverted_encoders + t.blocked_wheels:
         if wheel not in chassis.WHEELS:
             raise TruthError("truth: wheel {!r} is none of {}".format(

@@ -88,3 +88,16 @@ def start_node2(ros2_domain, tmp_path) -> Iterator[Callable[..., NodeProcess]]:
     yield start
     for node in started:
         node.stop()
+
+
+@pytest.fixture
+def participant(ros2_domain):
+    """A node of a DDS participant of its own, for the publishers of one type on
+    cmd_vel (the session's client may hold the other type there)."""
+    import rclpy
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node("mctrl_commander", context=ctx)
+    yield node
+    node.destroy_node()
+    ctx.shutdown()

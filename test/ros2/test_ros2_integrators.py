@@ -57,19 +57,6 @@ def launch_dict(tmp_path, fqn: str, params: dict) -> str:
 
 
 @pytest.fixture
-def participant(ros2_domain):
-    """A node of a DDS participant of its own, for the publishers of one type on
-    cmd_vel (the session's client may hold the other type there)."""
-    import rclpy
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node("mctrl_commander", context=ctx)
-    yield node
-    node.destroy_node()
-    ctx.shutdown()
-
-
-@pytest.fixture
 def second_emu(tmp_path):
     e = emulator.Emulator(link_path=str(tmp_path / "ttyROBOT3")).start()
     yield e
