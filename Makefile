@@ -49,7 +49,7 @@ bench: setup setup-ros2
 
 soak: setup
 	@MCTRL_SOAK=1 $(RUN) $(PYTEST) test/ros/test_faults.py test/core/test_fuzz.py \
-	  test/tools/test_calibrate.py test/ros/test_motion_state.py
+	  test/tools/test_calibrate.py test/ros/test_motion_state.py test/ros/test_stamps.py
 	@$(RUN) .venv/bin/python test/core/fuzz_parser.py --runs 1000000
 
 # ROS 2 (Jazzy by default; MCTRL_ROS2_DISTRO=kilted): the wheels' venv, colcon, the node.

@@ -48,6 +48,8 @@
   <exec_depend>python3-ruamel.yaml</exec_depend>
   <!-- mctrl-tool's fits (commission, calibrate) and its plot -->
   <exec_depend>python3-numpy</exec_depend>
+  <!-- mctrl-tool calibrate's maximum likelihood and intervals of the odometry's noise -->
+  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <!-- the launch files start it with the model (robot_state_publisher:=false does not) -->
   <exec_depend>robot_state_publisher</exec_depend>

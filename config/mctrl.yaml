@@ -84,10 +84,14 @@ base_frame: base_link
 publish_odom: true
 # broadcast odom -> base_link (false: an EKF owns TF)
 publish_tf: true
-# odom pose covariance diagonal: x y z roll pitch yaw
+# pose covariance diagonal x y z roll pitch yaw; odom uses its z roll pitch only
 pose_covariance_diagonal: [0.001, 0.001, 1000000.0, 1000000.0, 1000000.0, 0.01]
-# odom twist covariance diagonal: x y z roll pitch yaw
+# twist covariance diagonal x y z roll pitch yaw; odom uses its z roll pitch only
 twist_covariance_diagonal: [0.001, 0.001, 1000000.0, 1000000.0, 1000000.0, 0.01]
+# odom's random error: each side's travel variance per metre it travels (uncalibrated: mctrl-tool calibrate --noise) [m^2/m]
+odom_travel_variance: 0.004
+# odom's random error: the heading's variance per radian turned (uncalibrated: mctrl-tool calibrate --noise) [rad^2/rad]
+odom_turn_variance: 0.03
 # joint_states names: LF RF LB RB
 joint_names: [front_left_wheel_joint, front_right_wheel_joint, rear_left_wheel_joint, rear_right_wheel_joint]
 # period of battery, temperature and humidity messages [s]

@@ -38,7 +38,7 @@ ROS_WHEELS="rclpy rmw-fastrtps-cpp rmw-implementation std-msgs geometry-msgs nav
   rosidl-typesupport-fastrtps-cpp rosidl-typesupport-introspection-c
   rosidl-typesupport-introspection-cpp rosidl-adapter rosidl-cli rosidl-parser
   rosidl-pycommon python-cmake-module fastrtps-cmake-module"
-OTHER_WHEELS="catkin_pkg numpy colcon-common-extensions pyserial pyyaml ruamel.yaml pytest pytest-xdist hypothesis
+OTHER_WHEELS="catkin_pkg numpy colcon-common-extensions pyserial pyyaml ruamel.yaml scipy pytest pytest-xdist hypothesis
   rosbags matplotlib vermin"
 APT_PKGS="python3-dev python3-venv cmake g++ make tmux python3-serial python3-yaml"
 

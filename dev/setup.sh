@@ -31,7 +31,7 @@ ROS_SETUPS="/opt/ros/noetic/setup.bash /opt/ros/one/setup.bash"
 DEBIAN_PKGS="python3-rospy python3-rostopic python3-roslaunch python3-rosbag python3-rosmsg
   python3-rosnode python3-rosmaster python3-rosparam python3-rosservice python3-rosunit rosbash
   catkin ros-message-generation ros-message-runtime python3-std-msgs ros-std-msgs libstd-msgs-dev
-  python3-serial python3-ruamel.yaml python3-numpy python3-venv python3-pip python3-geometry-msgs python3-nav-msgs
+  python3-serial python3-ruamel.yaml python3-numpy python3-scipy python3-venv python3-pip python3-geometry-msgs python3-nav-msgs
   python3-sensor-msgs python3-diagnostic-msgs python3-tf2-msgs
   python3-std-srvs tmux ros-robot-state-publisher liburdfdom-tools"
 # For view.launch and its headless check (tests skip the RViz check without them).
@@ -39,7 +39,7 @@ DEBIAN_VIEW_PKGS="rviz xvfb"
 OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosunit rosbash catkin
   message-generation message-runtime std-msgs geometry-msgs nav-msgs sensor-msgs std-srvs diagnostic-msgs
   tf2-msgs robot-state-publisher rviz"
-OPT_SYSTEM_PKGS="python3-serial python3-ruamel.yaml python3-numpy python3-venv python3-pip tmux liburdfdom-tools xvfb"
+OPT_SYSTEM_PKGS="python3-serial python3-ruamel.yaml python3-numpy python3-scipy python3-venv python3-pip tmux liburdfdom-tools xvfb"
 
 missing_pkgs() { local p; for p in "$@"; do installed "$p" || echo "$p"; done; }
 installable() {

@@ -74,7 +74,7 @@ def test_package_xml_names_the_vendor_package() -> None:
 
 #: An import's rosdep key where it is not the import's own name.
 ROSDEP_KEYS = {"serial": "python3-serial", "yaml": "python3-yaml",
-               "ruamel": "python3-ruamel.yaml", "numpy": "python3-numpy",
+               "ruamel": "python3-ruamel.yaml", "numpy": "python3-numpy", "scipy": "python3-scipy",
                "matplotlib": "python3-matplotlib", "rospkg": "python3-rospkg"}
 #: Imports no rosdep key stands for: plot reads a bag with rosbags where pip installed it
 #: (Python >= 3.10), else with ROS 1's rosbag.

@@ -16,6 +16,7 @@ import serial
 from ..core import kinematics, motion, protocol
 from ..core.capture import CaptureWriter
 from ..core.command import Drive
+from ..core.covariance import ErrorModel
 from ..core.keepalive import KeepaliveWriter
 from ..core.link import FrameCallback, SerialLink, StateCallback
 from ..core.odometry import Odometry
@@ -34,6 +35,11 @@ def limits_of(s: Settings) -> kinematics.Limits:
     """cmd_vel's velocity and acceleration limits."""
     return kinematics.Limits(s.max_linear_velocity, s.max_angular_velocity,
                              s.max_linear_acceleration, s.max_angular_acceleration)
+
+
+def error_model(s: Settings) -> ErrorModel:
+    """The odometry's random errors the covariance is propagated from."""
+    return ErrorModel(s.odom_travel_variance, s.odom_turn_variance)
 
 
 def make_drive(s: Settings) -> Drive:
@@ -85,7 +91,7 @@ class CoreParts:
         self.intake = Intake(self.drive, self.writer, voice)
         self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
                                  right_dir=s.right_dir, max_rpm=self.drive.max_rpm,
-                                 swap_sides=s.swap_sides)
+                                 swap_sides=s.swap_sides, model=error_model(s))
 
     def close(self) -> bool:
         """Write a braked stop frame and flush it, then stop the writer: nothing is

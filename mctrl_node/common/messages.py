@@ -13,6 +13,7 @@ import math
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from ..core import chassis, protocol
+from ..core.covariance import FLOOR, LATERAL_SPEED_VARIANCE
 from ..core.motion import MotionState
 from ..core.odometry import OdomState
 from ..core.settings import Settings
@@ -98,12 +99,23 @@ def humidity(m: Any, fb: protocol.Feedback, s: Settings) -> Any:
     return m
 
 
+#: The 6x6 covariances' axes, in their order.
+X, Y, Z, ROLL, PITCH, YAW = range(6)
+#: What the odometry does not measure: each diagonal's z, roll and pitch (the parameters').
+UNMEASURED = (Z, ROLL, PITCH)
+
+
 def new_odometry(o: Any, s: Settings) -> Any:
-    """What stays the same in every odometry message."""
+    """What stays the same in every odometry message: the frames, and the covariances'
+    axes the odometry does not measure (the diagonals' z, roll, pitch; the lateral
+    speed's small variance). x, y and yaw change per frame (``ODOMETRY``)."""
     o.header.frame_id = s.odom_frame
     o.child_frame_id = s.base_frame
-    o.pose.covariance = diagonal(s.pose_covariance_diagonal)
-    o.twist.covariance = diagonal(s.twist_covariance_diagonal)
+    pose = [FLOOR if i in (X, Y, YAW) else v for i, v in enumerate(s.pose_covariance_diagonal)]
+    twist = [LATERAL_SPEED_VARIANCE if i == Y else 0.0 if i in (X, YAW) else v
+             for i, v in enumerate(s.twist_covariance_diagonal)]
+    o.pose.covariance = diagonal(pose)
+    o.twist.covariance = diagonal(twist)
     return o
 
 
@@ -173,10 +185,23 @@ def encounter_values(seq: Optional[int], sec: int, nsec: int,
             "status2": 1 if lost[2] else 0, "status3": 1 if lost[3] else 0}
 
 
-#: nav_msgs/Odometry's numbers after the header (frames and covariances stay).
+def _entry(row: int, col: int) -> int:
+    return row * 6 + col
+
+
+#: nav_msgs/Odometry's numbers after the header (the frames and the unmeasured axes'
+#: covariances stay): the pose, its x/y/yaw covariance block (both halves of each
+#: correlation), the twist and its forward and yaw variances.
 ODOMETRY = (("pose.pose.position.x", "d", "x"), ("pose.pose.position.y", "d", "y"),
             ("pose.pose.orientation.z", "d", "qz"), ("pose.pose.orientation.w", "d", "qw"),
-            ("twist.twist.linear.x", "d", "v"), ("twist.twist.angular.z", "d", "w"))
+            ("twist.twist.linear.x", "d", "v"), ("twist.twist.angular.z", "d", "w")) + tuple(
+    ("pose.covariance[{}]".format(_entry(r, c)), "d", name)
+    for name, pairs in (("cxx", ((X, X),)), ("cxy", ((X, Y), (Y, X))),
+                        ("cxt", ((X, YAW), (YAW, X))), ("cyy", ((Y, Y),)),
+                        ("cyt", ((Y, YAW), (YAW, Y))), ("ctt", ((YAW, YAW),)))
+    for r, c in pairs) + (
+    ("twist.covariance[{}]".format(_entry(X, X)), "d", "cv"),
+    ("twist.covariance[{}]".format(_entry(YAW, YAW)), "d", "cw"))
 
 
 def odometry_fields(stamp: Stamp, seq: bool) -> List[Tuple[str, str, str]]:
@@ -187,8 +212,10 @@ def odometry_fields(stamp: Stamp, seq: bool) -> List[Tuple[str, str, str]]:
 def odometry_values(seq: Optional[int], sec: int, nsec: int, st: OdomState,
                     q: Tuple[float, float]) -> Values:
     """``odometry_fields``' values for one pose; ``q``: its yaw's (z, w)."""
+    c = st.cov
     return {SEQ: seq, SEC: sec, NSEC: nsec, "x": st.x, "y": st.y, "qz": q[0], "qw": q[1],
-            "v": st.v, "w": st.w}
+            "v": st.v, "w": st.w, "cxx": c.xx, "cxy": c.xy, "cxt": c.xt, "cyy": c.yy,
+            "cyt": c.yt, "ctt": c.tt, "cv": st.var_v, "cw": st.var_w}
 
 
 def transform_fields(stamp: Stamp) -> List[Tuple[str, str, str]]:

@@ -20,9 +20,11 @@ import serial
 
 from ..core import motion, protocol
 from ..core.capture import CaptureWriter
+from ..core.frame_clock import LEARN, FrameClock
 from ..core.settings import Settings
 from .driver import CoreParts, limits_of
 from .motion_watch import MotionWatch
+from .ros_time import RosTime
 from .schedule import Schedule
 from .state import StateFeed, feedback_warnings
 from .status import Tasks
@@ -36,8 +38,10 @@ class Ways(NamedTuple):
     warn: Callable[[str], None]
     #: Where the link's Python log records (port lost, open again) go.
     link_log: logging.Logger
-    #: The stamp of a message published now, in the node's clock.
-    now: Callable[[], Any]
+    #: The ROS clock now (sim time too), ns.
+    now_ns: Callable[[], int]
+    #: A message stamp of the generation for the ROS clock's ns.
+    stamp: Callable[[int], Any]
     voice: motion.Voice = motion.DEFAULT_VOICE
 
 
@@ -66,13 +70,16 @@ class NodeCore:
         self.drive, self.link, self.writer = c.drive, c.link, c.writer
         self.intake, self.odometry = c.intake, c.odometry
         self.throttle = Throttle()
+        self.frame_clock = FrameClock(protocol.frame_time(protocol.FEEDBACK_LEN, s.baud))
+        self.ros_time = RosTime(ways.now_ns)
+        self._on_line: Optional[bool] = None
         self.feedback: Optional[protocol.Feedback] = None
         self.outputs: Optional[Outputs] = None
         self._shut = False
         self.motion = MotionWatch(s, self.link, self.drive, self.writer, self.odometry,
                                   lambda: self.feedback, ways.warn, ways.info, ways.voice)
         self.tasks = Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
-                           self.missed, lambda: self.motion.state)
+                           self.missed, lambda: self.motion.state, self.frame_clock)
         # Not started until start(); a poke before then (the port closing on a failed
         # start) only sets its event. Its first run publishes the first motion state.
         self.schedule = Schedule(self.tasks, s.diagnostic_period, s.feedback_timeout,
@@ -156,6 +163,7 @@ class NodeCore:
 
     def _on_connection(self, up: bool) -> None:
         self.motion.stall.reset()  # what the wheels did before the gap says nothing now
+        self.frame_clock.reset()   # a new connection: the controller's timer learnt again
         if up:
             self.writer.poke()   # first frame at once: a stop, until a fresh command
         self.schedule.poke()
@@ -167,14 +175,30 @@ class NodeCore:
             self.outputs.diagnostics()
 
     # --- wire -> ROS ---------------------------------------------------------------------
-    def _on_frame(self, fb: protocol.Feedback, t: float) -> None:
+    def _on_frame(self, fb: protocol.Feedback, read_at: float) -> None:
+        """One frame read at ``read_at``: stamped with when the controller sent it."""
         prev = self.feedback
         self.feedback = fb
-        if self.outputs is None or not self.outputs.state.on_frame(fb, t, self.ways.now()):
+        stamp = self.frame_clock.stamp(read_at)
+        if stamp.from_line is not self._on_line:
+            self._on_line = stamp.from_line
+            self.ways.info(self._stamps_line())
+        t = stamp.t
+        self.ros_time.read()
+        ros = self.ways.stamp(self.ros_time.at(t))
+        if self.outputs is None or not self.outputs.state.on_frame(fb, t, ros):
             return                      # not attached yet, or ROS is shutting down
         self.schedule.on_frame()
         self.motion.on_frame(fb, t)
         self.say(feedback_warnings(prev, fb))
+
+    def _stamps_line(self) -> str:
+        clock = self.frame_clock
+        if clock.period is None:
+            return ("stamps: the time each frame was read, until the controller's timer is "
+                    "known (about {:.0f} s of frames)".format(LEARN))
+        return ("stamps: the time the controller sent each frame (its timer: a frame every "
+                "{:.2f} ms)".format(clock.period * 1000.0))
 
     # --- exit ----------------------------------------------------------------------------
     def shutdown(self) -> Optional[bool]:

@@ -151,6 +151,11 @@ def bad_settings(err: UsageError, usage: str, opened: Optional[serial.Serial],
     return fail("{}. {}".format(err, usage), 2)
 
 
+#: The parameters a file written for an earlier node sets the odometry's covariance with.
+COVARIANCE_DIAGONALS = ("pose_covariance_diagonal", "twist_covariance_diagonal")
+DEFAULTS = Settings()
+
+
 def settings_warnings(s: Settings) -> List[str]:
     """Settings that are legal but rarely what a user wants."""
     out = []
@@ -166,6 +171,13 @@ def settings_warnings(s: Settings) -> List[str]:
     if s.max_rpm > protocol.RPM_MAX:
         out.append("~max_rpm {} is above the protocol limit; using {}".format(
             s.max_rpm, protocol.RPM_MAX))
+    given = [name for name in COVARIANCE_DIAGONALS if getattr(s, name) != getattr(DEFAULTS, name)]
+    if given:
+        out.append("~{}: odom takes only the z, roll and pitch entries now; its x, y and yaw "
+                   "covariance is propagated from ~odom_travel_variance and "
+                   "~odom_turn_variance (mctrl-tool calibrate --noise measures them; "
+                   "diff_drive_controller's file still takes the diagonals whole)".format(
+                       " and ~".join(given)))
     return out
 
 

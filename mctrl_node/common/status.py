@@ -12,6 +12,7 @@ from typing import Any, Callable, List, NamedTuple, Optional, Tuple
 
 from ..core import chassis, health, protocol
 from ..core.command import SOURCE_NONE, Drive
+from ..core.frame_clock import FrameClock
 from ..core.link import SerialLink
 from ..core.motion import FAULTS, MotionState
 from ..core.odometry import Odometry
@@ -98,6 +99,8 @@ class Tasks:
     missed: Callable[[], int]
     #: The latest motion state (``motion_state``), None before the first.
     motion: Callable[[], Optional[MotionState]] = lambda: None
+    #: When the controller sent each frame (the stamps), None where nobody tracks it.
+    frame_clock: Optional[FrameClock] = None
 
     def __post_init__(self) -> None:
         link, drive = self.link, self.drive
@@ -147,11 +150,25 @@ class Tasks:
                     "0x{:02X} x{}".format(k, v) for k, v in sorted(ps.length_values.items()))
                  or "none"),
                 ("odometry deltas dropped", self.odometry.dropped),
+                *self._stamps(),
                 ("write failures", ln.stats.write_failures),
                 ("messages missed by subscribers not reading", self.missed()),
                 ("reconnects", max(ln.stats.connects - 1, 0))):
             stat.add(key, value)
         return stat
+
+    def _stamps(self) -> List[Tuple[str, Any]]:
+        """Where the stamps come from, and how late the reader is behind the line."""
+        clock = self.frame_clock
+        if clock is None:
+            return []
+        p50, worst = clock.lateness_ms()
+        source = ("the controller's timer, a frame every {:.2f} ms".format(clock.period * 1000)
+                  if clock.period is not None else "the read time (learning the timer)")
+        return [("stamps", source), ("reader lateness p50 (ms)", "{:.1f}".format(p50)),
+                ("reader lateness max (ms)", "{:.1f}".format(worst)),
+                ("frames renumbered (lost)", clock.renumbered),
+                ("timer relearnt (rate changed)", clock.restarts)]
 
     @from_feedback
     def drivers(self, stat: Status, fb: protocol.Feedback) -> None:

@@ -230,10 +230,16 @@ class Settings:
     publish_tf: bool = param(True, flag, "", "broadcast odom -> base_link (false: an EKF owns TF)")
     pose_covariance_diagonal: Tuple[float, ...] = param(
         [0.001, 0.001, 1e6, 1e6, 1e6, 0.01], floats(6), "",
-        "odom pose covariance diagonal: x y z roll pitch yaw")
+        "pose covariance diagonal x y z roll pitch yaw; odom uses its z roll pitch only")
     twist_covariance_diagonal: Tuple[float, ...] = param(
         [0.001, 0.001, 1e6, 1e6, 1e6, 0.01], floats(6), "",
-        "odom twist covariance diagonal: x y z roll pitch yaw")
+        "twist covariance diagonal x y z roll pitch yaw; odom uses its z roll pitch only")
+    odom_travel_variance: float = param(
+        0.004, non_negative, "m^2/m", "odom's random error: each side's travel variance per "
+        "metre it travels (uncalibrated: mctrl-tool calibrate --noise)")
+    odom_turn_variance: float = param(
+        0.03, non_negative, "rad^2/rad", "odom's random error: the heading's variance per "
+        "radian turned (uncalibrated: mctrl-tool calibrate --noise)")
     joint_names: Tuple[str, ...] = param(
         ["front_left_wheel_joint", "front_right_wheel_joint", "rear_left_wheel_joint",
          "rear_right_wheel_joint"], names(4), "", "joint_states names: LF RF LB RB")

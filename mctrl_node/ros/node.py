@@ -21,10 +21,15 @@ from dgvmsg.msg import DriverVelocity, MotionState
 
 from ..common import messages, startup, topics
 from ..common.node import GOODBYE, NodeCore, Outputs, Ways
+from ..common.ros_time import NS
 from ..core import motion
 from ..core.capture import CaptureWriter
 from ..core.settings import Settings
 from .master_watch import MasterWatch
+
+
+def stamp(ns: int) -> rospy.Time:
+    return rospy.Time(ns // NS, ns % NS)
 
 
 class Driver:
@@ -39,7 +44,7 @@ class Driver:
         self.master_watch = MasterWatch()
         self.core = NodeCore(settings, opened, capture, Ways(
             rospy.loginfo, rospy.logwarn, logging.getLogger("rosout.mctrl_link"),
-            rospy.Time.now))
+            lambda: rospy.Time.now().to_nsec(), stamp))
         self.core.attach(self._outputs)
 
     @property

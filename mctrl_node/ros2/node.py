@@ -12,6 +12,7 @@ import logging
 from typing import Any, List, Optional
 
 import serial
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Twist, TwistStamped
 from rclpy.node import Node
 from rclpy.publisher import Publisher
@@ -24,6 +25,7 @@ from dgvmsg.msg import DriverVelocity, MotionState
 
 from ..common import messages, parameters, topics
 from ..common.node import GOODBYE, NodeCore, Outputs, Ways
+from ..common.ros_time import NS
 from ..core import motion
 from ..core.capture import CaptureWriter
 from ..core.settings import Settings
@@ -32,10 +34,13 @@ from .diagnostics import Diagnostics
 from .state import StatePublisher
 from .watch import CommandTypeWatch
 
-NS = 1_000_000_000
 #: How the node's entities are destroyed, by kind.
 DESTROY = {Publisher: "destroy_publisher", Subscription: "destroy_subscription",
            Service: "destroy_service"}
+
+
+def stamp(ns: int) -> Time:
+    return Time(sec=ns // NS, nanosec=ns % NS)
 
 
 class ToRclpy(logging.Handler):
@@ -75,7 +80,8 @@ class Driver:
         self.handles: List[Any] = []
         activate = "ros2 lifecycle set {} activate".format(node.get_fully_qualified_name())
         self.core = NodeCore(s, opened, capture, Ways(
-            self.log.info, self.log.warning, self._link_logger(), self.now,
+            self.log.info, self.log.warning, self._link_logger(),
+            lambda: self._clock.now().nanoseconds, stamp,
             motion.Voice(private="~/", activate=activate)))
         self.core.attach(self._outputs)
         self.live = params.LiveParameters(node, lambda: self.core.settings,
@@ -103,6 +109,8 @@ class Driver:
 
     def now(self) -> Any:
         return self._clock.now().to_msg()
+
+
 
     def _outputs(self, core: NodeCore) -> Outputs:
         state = StatePublisher(self.node, core.settings, core.odometry)

@@ -12,6 +12,13 @@ def test_settings_warnings_name_what_is_unusual() -> None:
     assert startup.settings_warnings(make_settings({}, {})) == []
 
 
+def test_a_file_setting_the_old_diagonals_still_loads_and_is_told_their_meaning() -> None:
+    old = make_settings({"pose_covariance_diagonal": [0.01, 0.01, 99.0, 99.0, 99.0, 0.1]}, {})
+    (line,) = startup.settings_warnings(old)
+    assert "~pose_covariance_diagonal: odom takes only the z, roll and pitch" in line
+    assert "~odom_travel_variance" in line and "twist" not in line.split(":")[0]
+
+
 def test_a_description_is_checked_against_the_odometrys_geometry() -> None:
     from mctrl_node.core import description
     from mctrl_node.core.settings import Settings

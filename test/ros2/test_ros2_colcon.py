@@ -76,7 +76,7 @@ def test_without_the_dgvmsg_link_cmake_names_it(tmp_path) -> None:
 #: System keys of rosdep's base rules (python.yaml) the package uses; the rest must be
 #: ROS 2 packages.
 SYSTEM_KEYS = {"python3-serial", "python3-yaml", "python3-ruamel.yaml", "python3-numpy",
-               "python3-matplotlib", "python3-pytest", "python3-hypothesis",
+               "python3-scipy", "python3-matplotlib", "python3-pytest", "python3-hypothesis",
                "liburdfdom-tools", "xvfb"}
 #: ROS 2 packages of Jazzy and Kilted that PyPI has no wheel of, so no index here.
 NO_WHEEL = {"robot_state_publisher"}

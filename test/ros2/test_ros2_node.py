@@ -81,7 +81,9 @@ def test_feedback_reaches_every_topic(rcl, emu, start_node2) -> None:
         assert all(abs(p.encoder_delta(fw[i], e.encounter)) < 200 for i, e in enumerate(enc.cnt))
         odom = rec["/odom"].snapshot()[-1]
         assert odom.header.frame_id == "odom" and odom.child_frame_id == "base_link"
-        assert odom.pose.covariance[0] == 0.001
+        cov = list(odom.pose.covariance)
+        assert 0 < cov[0] < 1e10 and cov[14] == cov[21] == cov[28] == 1e6   # x; z roll pitch
+        assert list(odom.twist.covariance)[7] > 0                            # vy, measured 0
         assert wait_until(lambda: rec["/odom"].snapshot()[-1].pose.pose.position.x > 0.01, 5.0)
         joints = rec["/joint_states"].snapshot()[-1]
         assert list(joints.name) == ["front_left_wheel_joint", "front_right_wheel_joint",

@@ -1,0 +1,51 @@
+"""A moment of ``time.monotonic()`` on the node's ROS clock, whatever that clock is.
+
+ROS-free. The stamps are when the controller sent each frame, a little before the frame
+was read. Each frame read takes a reading of both clocks, one right after the other
+(not the link's read time: the process may be held up between the two); a frame's
+moment is placed between the readings around it. So under sim time the stamp is the
+ROS clock at that moment (a clock standing still stamps its time), and on wall time it
+is the wall time then.
+"""
+from __future__ import annotations
+
+import collections
+import time
+from typing import Callable, Deque, Tuple
+
+#: Readings kept: more than a burst of frames read late spans.
+KEPT = 64
+#: Readings closer than this to the last one are not taken (a burst's frames), s.
+APART = 0.001
+NS = 1_000_000_000
+
+
+class RosTime:
+    """``at(t)``: the ROS clock's nanoseconds at monotonic ``t``, from the readings that
+    ``read()`` takes."""
+
+    def __init__(self, now_ns: Callable[[], int],
+                 monotonic: Callable[[], float] = time.monotonic) -> None:
+        self._now_ns = now_ns
+        self._monotonic = monotonic
+        self._readings: Deque[Tuple[float, int]] = collections.deque(maxlen=KEPT)
+
+    def read(self) -> None:
+        """Both clocks now, one right after the other (not again within ``APART``)."""
+        mono = self._monotonic()
+        if not self._readings or mono - self._readings[-1][0] >= APART:
+            self._readings.append((mono, self._now_ns()))
+
+    def at(self, t: float) -> int:
+        """The ROS clock at monotonic ``t`` (at or before the last reading)."""
+        readings = self._readings
+        later = readings[-1]
+        for earlier in reversed(readings):
+            if earlier[0] <= t:
+                span = later[0] - earlier[0]
+                if span <= 0.0:
+                    return earlier[1]
+                share = (t - earlier[0]) / span
+                return earlier[1] + int(round((later[1] - earlier[1]) * share))
+            later = earlier
+        return readings[0][1] - int(round((readings[0][0] - t) * NS))  # before all: wall rate

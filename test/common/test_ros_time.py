@@ -1,0 +1,41 @@
+"""A moment of the monotonic clock on the node's ROS clock: wall time, and a sim clock
+that stands still or runs at another rate."""
+from __future__ import annotations
+
+from typing import List
+
+from mctrl_node.common.ros_time import NS, RosTime
+
+
+def clock(values: List[int]):
+    it = iter(values)
+    return lambda: next(it)
+
+
+def reader(ros: List[int], mono: List[float]) -> RosTime:
+    return RosTime(clock(ros), clock(mono))  # type: ignore[arg-type]
+
+
+def test_wall_time_is_the_reading_less_the_age() -> None:
+    rt = reader([1000 * NS + 0, 1000 * NS + 50_000_000], [10.0, 10.05])
+    rt.read()
+    rt.read()
+    assert rt.at(10.03) == 1000 * NS + 30_000_000
+    assert rt.at(10.05) == 1000 * NS + 50_000_000
+    assert rt.at(9.99) == 1000 * NS - 10_000_000             # before both: the wall's rate
+
+
+def test_a_sim_clock_standing_still_stamps_its_time() -> None:
+    rt = reader([1000 * NS] * 3, [5.0, 5.05, 5.1])
+    for _ in range(3):
+        rt.read()
+    assert rt.at(5.07) == 1000 * NS and rt.at(5.1) == 1000 * NS
+
+
+def test_a_sim_clock_at_half_rate_is_read_at_its_own_rate() -> None:
+    rt = reader([0, NS // 2], [0.0, 1.0, 1.0005])
+    rt.read()
+    rt.read()
+    assert rt.at(0.5) == NS // 4
+    rt.read()                           # a burst's next frame: no reading taken
+    assert rt.at(1.0) == NS // 2
