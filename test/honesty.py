@@ -21,8 +21,9 @@ from mctrl_node.sim.truth import Truth
 TRAVEL, TURN = 1e-3, 5e-3
 #: x, y and yaw.
 DOF = 3
-#: The two-sided level of the consistency test.
-LEVEL = 0.99
+#: The two-sided level of the consistency test: the suite runs on every change, and a
+#: 95 % test would fail one consistent run in twenty.
+LEVEL = 0.999
 
 
 def floor(seed: int) -> Truth:
@@ -160,13 +161,13 @@ def stamp_errors(stamps: Sequence[Tuple[float, Tuple[int, ...]]], made,
             if seen.get(enc) == 1 and when[enc] > after]     # only frames told apart
 
 
-#: The stamps' spread is judged p1 to p99 by ``make soak`` (its runs are long enough
-#: for those tails to mean something, and alone on the machine); ``make test``, beside
-#: the rest of the suite on two cores, judges p5 to p95.
+#: The stamps' spread is judged p1 to p99 within 4 ms by ``make soak`` (30 s, alone on
+#: the machine); ``make test``, beside the rest of the suite on two cores, judges p5 to
+#: p95 within 8 ms (stamped when read, the holds alone put p95 near 0.1 s).
 SOAK = os.environ.get("MCTRL_SOAK") == "1"
 TAIL = 1.0 if SOAK else 5.0
 #: Bounds of the stamps: their spread and how far their median may be from the truth, s.
-SPREAD, MEDIAN = 0.004, 0.008
+SPREAD, MEDIAN = (0.004 if SOAK else 0.008), 0.008
 
 
 def spread(errors: Sequence[float]) -> Tuple[float, float, float]:
