@@ -22,7 +22,7 @@ from ..core import chassis, kinematics, protocol
 from ..core.kinematics import Geometry
 from ..core.odometry import Odometry, OdomState
 from ..core.settings import Settings
-from . import measure, umbmark
+from . import measure, noise, umbmark
 from .report import Report
 from .session import Aborted, Asker, Session
 
@@ -41,6 +41,9 @@ OVERTIME = 3.0
 #: The radius multipliers agree with the settings within this share (a diameter ratio
 #: of 0.2 % already bends a 4 m square by centimetres).
 RADIUS_AGREES = 0.0005
+#: Measured variances are not "differences" from the settings within this share: the
+#: defaults are guesses, and a variance from 30 runs is no finer than a fifth.
+NOISE_AGREES = 0.2
 #: The squares' turns, rad: clockwise (right turns) and counter-clockwise.
 QUARTER = math.pi / 2.0
 
@@ -242,16 +245,19 @@ class Calibration:
         d.set_geometry(geo._replace(mm_per_count=mm, gear_ratio=gear))
         self.asker.say("straight: {:.3f} m counted, {:.3f} m travelled".format(counted, true))
 
+    def turned(self, turns: float, question: str) -> Tuple[float, float]:
+        """Turn in place by ``turns``: (the angle counted, the angle the reference or
+        the person, asked ``question``, says it turned), rad."""
+        start = self.where() if self.reference else None
+        counted = self.driver.turn(turns * 2.0 * math.pi)
+        if start is not None:
+            return counted, self.where()[2] - start[2]
+        return counted, math.radians(self.asker.number(question, "deg"))
+
     def rotate(self, turns: float) -> None:
         d = self.driver
-        start = self.where() if self.reference else None
-        counted = d.turn(turns * 2.0 * math.pi)
-        if start is not None:
-            true = self.where()[2] - start[2]
-        else:
-            true = math.radians(self.asker.number(
-                "Angle the robot actually turned in all ({:g} turns = {:g})".format(
-                    turns, turns * 360.0), "deg"))
+        counted, true = self.turned(turns, "Angle the robot actually turned in all ({:g} "
+                                    "turns = {:g})".format(turns, turns * 360.0))
         if true == 0:
             raise Aborted("the rotation needs an angle other than 0")
         mult = d.geo.wheel_separation_multiplier * counted / true
@@ -317,3 +323,62 @@ class Calibration:
                                               wheel_separation_multiplier=mult))
         self.asker.say("umbmark: E_max,syst {:.3f} m; right/left diameter {:.4f}, track "
                        "x{:.4f}".format(e_max, errors.e_d, errors.e_b))
+
+    def random_errors(self, count: int, distance: float, turns: float) -> None:
+        """The odometry's random errors: ``count`` out-and-back runs of ``distance`` m
+        (there, a half turn, back, a half turn) whose end point is measured, and
+        ``count`` turns in place of ``turns`` whose heading is; the two variances by
+        maximum likelihood (``noise``), with their intervals and AMCL's alphas."""
+        done = [self._noise_run(k, count, distance) for k in range(count)]
+        done += [self._noise_turn(k, count, turns) for k in range(count)]
+        track = self.driver.geo.track
+        travel, turn = noise.estimate(done, track)
+        for name, est in (("odom_travel_variance", travel), ("odom_turn_variance", turn)):
+            self.report.found(name, float("{:.3g}".format(est.value)), NOISE_AGREES)
+            self.report.measured[name + "_95"] = [est.low, est.high]
+        self.report.measured["noise_runs"] = len(done)
+        alphas = [round(a, 4) for a in noise.amcl_alphas(travel.value, turn.value, track)]
+        self.report.measured["amcl_alpha1_4"] = alphas
+        self.asker.say("noise: travel {:.3g} m^2/m (95 % {}), turn {:.3g} rad^2/rad (95 % {}) "
+                       "from {} runs; nav2 AMCL alpha1-alpha4 {}".format(
+                           travel.value, _interval(travel), turn.value, _interval(turn),
+                           len(done), alphas))
+
+    def _noise_run(self, k: int, count: int, distance: float) -> noise.Run:
+        d = self.driver
+        self.asker.say("noise run {} of {}: {:g} m out and back".format(k + 1, count, distance))
+        d.update()
+        d.steps.clear()
+        start = self.where() if self.reference else None
+        for _ in range(2):
+            d.straight(distance)
+            d.turn(math.pi)
+        odo = umbmark.replay(d.steps, d.geo.track, umbmark.Errors(1.0, 1.0))
+        if start is not None:
+            x, y, _ = self.where()
+            dx, dy = x - start[0], y - start[1]
+            c, s = math.cos(start[2]), math.sin(start[2])
+            end = (dx * c + dy * s, -dx * s + dy * c)
+        else:
+            end = (self.asker.number("noise run {}: where the robot stopped, forward of its "
+                                     "start point along the start heading, x".format(k + 1),
+                                     "m"),
+                   self.asker.number("noise run {}: where the robot stopped, left of its "
+                                     "start point, y".format(k + 1), "m"))
+        return noise.Run(list(d.steps), (end[0] - odo[0], end[1] - odo[1]),
+                         (noise.X, noise.Y))
+
+    def _noise_turn(self, k: int, count: int, turns: float) -> noise.Run:
+        d = self.driver
+        self.asker.say("noise turn {} of {}: {:g} turn(s) in place".format(k + 1, count, turns))
+        d.update()
+        d.steps.clear()
+        counted, true = self.turned(turns, "noise turn {}: angle the robot actually "
+                                    "turned".format(k + 1))
+        return noise.Run(list(d.steps), (true - counted,), (noise.YAW,))
+
+
+def _interval(est: noise.Estimate) -> str:
+    low = "0" if est.low is None else "{:.3g}".format(est.low)
+    high = "unbounded" if est.high is None else "{:.3g}".format(est.high)
+    return "{} to {}".format(low, high)

@@ -171,3 +171,48 @@ def test_full_umbmark_at_the_defaults(tmp_path) -> None:
     ratio = got["right_wheel_radius_multiplier"] / got["left_wheel_radius_multiplier"]
     assert ratio == pytest.approx(1.0 / 1.01, rel=0.003)
     assert got["wheel_separation_multiplier"] == pytest.approx(1.6, rel=0.02)
+
+
+#: A floor of known random errors (and the manual's chassis otherwise).
+ROUGH = Truth(floor_travel_variance=1e-3, floor_turn_variance=5e-3, floor_seed=7)
+
+
+def noise_run(tmp_path, runs: int, timeout: float):
+    out = str(tmp_path / "c.json")
+    with Emulator(truth=ROUGH) as emu:
+        tech = Technician(["calibrate", emu.path, "--yes", "--distance", "1", "--turns", "1",
+                           "--noise", str(runs), "--noise-distance", "0.5",
+                           "--json", out] + FAST, start_pose_answers(emu))
+        code = tech.wait(timeout)
+        last = emu.last_command()
+    assert last is not None and last.is_stop
+    with open(out) as f:
+        return code, json.load(f), tech
+
+
+def test_noise_runs_measure_both_variances_with_intervals(tmp_path) -> None:
+    """Two runs of each kind: the tool asks, fits, and reports both variances, each with
+    its interval, and AMCL's four alphas (how exact 30 runs are: make soak and
+    test/tools/test_noise.py)."""
+    code, got, tech = noise_run(tmp_path, 2, 240.0)
+    assert code in (0, 1), tech.transcript
+    for name in ("odom_travel_variance", "odom_turn_variance"):
+        assert got["params"][name] > 0
+        low, high = got["measured"][name + "_95"]
+        assert high is None or high > got["params"][name]
+    assert got["measured"]["noise_runs"] == 4 and len(got["measured"]["amcl_alpha1_4"]) == 4
+    assert "nav2 AMCL alpha1-alpha4" in tech.transcript
+
+
+@pytest.mark.skipif(not os.environ.get("MCTRL_SOAK"), reason="make soak: ~15 min of driving")
+def test_thirty_noise_runs_find_the_floors_variances(tmp_path) -> None:
+    """--noise 30, every end measured exactly (the truth answers): both variances within
+    a factor of 1.5 of the floor's, each interval holding it."""
+    code, got, tech = noise_run(tmp_path, 30, 2400.0)
+    assert code in (0, 1), tech.transcript
+    for name, truth in (("odom_travel_variance", ROUGH.floor_travel_variance),
+                        ("odom_turn_variance", ROUGH.floor_turn_variance)):
+        value = got["params"][name]
+        low, high = got["measured"][name + "_95"]
+        assert truth / 1.5 <= value <= truth * 1.5, (name, value, low, high)
+        assert low is not None and high is not None and low <= truth <= high

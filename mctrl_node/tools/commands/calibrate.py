@@ -25,6 +25,13 @@ def register(sub: Any, parameters: argparse.ArgumentParser) -> None:
     ca.add_argument("--size", type=real, default=4.0, help="the square's side, m (%(default)s)")
     ca.add_argument("--pause", type=float, default=5.0, help="s between squares, to put the "
                     "robot back on its mark (%(default)s)")
+    ca.add_argument("--noise", type=int, default=0, metavar="RUNS",
+                    help="also measure the odometry's random errors: RUNS out-and-back runs "
+                    "and RUNS turns in place (30 for a variance within a fifth)")
+    ca.add_argument("--noise-distance", type=real, default=1.0,
+                    help="each way of a noise run, m (%(default)s)")
+    ca.add_argument("--noise-turns", type=real, default=1.0,
+                    help="turns of a noise turn (%(default)s)")
     ca.add_argument("--speed", type=real, default=0.3, help="m/s (%(default)s)")
     ca.add_argument("--turn-rate", type=real, default=0.6, help="rad/s (%(default)s)")
     ca.add_argument("--reference", metavar="TOPIC", help="a pose topic (nav_msgs/Odometry or "
@@ -48,6 +55,9 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
                                                                         args.turns)
         if args.umbmark:
             steps += ", and drive {} squares of {:g} m".format(2 * args.runs, args.size)
+        if args.noise > 0:
+            steps += ", then {} runs of {:g} m out and back and {} turns".format(
+                args.noise, args.noise_distance, args.noise)
         if not args.yes and not asker.yes("The robot will {} by its odometry: is the "
                                           "space around it clear?".format(steps)):
             raise Aborted("the space is not clear: nothing moved")
@@ -56,6 +66,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         cal.rotate(args.turns)
         if args.umbmark:
             cal.umbmark(args.size, args.runs, args.pause)
+        if args.noise > 0:
+            cal.random_errors(args.noise, args.noise_distance, args.noise_turns)
     return measured_run(args, out, "calibrate", procedure)
 
 

@@ -1,0 +1,136 @@
+"""The odometry's random errors measured: ``odom_travel_variance`` and
+``odom_turn_variance`` by maximum likelihood from the end points of repeated runs, each
+with a 95 % interval, and nav2 AMCL's ``alpha1``-``alpha4`` from the same model.
+
+No ROS, no I/O. A run is the wheel travel the odometry counted frame by frame (as
+``umbmark`` replays it) and what was measured at its end against the odometry (x and y
+in the start's frame, or the heading, or all three). The covariance the model gives a
+run is linear in the two variances (``core.covariance``, propagated from zero along the
+run's own steps), so each run's end error is a zero-mean normal of covariance
+``travel * A + turn * B`` (plus the measurement's own); the two are the maximum of the
+likelihood of every run's error, and each interval is where the profile likelihood
+stays within chi-square(1)'s 95 % of it.
+"""
+from __future__ import annotations
+
+import math
+from typing import Callable, List, NamedTuple, Optional, Sequence, Tuple
+
+import numpy
+from scipy.optimize import brentq, minimize, minimize_scalar
+from scipy.stats import chi2
+
+from ..core.covariance import Block, ErrorModel, propagated
+
+#: Which end components a run measured: x, y (m, the start's frame), yaw (rad).
+X, Y, YAW = 0, 1, 2
+#: The measurement's own variance: a tape or a reference's, m^2 and rad^2.
+MEASURED_XY = 1e-6
+MEASURED_YAW = 1e-6
+#: The intervals' level, and how far (in e-folds) from the estimate they are looked for.
+LEVEL = 0.95
+SEARCH = 6.0
+#: nav2 AMCL's default update thresholds: a filter step every 0.25 m or 0.2 rad.
+AMCL_D, AMCL_A = 0.25, 0.2
+
+
+class Run(NamedTuple):
+    """One run: the (left, right) travel counted per frame (m), the measured end less
+    the odometry's end for each of ``observed`` (X, Y, YAW)."""
+
+    steps: Sequence[Tuple[float, float]]
+    error: Sequence[float]
+    observed: Sequence[int]
+
+
+class Estimate(NamedTuple):
+    """A variance, its 95 % interval (None where the runs do not bound it), the runs."""
+
+    value: float
+    low: Optional[float]
+    high: Optional[float]
+    runs: int
+
+
+def unit_blocks(steps: Sequence[Tuple[float, float]], track: float
+                ) -> Tuple[numpy.ndarray, numpy.ndarray]:
+    """The run's end covariance for a unit travel variance, and for a unit turn one."""
+    out = []
+    for model in (ErrorModel(1.0, 0.0), ErrorModel(0.0, 1.0)):
+        c, th = Block(0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0
+        for dl, dr in steps:
+            ds, dth = (dl + dr) / 2.0, (dr - dl) / track
+            c = propagated(c, ds, dth, th + dth / 2.0, dl, dr, track, model)
+            th += dth
+        out.append(numpy.array([[c.xx, c.xy, c.xt], [c.xy, c.yy, c.yt],
+                                [c.xt, c.yt, c.tt]]))
+    return out[0], out[1]
+
+
+class Likelihood:
+    """The runs' negative log-likelihood of (log travel, log turn)."""
+
+    def __init__(self, runs: Sequence[Run], track: float) -> None:
+        self.parts = []
+        for run in runs:
+            a, b = unit_blocks(run.steps, track)
+            o = list(run.observed)
+            r = numpy.diag([MEASURED_YAW if i == YAW else MEASURED_XY for i in o])
+            self.parts.append((a[numpy.ix_(o, o)], b[numpy.ix_(o, o)], r,
+                               numpy.array(run.error, dtype=float)))
+
+    def __call__(self, logs: Sequence[float]) -> float:
+        ks, kt = math.exp(logs[0]), math.exp(logs[1])
+        total = 0.0
+        for a, b, r, e in self.parts:
+            s = ks * a + kt * b + r
+            sign, logdet = numpy.linalg.slogdet(s)
+            if sign <= 0:
+                return float("inf")
+            total += 0.5 * (logdet + float(e @ numpy.linalg.solve(s, e)))
+        return total
+
+
+def estimate(runs: Sequence[Run], track: float) -> Tuple[Estimate, Estimate]:
+    """The maximum-likelihood travel and turn variances, each with its interval."""
+    nll = Likelihood(runs, track)
+    start = [math.log(1e-3), math.log(1e-2)]
+    best = minimize(nll, start, method="Nelder-Mead",
+                    options={"xatol": 1e-4, "fatol": 1e-6, "maxiter": 2000})
+    best = minimize(nll, best.x, method="Nelder-Mead",
+                    options={"xatol": 1e-5, "fatol": 1e-8, "maxiter": 2000})
+    rise = chi2.ppf(LEVEL, 1) / 2.0
+    out = []
+    for j in (0, 1):
+        def profile(v: float, j: int = j) -> float:
+            def other(u: float) -> float:
+                logs = [v, u] if j == 0 else [u, v]
+                return nll(logs)
+            got = minimize_scalar(other, bracket=(best.x[1 - j] - 1.0, best.x[1 - j] + 1.0))
+            return float(got.fun) - float(best.fun) - rise
+        low = _edge(profile, best.x[j], -SEARCH)
+        high = _edge(profile, best.x[j], SEARCH)
+        out.append(Estimate(math.exp(best.x[j]), low, high, len(runs)))
+    return out[0], out[1]
+
+
+def _edge(profile: Callable[[float], float], at: float, reach: float) -> Optional[float]:
+    """Where the profile climbs through zero between ``at`` and ``at + reach``."""
+    far = at + reach
+    if not profile(far) > 0:
+        return None
+    return math.exp(brentq(profile, min(at, far), max(at, far)))
+
+
+def amcl_alphas(travel: float, turn: float, track: float) -> List[float]:
+    """nav2 AMCL's differential motion model's alpha1-alpha4 for these variances at its
+    default update thresholds: each the model's variance of that step over its square
+    (alpha1 rotation from rotation, alpha2 rotation from translation, alpha3
+    translation from translation, alpha4 translation from rotation)."""
+    d, a = AMCL_D, AMCL_A
+    rot_from_rot = (turn + travel / track) * a           # a turn in place of a rad
+    rot_from_trans = 2.0 * travel * d / (track * track)  # a straight run of d m
+    trans_from_trans = travel * d / 2.0
+    trans_from_rot = travel * a * track / 4.0
+    return [rot_from_rot / (a * a), rot_from_trans / (d * d), trans_from_trans / (d * d),
+            trans_from_rot / (a * a)]
