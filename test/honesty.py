@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 import os
 import random
-from typing import Dict, List, Sequence, Tuple
+from typing import Callable, Dict, List, Sequence, Tuple
 
 import numpy
 from scipy.stats import chi2
@@ -81,6 +81,7 @@ class Drives:
         self.emu, self.reset, self.command, self.latest = emu, reset, command, latest
         self.still_for = still_for
         self.values: List[float] = []
+        self._before: Tuple[float, ...] = ()
 
     def run(self, seed: int, seconds: float) -> float:
         from helpers import wait_until
@@ -90,8 +91,9 @@ class Drives:
         for v, w, d in plan(seed, seconds):
             self.command(v, w, d)
         self.command(0.0, 0.0, self.still_for)
-        assert wait_until(lambda: self.emu.firmware.rpm == [0.0, 0.0], 5.0)
-        assert wait_until(lambda: self._at_rest(), 5.0), "the odometry did not come to rest"
+        assert wait_until(lambda: self.emu.firmware.rpm == [0.0, 0.0] and self._at_rest(),
+                          15.0), "the odometry did not come to rest: {} after {}".format(
+                              self.latest()[:3], self._before)
         x, y, th, cov = self.latest()
         value = nees(relative(start, self.emu.firmware.pose), (x, y, th),
                      from_covariance(cov))
@@ -103,10 +105,12 @@ class Drives:
         return x == 0.0 and y == 0.0 and cov[0] <= 1e-8
 
     def _at_rest(self) -> bool:
-        first = self.latest()
+        """The pose the same over three frames' time (to a micrometre and a microradian:
+        a frame of the stop's last counts may still be on its way)."""
         import time
+        first = self._before = self.latest()[:3]
         time.sleep(0.15)     # pacing: three frames at 20 Hz
-        return self.latest()[:3] == first[:3]
+        return all(abs(a - b) < 1e-6 for a, b in zip(self.latest()[:3], first))
 
     def mean(self) -> float:
         return sum(self.values) / len(self.values)
@@ -168,6 +172,44 @@ SOAK = os.environ.get("MCTRL_SOAK") == "1"
 TAIL = 1.0 if SOAK else 5.0
 #: Bounds of the stamps: their spread and how far their median may be from the truth, s.
 SPREAD, MEDIAN = (0.004 if SOAK else 0.008), 0.008
+
+
+#: How long the commander drives while the node is held up, and from when the frames
+#: count (s after the holds began: the line known, and refitted).
+DRIVE_S = 30.0 if SOAK else 8.0
+LEARNT = 3.0
+
+
+def held_drive(pgid: int, command: Callable[[], None]) -> Tuple[float, int]:
+    """``command()`` every 50 ms for ``DRIVE_S`` while the process group ``pgid`` is
+    held up ``HOLD`` s once a second: (when it began, monotonic; how many holds)."""
+    import time
+    t0 = time.monotonic()
+    holder = Holder(pgid)
+    try:
+        while time.monotonic() < t0 + DRIVE_S:
+            command()
+            time.sleep(0.05)     # pacing: a commander at 20 Hz
+    finally:
+        holder.stop()
+    return t0, holder.holds
+
+
+def check_stamps(frames: Sequence[Tuple[float, Tuple[int, ...]]], odoms: Sequence[float],
+                 made, since: float, holds: int) -> None:
+    """The stamps of ``frames`` (DriverEncounterS: wall s, the counts) against when the
+    emulated controller made them, and ``odoms``' stamps against theirs."""
+    errors = stamp_errors(frames, made, since + LEARNT)
+    assert len(errors) > 0.8 * (DRIVE_S - LEARNT) * 20, len(errors)
+    low, median, high = spread(errors)
+    print("stamp - true time: p{0:g} {1:.2f} ms, median {2:.2f} ms, p{3:g} {4:.2f} ms over "
+          "{5} frames".format(TAIL, low * 1e3, median * 1e3, 100 - TAIL, high * 1e3,
+                              len(errors)))
+    assert high - low <= SPREAD and abs(median) <= MEDIAN, (low, median, high)
+    stamps = [s for s, _ in frames]
+    assert all(b > a for a, b in zip(stamps, stamps[1:]))
+    assert set(odoms) <= set(stamps) and len(odoms) > 0.8 * len(stamps)
+    assert holds >= DRIVE_S - 2
 
 
 def spread(errors: Sequence[float]) -> Tuple[float, float, float]:

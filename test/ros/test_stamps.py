@@ -1,22 +1,16 @@
-"""Each frame stamped with the time the controller sent it, on ROS 1: behind a USB
-adapter with a 16 ms latency timer and with the node held up 0.15 s every second, the
-stamps less the frames' true times spread over 4 ms at most (p1 to p99 under make soak,
-p5 to p95 in make test), their median within 8 ms, strictly increasing, and odom's stamp
-its frame's."""
+"""Each frame stamped with the time the controller sent it, on ROS 1, behind a USB
+adapter with a 16 ms latency timer and with the node held up 0.15 s every second
+(the bounds: ``honesty.check_stamps``)."""
 from __future__ import annotations
 
 import os
-import time
 from typing import List, Tuple
 
 from helpers import wait_until
-from honesty import ADAPTER, MEDIAN, SOAK, SPREAD, TAIL, Holder, spread, stamp_errors
+from honesty import ADAPTER, check_stamps, held_drive
 from mctrl_node.sim import emulator, harness
 from processes import NodeProcess, up
 from ros_messages import cmd
-
-DRIVE_S = 30.0 if SOAK else 8.0
-LEARNT = 3.0         # s after the start: the line is known (1 s) and refitted
 
 
 def test_stamps_are_the_controllers_not_the_readers(rosclient, roscore, tmp_path,
@@ -35,30 +29,14 @@ def test_stamps_are_the_controllers_not_the_readers(rosclient, roscore, tmp_path
                 queue_size=1000),
             rosclient.Subscriber("/odom", Odometry, lambda m: odoms.append(
                 m.header.stamp.to_sec()), queue_size=1000)]
-    holder = None
     try:
         up(node, emu, ctrl)
         assert wait_until(lambda: len(frames) > 5 and len(odoms) > 5, 20.0), node.log()
-        t0 = time.monotonic()
-        holder = Holder(os.getpgid(node.proc.pid))
-        end = t0 + DRIVE_S
-        while time.monotonic() < end:
-            cmd(ctrl, (100, 300), (101, 300))
-            time.sleep(0.05)     # pacing: a commander at 20 Hz
+        t0, holds = held_drive(os.getpgid(node.proc.pid),
+                               lambda: cmd(ctrl, (100, 300), (101, 300)))
     finally:
-        if holder is not None:
-            holder.stop()
         for sub in subs:
             sub.unregister()
         node.stop()
         emu.stop()
-    errors = stamp_errors(frames, emu.made, t0 + LEARNT)
-    assert len(errors) > 0.8 * (DRIVE_S - LEARNT) * 20, len(errors)
-    p1, median, p99 = spread(errors)
-    print("stamp - true time: p{0:g} {1:.2f} ms, median {2:.2f} ms, p{3:g} {4:.2f} ms over "
-          "{5} frames".format(TAIL, p1 * 1e3, median * 1e3, 100 - TAIL, p99 * 1e3, len(errors)))
-    assert p99 - p1 <= SPREAD and abs(median) <= MEDIAN, (p1, median, p99)
-    stamps = [s for s, _ in frames]
-    assert all(b > a for a, b in zip(stamps, stamps[1:]))
-    assert set(odoms) <= set(stamps) and len(odoms) > 0.8 * len(stamps)
-    assert holder.holds >= DRIVE_S - 2
+    check_stamps(frames, odoms, emu.made, t0, holds)
