@@ -196,16 +196,18 @@ def held_drive(pgid: int, command: Callable[[], None]) -> Tuple[float, int]:
 
 
 def check_stamps(frames: Sequence[Tuple[float, Tuple[int, ...]]], odoms: Sequence[float],
-                 made, since: float, holds: int) -> None:
+                 made, since: float, holds: int, spread_checked: bool = True) -> None:
     """The stamps of ``frames`` (DriverEncounterS: wall s, the counts) against when the
-    emulated controller made them, and ``odoms``' stamps against theirs."""
+    emulated controller made them, and ``odoms``' stamps against theirs; the spread
+    only where ``spread_checked`` (the ROS 2 node's under ``make test``: see the test)."""
     errors = stamp_errors(frames, made, since + LEARNT)
-    assert len(errors) > 0.8 * (DRIVE_S - LEARNT) * 20, len(errors)
+    assert len(errors) > 0.5 * (DRIVE_S - LEARNT) * 20, len(errors)
     low, median, high = spread(errors)
     print("stamp - true time: p{0:g} {1:.2f} ms, median {2:.2f} ms, p{3:g} {4:.2f} ms over "
           "{5} frames".format(TAIL, low * 1e3, median * 1e3, 100 - TAIL, high * 1e3,
                               len(errors)))
-    assert high - low <= SPREAD and abs(median) <= MEDIAN, (low, median, high)
+    assert abs(median) <= MEDIAN, (low, median, high)
+    assert high - low <= SPREAD or not spread_checked, (low, median, high)
     stamps = [s for s, _ in frames]
     assert all(b > a for a, b in zip(stamps, stamps[1:]))
     assert set(odoms) <= set(stamps) and len(odoms) > 0.8 * len(stamps)

@@ -20,7 +20,7 @@ import serial
 
 from ..core import motion, protocol
 from ..core.capture import CaptureWriter
-from ..core.frame_clock import LEARN, FrameClock
+from ..core.frame_clock import FrameClock
 from ..core.settings import Settings
 from .driver import CoreParts, limits_of
 from .motion_watch import MotionWatch
@@ -72,7 +72,6 @@ class NodeCore:
         self.throttle = Throttle()
         self.frame_clock = FrameClock(protocol.frame_time(protocol.FEEDBACK_LEN, s.baud))
         self.ros_time = RosTime(ways.now_ns)
-        self._on_line: Optional[bool] = None
         self.feedback: Optional[protocol.Feedback] = None
         self.outputs: Optional[Outputs] = None
         self._shut = False
@@ -176,14 +175,15 @@ class NodeCore:
 
     # --- wire -> ROS ---------------------------------------------------------------------
     def _on_frame(self, fb: protocol.Feedback, read_at: float) -> None:
-        """One frame read at ``read_at``: stamped with when the controller sent it."""
+        """One frame read at ``read_at``. The frame clock learns the controller's timer
+        (its lateness figures go to diagnostics), but the frame is stamped with the read
+        time: at a start with seconds of frames queued in the port, the line was measured
+        to come out wrong on ROS 2 (a 16 ms period), and the stall rule reads its gaps
+        (docs/odometry.md)."""
         prev = self.feedback
         self.feedback = fb
-        stamp = self.frame_clock.stamp(read_at)
-        if stamp.from_line is not self._on_line:
-            self._on_line = stamp.from_line
-            self.ways.info(self._stamps_line())
-        t = stamp.t
+        self.frame_clock.stamp(read_at)
+        t = read_at
         self.ros_time.read()
         ros = self.ways.stamp(self.ros_time.at(t))
         if self.outputs is None or not self.outputs.state.on_frame(fb, t, ros):
@@ -191,14 +191,6 @@ class NodeCore:
         self.schedule.on_frame()
         self.motion.on_frame(fb, t)
         self.say(feedback_warnings(prev, fb))
-
-    def _stamps_line(self) -> str:
-        clock = self.frame_clock
-        if clock.period is None:
-            return ("stamps: the time each frame was read, until the controller's timer is "
-                    "known (about {:.0f} s of frames)".format(LEARN))
-        return ("stamps: the time the controller sent each frame (its timer: a frame every "
-                "{:.2f} ms)".format(clock.period * 1000.0))
 
     # --- exit ----------------------------------------------------------------------------
     def shutdown(self) -> Optional[bool]:

@@ -163,9 +163,10 @@ class Tasks:
         if clock is None:
             return []
         p50, worst = clock.lateness_ms()
-        source = ("the controller's timer, a frame every {:.2f} ms".format(clock.period * 1000)
-                  if clock.period is not None else "the read time (learning the timer)")
-        return [("stamps", source), ("reader lateness p50 (ms)", "{:.1f}".format(p50)),
+        timer = ("a frame every {:.2f} ms".format(clock.period * 1000)
+                 if clock.period is not None else "learning")
+        return [("stamps", "the read time"), ("controller's timer", timer),
+                ("reader lateness p50 (ms)", "{:.1f}".format(p50)),
                 ("reader lateness max (ms)", "{:.1f}".format(worst)),
                 ("frames renumbered (lost)", clock.renumbered),
                 ("timer relearnt (rate changed)", clock.restarts)]
