@@ -11,6 +11,7 @@ import yaml
 from helpers import ROOT
 from mctrl_node.common.parameters import file_parameters
 from mctrl_node.tools import mctrl_tool
+from mctrl_node.tools.cli import ToolError, settings_of
 from mctrl_node.tools.params_file import ParamsError, ParamsFile, show
 
 TWO_ROBOTS = """\
@@ -159,8 +160,13 @@ def test_parameters_are_taken_anywhere_on_the_line() -> None:
                                     "--umbmark", "--runs", "2"])
     assert vars(after) == vars(before)
     assert after.set == ["wheel_separation_multiplier:=1.25"] and after.umbmark
-    with pytest.raises(SystemExit):
-        mctrl_tool.parse_args(["calibrate", "/dev/x", "--umbmark", "stray"])
+    try:                # argparse before 3.12 refuses it; 3.13 takes it as a positional
+        stray = mctrl_tool.parse_args(["calibrate", "/dev/x", "--umbmark", "stray"])
+    except SystemExit:
+        pass
+    else:
+        with pytest.raises(ToolError, match="expected NAME:=VALUE"):
+            settings_of(stray)
     with pytest.raises(SystemExit):
         mctrl_tool.parse_args(["stop", "/dev/x", "gear_ratio:=3"])     # takes no parameters
     panel = mctrl_tool.parse_args(["panel", "/dev/x", "--baud", "9600", "swap_sides:=true"])
