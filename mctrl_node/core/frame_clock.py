@@ -149,7 +149,8 @@ class FrameClock:
         late = sent_by - line
         self.lateness.append(late)
         self._recent.append(late)
-        if len(self._recent) == LOSS_WINDOW and min(self._recent) > self.period / 2.0:
+        half = self.period / 2.0        # min() only when this frame could be one of them
+        if late > half and len(self._recent) == LOSS_WINDOW and min(self._recent) > half:
             self._renumber(int(round(min(self._recent) / self.period)))
             line = self.phase + self._k * self.period
         if sent_by - self._fitted_at >= REFIT:
