@@ -7,7 +7,7 @@ import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
-from typing import Dict, Set
+from typing import Dict, List, Optional, Set
 
 import pytest
 
@@ -124,6 +124,78 @@ def test_every_runtime_import_is_declared_for_its_generation() -> None:
                and not gens <= have.get(ROSDEP_KEYS.get(m, m), set())]
     assert not missing, missing
     assert {"rospy", "rclpy", "numpy", "ruamel"} <= set(third_party_imports())  # it looked
+
+
+def package_module(parts: List[str]) -> Optional[str]:
+    """The file of mctrl_node module PARTS (a package's __init__), or None."""
+    base = os.path.join(ROOT, *parts)
+    for path in (base + ".py", os.path.join(base, "__init__.py")):
+        if os.path.isfile(path):
+            return path
+    return None
+
+
+def top_level_names(path: str) -> Set[str]:
+    """The names a module binds at its top level (defs, classes, assignments, imports)."""
+    names: Set[str] = set()
+    for node in ast.parse(open(path, encoding="utf-8").read()).body:
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            names.add(node.name)
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            names.update((a.asname or a.name).split(".")[0] for a in node.names)
+        elif isinstance(node, (ast.Assign, ast.AnnAssign)):
+            for target in (node.targets if isinstance(node, ast.Assign) else [node.target]):
+                names.update(n.id for n in ast.walk(target) if isinstance(n, ast.Name))
+    return names
+
+
+def broken_package_imports() -> List[str]:
+    """Each import of a mctrl_node module (function level too: the lazy ones run only
+    when a command does) that names a module or a name the tree does not have."""
+    bad = []
+    for folder, _, files in os.walk(os.path.join(ROOT, "mctrl_node")):
+        here = os.path.relpath(folder, ROOT).split(os.sep)
+        for name in (n for n in files if n.endswith(".py")):
+            path = os.path.join(folder, name)
+            for node in ast.walk(ast.parse(open(path, encoding="utf-8").read())):
+                if not isinstance(node, ast.ImportFrom):
+                    continue
+                if node.level:
+                    module = here[:len(here) - node.level + 1] + (node.module or "").split(".")
+                elif (node.module or "").split(".")[0] == "mctrl_node":
+                    module = (node.module or "").split(".")
+                else:
+                    continue
+                module = [m for m in module if m]
+                where = "{}:{}".format(os.path.relpath(path, ROOT), node.lineno)
+                target = package_module(module)
+                if target is None:
+                    bad.append("{} imports {}, which does not exist".format(
+                        where, ".".join(module)))
+                    continue
+                for alias in node.names:
+                    if (alias.name not in top_level_names(target)
+                            and package_module(module + [alias.name]) is None):
+                        bad.append("{}: {} has no {}".format(where, ".".join(module), alias.name))
+    return bad
+
+
+def test_every_import_of_the_package_names_what_is_there() -> None:
+    assert not broken_package_imports()
+
+
+def test_the_import_check_sees_a_lazy_import_of_a_module_that_moved(tmp_path) -> None:
+    stray = os.path.join(ROOT, "mctrl_node", "ros2_io", "_stray_import_probe.py")
+    with open(stray, "w", encoding="utf-8") as f:
+        f.write("def client():\n    from .qos import COMMAND\n"
+                "    from ..core.chassis import NO_SUCH_FACT\n")
+    try:
+        found = broken_package_imports()
+    finally:
+        os.remove(stray)
+    assert any("_stray_import_probe.py:2 imports mctrl_node.ros2_io.qos" in b for b in found)
+    assert any("_stray_import_probe.py:3: mctrl_node.core.chassis has no NO_SUCH_FACT" in b
+               for b in found)
 
 
 def test_missing_dgvmsg_link_gives_a_clear_cmake_error(tmp_path) -> None:

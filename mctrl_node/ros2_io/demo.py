@@ -57,7 +57,7 @@ class Ros2:
 
         from dgvmsg.msg import EncounterV
 
-        from .qos import COMMAND, STATE
+        from ..ros2.qos import COMMAND, STATE
         rclpy.init()
         node = rclpy.create_node("mctrl_demo")
         from dgvmsg.msg import DriverVelocity
