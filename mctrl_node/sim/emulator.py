@@ -23,6 +23,11 @@ from .truth import MANUAL, Truth
 
 #: Physics step while waiting for bytes, s.
 TICK = 0.005
+#: Woken up to this late (s), the thread still makes every frame the controller's
+#: timer made meanwhile, each with its own time, and sends them late: to the node, a
+#: slow line, as a real controller's timer does not miss. Later (unplugged, the test
+#: process stopped) the timer's missed frames are skipped, its phase kept.
+CATCH_UP = 1.0
 
 
 class Received(NamedTuple):
@@ -243,7 +248,9 @@ class Emulator:
         if not self.faults.silent:
             self._send_feedback(made)
         period = self.period
-        return due + period if due + period > now else now + period
+        if now - due <= CATCH_UP:
+            return due + period
+        return due + period * math.ceil((now - due) / period)
 
     def _receive(self, data: bytes) -> None:
         now = self._clock()
