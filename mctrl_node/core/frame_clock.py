@@ -22,15 +22,17 @@ from typing import Deque, List, NamedTuple, Optional, Sequence, Tuple
 Point = Tuple[float, float]
 
 #: Frames read for this long before the line is trusted, s.
-LEARN = 1.0
+LEARN = 2.0
 #: The line is fitted again from this many frames' worth of time, s.
 WINDOW = 5.0
 #: ... this often, s.
 REFIT = 0.5
 #: The line goes through the lowest of the frames of this last stretch, s.
 PHASE_WINDOW = 4.0
-#: A fitted period this far (share) from the one in use: the controller's rate changed.
-RATE_CHANGED = 0.02
+#: A fitted period this far (share) from the one in use: the controller's rate changed
+#: (20 to 50 Hz, say). Closer is the same rate better measured: a second's frames behind
+#: a 16 ms latency timer give the period to a few per cent at 20 Hz.
+RATE_CHANGED = 0.1
 #: Frames whose lateness is looked at for a lost frame: the earliest of them must be
 #: more than half a period late for the numbering to move on.
 LOSS_WINDOW = 20
@@ -139,8 +141,7 @@ class FrameClock:
         while self._points[-1][1] - self._points[0][1] > WINDOW:
             self._points.popleft()
         if self.period is None:
-            if sent_by - self._points[0][1] >= LEARN:
-                self._fit(sent_by)
+            self._learn(sent_by)
             return self._strictly(read_at, False)
         line = self.phase + self._k * self.period
         if line > sent_by:                         # never early: the line is too late
@@ -169,6 +170,27 @@ class FrameClock:
         self._points = collections.deque((k + lost, t) for k, t in self._points
                                          if k > self._k - lost - LOSS_WINDOW)
         self._recent.clear()
+
+    def _learn(self, now: float) -> None:
+        """The line from the last ``LEARN`` s of frames, once it holds over all of them:
+        frames that were queued in the port before it was opened (or a reader catching
+        up after a reconnect) arrive late at the start of the stretch, so a line fitted
+        across them does not touch its first third; the stretch moves on until it does."""
+        points = self._points
+        while len(points) > 1 and now - points[1][1] >= LEARN:
+            points.popleft()
+        if now - points[0][1] < LEARN:
+            return
+        period = long_chord(list(points))
+        if period is None:
+            return
+        line = [(t, t - period * k) for k, t in points]     # (arrival, its line's phase)
+        phase = min(at0 for _, at0 in line)
+        first = min(at0 for t, at0 in line if t <= points[0][1] + LEARN / 3.0)
+        last = min(at0 for t, at0 in line if t >= now - LEARN / 3.0)
+        if max(first, last) - phase <= period / 2.0:
+            # through the lowest of the last third: where the next frames are
+            self.period, self.phase, self._fitted_at = period, last, now
 
     def _fit(self, now: float) -> None:
         """The line again from the window's frames; a changed rate starts learning."""
