@@ -196,10 +196,9 @@ def held_drive(pgid: int, command: Callable[[], None]) -> Tuple[float, int]:
 
 
 def check_stamps(frames: Sequence[Tuple[float, Tuple[int, ...]]], odoms: Sequence[float],
-                 made, since: float, holds: int, spread_checked: bool = True) -> None:
+                 made, since: float, holds: int) -> None:
     """The stamps of ``frames`` (DriverEncounterS: wall s, the counts) against when the
-    emulated controller made them, and ``odoms``' stamps against theirs; the spread
-    only where ``spread_checked`` (the ROS 2 node's under ``make test``: see the test)."""
+    emulated controller made them, and ``odoms``' stamps against theirs."""
     errors = stamp_errors(frames, made, since + LEARNT)
     assert len(errors) > 0.5 * (DRIVE_S - LEARNT) * 20, len(errors)
     low, median, high = spread(errors)
@@ -207,10 +206,14 @@ def check_stamps(frames: Sequence[Tuple[float, Tuple[int, ...]]], odoms: Sequenc
           "{5} frames".format(TAIL, low * 1e3, median * 1e3, 100 - TAIL, high * 1e3,
                               len(errors)))
     assert abs(median) <= MEDIAN, (low, median, high)
-    assert high - low <= SPREAD or not spread_checked, (low, median, high)
+    assert high - low <= SPREAD, (low, median, high)
     stamps = [s for s, _ in frames]
     assert all(b > a for a, b in zip(stamps, stamps[1:]))
-    assert set(odoms) <= set(stamps) and len(odoms) > 0.8 * len(stamps)
+    # odom's stamps are its frames': those of the frames both subscriptions saw (one
+    # connects, and is unregistered, before the other)
+    both = [o for o in odoms if stamps[0] <= o <= stamps[-1]]
+    assert set(both) <= set(stamps), sorted(set(both) - set(stamps))[:5]
+    assert len(both) > 0.8 * len(stamps), (len(both), len(stamps))
     assert holds >= DRIVE_S - 2
 
 

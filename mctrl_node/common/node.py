@@ -20,7 +20,7 @@ import serial
 
 from ..core import motion, protocol
 from ..core.capture import CaptureWriter
-from ..core.frame_clock import FrameClock
+from ..core.frame_clock import LEARN, FrameClock
 from ..core.settings import Settings
 from .driver import CoreParts, limits_of
 from .motion_watch import MotionWatch
@@ -71,6 +71,7 @@ class NodeCore:
         self.intake, self.odometry = c.intake, c.odometry
         self.throttle = Throttle()
         self.frame_clock = FrameClock(protocol.frame_time(protocol.FEEDBACK_LEN, s.baud))
+        self._from_line: Optional[bool] = None     # what the last frame's stamp was
         self.ros_time = RosTime(ways.now_ns)
         self.feedback: Optional[protocol.Feedback] = None
         self.outputs: Optional[Outputs] = None
@@ -175,15 +176,16 @@ class NodeCore:
 
     # --- wire -> ROS ---------------------------------------------------------------------
     def _on_frame(self, fb: protocol.Feedback, read_at: float) -> None:
-        """One frame read at ``read_at``. The frame clock learns the controller's timer
-        (its lateness figures go to diagnostics), but the frame is stamped with the read
-        time: at a start with seconds of frames queued in the port, the line was measured
-        to come out wrong on ROS 2 (a 16 ms period), and the stall rule reads its gaps
-        (docs/odometry.md)."""
+        """One frame read at ``read_at``, stamped with when the controller sent it (the
+        frame clock's line; the read time until it is learnt): the odometry, the stall
+        rule and every message of the frame use that time."""
         prev = self.feedback
         self.feedback = fb
-        self.frame_clock.stamp(read_at)
-        t = read_at
+        stamp = self.frame_clock.stamp(read_at)
+        if stamp.from_line != self._from_line:
+            self._from_line = stamp.from_line
+            self.ways.info(stamp_source(stamp.from_line, self.frame_clock))
+        t = stamp.t
         self.ros_time.read()
         ros = self.ways.stamp(self.ros_time.at(t))
         if self.outputs is None or not self.outputs.state.on_frame(fb, t, ros):
@@ -202,6 +204,15 @@ class NodeCore:
         sent = self.parts.close()
         self.schedule.stop()
         return sent
+
+
+def stamp_source(from_line: bool, clock: FrameClock) -> str:
+    """What the stamps are from now on, said when that changes."""
+    if from_line and clock.period is not None:
+        return ("stamps: the controller's timer (a frame every {:.2f} ms, learnt from the "
+                "arrivals)".format(clock.period * 1000.0))
+    return ("stamps: the time each frame was read, until the controller's timer is "
+            "learnt (about {:g} s of frames)".format(LEARN))
 
 
 #: The last line a node says, after its stop frame.

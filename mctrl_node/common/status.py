@@ -165,7 +165,8 @@ class Tasks:
         p50, worst = clock.lateness_ms()
         timer = ("a frame every {:.2f} ms".format(clock.period * 1000)
                  if clock.period is not None else "learning")
-        return [("stamps", "the read time"), ("controller's timer", timer),
+        source = "the controller's timer" if clock.known else "the read time (learning)"
+        return [("stamps", source), ("controller's timer", timer),
                 ("reader lateness p50 (ms)", "{:.1f}".format(p50)),
                 ("reader lateness max (ms)", "{:.1f}".format(worst)),
                 ("frames renumbered (lost)", clock.renumbered),

@@ -6,8 +6,6 @@ from __future__ import annotations
 import os
 from typing import List, Tuple
 
-import pytest
-
 from helpers import wait_until
 from honesty import ADAPTER, check_stamps, held_drive
 from mctrl_node.sim import emulator, harness
@@ -15,9 +13,6 @@ from processes import NodeProcess, up
 from ros_messages import cmd
 
 
-@pytest.mark.skip(reason="the node stamps with the read time: the frame clock's line "
-                  "is not used until it learns the timer right after a start with frames "
-                  "queued (docs/odometry.md)")
 def test_stamps_are_the_controllers_not_the_readers(rosclient, roscore, tmp_path,
                                                      ctrl) -> None:
     from nav_msgs.msg import Odometry

@@ -6,10 +6,8 @@ from __future__ import annotations
 import os
 from typing import List, Tuple
 
-import pytest
-
 from helpers import wait_until
-from honesty import ADAPTER, SOAK, check_stamps, held_drive
+from honesty import ADAPTER, check_stamps, held_drive
 from mctrl_node.sim import emulator
 from processes import up
 from ros2_helpers import command_publisher
@@ -20,9 +18,6 @@ def seconds(stamp) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
-@pytest.mark.skip(reason="the node stamps with the read time: the frame clock's line "
-                  "is not used until it learns the timer right after a start with frames "
-                  "queued (docs/odometry.md)")
 def test_stamps_are_the_controllers_not_the_readers(rcl, tmp_path, start_node2) -> None:
     from nav_msgs.msg import Odometry
 
@@ -45,7 +40,4 @@ def test_stamps_are_the_controllers_not_the_readers(rcl, tmp_path, start_node2) 
         for sub in subs:
             rcl.node.destroy_subscription(sub)
         emu.stop()
-    # The spread is asserted by make soak only: in make test's conditions this node's
-    # p5 was measured up to 0.12 s early in some runs (the ROS 1 node's is asserted in
-    # both); why is open (docs/odometry.md).
-    check_stamps(frames, odoms, emu.made, t0, holds, spread_checked=SOAK)
+    check_stamps(frames, odoms, emu.made, t0, holds)
