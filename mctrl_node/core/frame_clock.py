@@ -33,8 +33,9 @@ PHASE_WINDOW = 4.0
 #: (20 to 50 Hz, say). Closer is the same rate better measured: a second's frames behind
 #: a 16 ms latency timer give the period to a few per cent at 20 Hz.
 RATE_CHANGED = 0.1
-#: Frames whose lateness is looked at for a lost frame: the earliest of them must be
-#: more than half a period late for the numbering to move on.
+#: Reads whose lateness is looked at for a lost frame: the least late frame of each
+#: (its last) must be more than half a period late for the numbering to move on. Reads,
+#: not frames: a host held up 0.15 s reads 30 frames at once at 200 Hz, each late.
 LOSS_WINDOW = 20
 #: How many frames' lateness the diagnostics' figures are taken over.
 LATENESS_KEPT = 200
@@ -126,6 +127,7 @@ class FrameClock:
         self._k = -1
         self._points: Deque[Point] = collections.deque()
         self._recent: Deque[float] = collections.deque(maxlen=LOSS_WINDOW)
+        self._read_at = float("nan")
         self._fitted_at = 0.0
         self._last = float("-inf")
 
@@ -149,7 +151,11 @@ class FrameClock:
             line = sent_by
         late = sent_by - line
         self.lateness.append(late)
-        self._recent.append(late)
+        if read_at == self._read_at:    # the same read: its last frame is the least late
+            self._recent[-1] = late
+        else:
+            self._recent.append(late)
+        self._read_at = read_at
         half = self.period / 2.0        # min() only when this frame could be one of them
         if late > half and len(self._recent) == LOSS_WINDOW and min(self._recent) > half:
             self._renumber(int(round(min(self._recent) / self.period)))

@@ -89,15 +89,17 @@ def spread(values: Sequence[float]) -> Tuple[float, float, float]:
 
 
 @pytest.mark.parametrize("line", [
-    Line(), Line(period=0.01), Line(period=0.02, hold=0.0), Line(latency=0.0, hold=0.0),
-    Line(period=0.05 * (1 + 80e-6)),
-], ids=["20Hz", "100Hz", "50Hz-no-hold", "direct", "80ppm"])
+    Line(), Line(period=0.01), Line(period=0.005), Line(period=0.02, hold=0.0),
+    Line(latency=0.0, hold=0.0), Line(period=0.05 * (1 + 80e-6)),
+], ids=["20Hz", "100Hz", "200Hz", "50Hz-no-hold", "direct", "80ppm"])
 def test_the_stamps_are_the_controllers_time_behind_an_adapter_and_a_held_host(line) -> None:
     sent = sent_times(line)
     reads = arrivals(line, sent)
-    stamped = stamps(FrameClock(WIRE), reads)
+    clock = FrameClock(WIRE)
+    stamped = stamps(clock, reads)
     errs = errors(sent, stamped)
     assert within_bounds(errs), spread(errs)
+    assert clock.renumbered == 0 and clock.restarts == 0  # a held host's burst lost nothing
     # the read time was far worse: the test can tell
     late = spread([r - s for s, r in zip(sent, reads)])
     assert late[2] - late[0] > 0.01 or not line.hold
