@@ -23,10 +23,14 @@ Point = Tuple[float, float]
 
 #: Frames read for this long before the line is trusted, s.
 LEARN = 2.0
+#: While learning, a line is tried this often, s (each try costs what 400 frames' stamps
+#: do at 200 Hz: tried every frame, it was most of the node's CPU after a rate change).
+LEARN_STEP = 0.25
 #: The line is fitted again from this many frames' worth of time, s.
 WINDOW = 5.0
-#: ... this often, s.
-REFIT = 0.5
+#: ... this often, s: the clocks drift by parts per million, and a refit costs what
+#: the window's frames' stamps do.
+REFIT = 2.0
 #: The line goes through the lowest of the frames of this last stretch, s.
 PHASE_WINDOW = 4.0
 #: A fitted period this far (share) from the one in use: the controller's rate changed
@@ -83,14 +87,19 @@ def on_time(points: Sequence[Point], late: float, quantum: float) -> List[bool]:
     return [at0 + slope * t - y <= room for t, y in points]
 
 
-def long_chord(points: Sequence[Point]) -> Optional[float]:
+def long_chord(points: Sequence[Point], near: Optional[float] = None) -> Optional[float]:
     """The slope of the line under ``points`` (frame number, arrival) over the longest
     baseline: through the lowest point of each half of them, the lowest judged along
-    the hull's edge across the middle; None when there is no such edge."""
-    edge = middle_edge(points, upper=False)
-    if edge is None or edge[0] <= 0.0:
+    ``near`` (by default the hull's edge across the middle); None when there is no
+    such edge or too few points."""
+    if near is None:
+        edge = middle_edge(points, upper=False)
+        if edge is None or edge[0] <= 0.0:
+            return None
+        near = edge[0]
+    slope, half = near, len(points) // 2
+    if half == 0:
         return None
-    slope, half = edge[0], len(points) // 2
     for _ in range(CHORD_ROUNDS):
         a = min(points[:half], key=lambda pt: pt[1] - slope * pt[0])
         b = min(points[half:], key=lambda pt: pt[1] - slope * pt[0])
@@ -185,8 +194,9 @@ class FrameClock:
         points = self._points
         while len(points) > 1 and now - points[1][1] >= LEARN:
             points.popleft()
-        if now - points[0][1] < LEARN:
+        if now - points[0][1] < LEARN or now - self._fitted_at < LEARN_STEP:
             return
+        self._fitted_at = now
         period = long_chord(list(points))
         if period is None:
             return
@@ -196,13 +206,13 @@ class FrameClock:
         last = min(at0 for t, at0 in line if t >= now - LEARN / 3.0)
         if max(first, last) - phase <= period / 2.0:
             # through the lowest of the last third: where the next frames are
-            self.period, self.phase, self._fitted_at = period, last, now
+            self.period, self.phase = period, last
 
     def _fit(self, now: float) -> None:
         """The line again from the window's frames; a changed rate starts learning."""
         self._fitted_at = now
         points = list(self._points)
-        period = long_chord(points)
+        period = long_chord(points, self.period)    # no hull: the line is near
         if period is None:
             return
         # through the lowest of the last frames: a slope a little off moves the line

@@ -9,7 +9,7 @@ from typing import List, NamedTuple, Sequence, Tuple
 
 import pytest
 
-from mctrl_node.core.frame_clock import LEARN, LOSS_WINDOW, FrameClock
+from mctrl_node.core.frame_clock import LEARN, LOSS_WINDOW, WINDOW, FrameClock
 
 #: 14 bytes at 115200 baud, 10 bits a byte.
 WIRE = 14 * 10 / 115200.0
@@ -62,8 +62,7 @@ def stamps(clock: FrameClock, reads: Sequence[float]) -> List[Tuple[float, bool]
 
 
 #: The frames judged are those sent this long after the first stamped from the line (s):
-#: the line refitted once over more frames, and the stamps caught up with the last read
-#: time (they stay strictly increasing).
+#: the stamps caught up with the last read time (they stay strictly increasing).
 SETTLED = 1.0
 #: The stamps' spread (p1 to p99) and median's distance from the truth, s: the issue's.
 SPREAD, MEDIAN = 0.004, 0.008
@@ -159,3 +158,14 @@ def test_a_changed_rate_is_learnt_again() -> None:
     tail = [t - s for s, (t, from_line) in zip(sent, stamped)
             if from_line and s > b.start + 4.0]
     assert within_bounds(tail), spread(tail)
+
+
+def test_a_host_stopped_longer_than_the_window_goes_on_stamping() -> None:
+    line = Line(hold=0.0)
+    sent = sent_times(line)
+    reads = arrivals(line, sent)
+    clock = FrameClock(WIRE)
+    stamps(clock, reads)
+    after = [r + WINDOW + 3.0 for r in reads[-5:]]      # suspended, then all at once
+    later = stamps(clock, after + [after[-1] + line.period * k for k in range(1, 60)])
+    assert all(b[0] > a[0] for a, b in zip(later, later[1:]))
