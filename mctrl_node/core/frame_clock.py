@@ -146,36 +146,39 @@ class FrameClock:
 
     def stamp(self, read_at: float) -> Stamp:
         """The time the controller sent the frame read at ``read_at``."""
-        self._k += 1
+        self._k = k = self._k + 1
         sent_by = read_at - self.wire_time        # the latest it can have been sent
-        self._points.append((float(self._k), sent_by))
-        while self._points[-1][1] - self._points[0][1] > WINDOW:
-            self._points.popleft()
-        if self.period is None:
+        points = self._points
+        points.append((float(k), sent_by))
+        while sent_by - points[0][1] > WINDOW:
+            points.popleft()
+        period = self.period
+        if period is None:
             self._learn(sent_by)
             return self._strictly(read_at, False)
-        line = self.phase + self._k * self.period
+        line = self.phase + k * period
         if line > sent_by:                         # never early: the line is too late
             self.phase -= line - sent_by
             line = sent_by
         late = sent_by - line
         self.lateness.append(late)
+        recent = self._recent
         if read_at == self._read_at:    # the same read: its last frame is the least late
-            self._recent[-1] = late
+            recent[-1] = late
         else:
-            self._recent.append(late)
-        self._read_at = read_at
-        half = self.period / 2.0        # min() only when this frame could be one of them
-        if late > half and len(self._recent) == LOSS_WINDOW and min(self._recent) > half:
-            self._renumber(int(round(min(self._recent) / self.period)))
-            line = self.phase + self._k * self.period
+            recent.append(late)
+            self._read_at = read_at
+        half = period / 2.0             # min() only when this frame could be one of them
+        if late > half and len(recent) == LOSS_WINDOW and min(recent) > half:
+            self._renumber(int(round(min(recent) / period)))
+            line = self.phase + self._k * period
         if sent_by - self._fitted_at >= REFIT:
             self._fit(sent_by)
         return self._strictly(line, True)
 
     def _strictly(self, t: float, from_line: bool) -> Stamp:
-        t = max(t, self._last + MIN_STEP)
-        self._last = t
+        last = self._last + MIN_STEP
+        self._last = t = t if t > last else last
         return Stamp(t, from_line)
 
     def _renumber(self, lost: int) -> None:
@@ -185,6 +188,7 @@ class FrameClock:
         self._points = collections.deque((k + lost, t) for k, t in self._points
                                          if k > self._k - lost - LOSS_WINDOW)
         self._recent.clear()
+        self._read_at = float("nan")     # the next frame starts a read of its own
 
     def _learn(self, now: float) -> None:
         """The line from the last ``LEARN`` s of frames, once it holds over all of them:

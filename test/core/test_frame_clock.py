@@ -169,3 +169,17 @@ def test_a_host_stopped_longer_than_the_window_goes_on_stamping() -> None:
     after = [r + WINDOW + 3.0 for r in reads[-5:]]      # suspended, then all at once
     later = stamps(clock, after + [after[-1] + line.period * k for k in range(1, 60)])
     assert all(b[0] > a[0] for a, b in zip(later, later[1:]))
+
+
+def test_a_frame_lost_in_a_burst_moves_the_numbering_on_inside_the_burst() -> None:
+    line = Line(period=0.005, hold=0.0)        # three frames a 16 ms read
+    sent = sent_times(line)
+    reads = arrivals(line, sent)
+    lost = len(sent) // 2
+    clock = FrameClock(WIRE)
+    stamped = stamps(clock, reads[:lost] + reads[lost + 1:])  # it raised in a burst
+    assert clock.renumbered == 1
+    kept = sent[:lost] + sent[lost + 1:]
+    after = [t - s for i, (s, (t, _)) in enumerate(zip(kept, stamped))
+             if i > lost + 4 * LOSS_WINDOW]
+    assert within_bounds(after), spread(after)
