@@ -50,31 +50,32 @@ ZERO = Block(FLOOR, 0.0, 0.0, FLOOR, 0.0, FLOOR)
 def propagated(c: Block, ds: float, dth: float, mid: float, dl: float, dr: float,
                track: float, model: ErrorModel) -> Block:
     """The covariance after one midpoint step: ``ds`` forward along ``mid``, ``dth``
-    turned, the sides travelling ``dl`` and ``dr`` on ``track``."""
+    turned, the sides travelling ``dl`` and ``dr`` on ``track``. (Unpacked into
+    locals: it runs for every frame.)"""
+    xx, xy, xt, yy, yt, tt = c
+    travel, turn = model
     sin, cos = math.sin(mid), math.cos(mid)
     p, q = -ds * sin, ds * cos                    # d(x, y) / d(yaw before the step)
-    xx = c.xx + 2.0 * p * c.xt + p * p * c.tt
-    xy = c.xy + p * c.yt + q * c.xt + p * q * c.tt
-    xt = c.xt + p * c.tt
-    yy = c.yy + 2.0 * q * c.yt + q * q * c.tt
-    yt = c.yt + q * c.tt
-    tt = c.tt
+    # the pose's own uncertainty carried through the step
+    xx += 2.0 * p * xt + p * p * tt
+    xy += p * yt + q * xt + p * q * tt
+    yy += 2.0 * q * yt + q * q * tt
+    xt += p * tt
+    yt += q * tt
     # each side's travel: d(x, y, yaw) / d(dr) and / d(dl)
     k = ds / (2.0 * track)
     xr, xl = 0.5 * cos - k * sin, 0.5 * cos + k * sin
     yr, yl = 0.5 * sin + k * cos, 0.5 * sin - k * cos
-    vr, vl = model.travel * abs(dr), model.travel * abs(dl)
-    xx += xr * xr * vr + xl * xl * vl
-    xy += xr * yr * vr + xl * yl * vl
-    xt += (xr * vr - xl * vl) / track
-    yy += yr * yr * vr + yl * yl * vl
-    yt += (yr * vr - yl * vl) / track
-    tt += (vr + vl) / (track * track)
+    vr, vl = travel * abs(dr), travel * abs(dl)
     # the heading's own slip: d(x, y, yaw) / d(yaw's error) = (p / 2, q / 2, 1)
-    vt = model.turn * abs(dth)
+    vt = turn * abs(dth)
     gx, gy = 0.5 * p, 0.5 * q
-    return Block(xx + gx * gx * vt, xy + gx * gy * vt, xt + gx * vt, yy + gy * gy * vt,
-                 yt + gy * vt, tt + vt)
+    return Block(xx + xr * xr * vr + xl * xl * vl + gx * gx * vt,
+                 xy + xr * yr * vr + xl * yl * vl + gx * gy * vt,
+                 xt + (xr * vr - xl * vl) / track + gx * vt,
+                 yy + yr * yr * vr + yl * yl * vl + gy * gy * vt,
+                 yt + (yr * vr - yl * vl) / track + gy * vt,
+                 tt + (vr + vl) / (track * track) + vt)
 
 
 def twist_variances(span: float, left: float, right: float, turned: float, track: float,

@@ -115,7 +115,8 @@ class Odometry:
         self.x += ds * math.cos(mid)
         self.y += ds * math.sin(mid)
         self.theta = math.atan2(math.sin(self.theta + dth), math.cos(self.theta + dth))
-        self.cov = propagated(self.cov, ds, dth, mid, dl, dr, track, self.model)
+        if dl or dr:                    # standing: nothing grows
+            self.cov = propagated(self.cov, ds, dth, mid, dl, dr, track, self.model)
         self._travel += ds
         self._heading += dth
         self._left += abs(dl)
