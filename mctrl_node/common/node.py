@@ -43,6 +43,9 @@ class Ways(NamedTuple):
     #: A message stamp of the generation for the ROS clock's ns.
     stamp: Callable[[int], Any]
     voice: motion.Voice = motion.DEFAULT_VOICE
+    #: Whether the ROS clock is the wall clock now (no sim time): stamps are then the
+    #: wall time less the frame's age, with no readings kept.
+    wall: Callable[[], bool] = lambda: False
 
 
 class Outputs(NamedTuple):
@@ -72,7 +75,7 @@ class NodeCore:
         self.throttle = Throttle()
         self.frame_clock = FrameClock(protocol.frame_time(protocol.FEEDBACK_LEN, s.baud))
         self._from_line: Optional[bool] = None     # what the last frame's stamp was
-        self.ros_time = RosTime(ways.now_ns)
+        self.ros_time = RosTime(ways.now_ns, wall=ways.wall)
         self.feedback: Optional[protocol.Feedback] = None
         self.outputs: Optional[Outputs] = None
         self._shut = False
@@ -186,8 +189,7 @@ class NodeCore:
             self._from_line = stamp.from_line
             self.ways.info(stamp_source(stamp.from_line, self.frame_clock))
         t = stamp.t
-        self.ros_time.read()
-        ros = self.ways.stamp(self.ros_time.at(t))
+        ros = self.ways.stamp(self.ros_time.now_at(t))
         if self.outputs is None or not self.outputs.state.on_frame(fb, t, ros):
             return                      # not attached yet, or ROS is shutting down
         self.schedule.on_frame()

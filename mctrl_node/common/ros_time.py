@@ -25,10 +25,22 @@ class RosTime:
     ``read()`` takes."""
 
     def __init__(self, now_ns: Callable[[], int],
-                 monotonic: Callable[[], float] = time.monotonic) -> None:
+                 monotonic: Callable[[], float] = time.monotonic,
+                 wall: Callable[[], bool] = lambda: False) -> None:
         self._now_ns = now_ns
         self._monotonic = monotonic
+        self._wall = wall
         self._readings: Deque[Tuple[float, int]] = collections.deque(maxlen=KEPT)
+
+    def now_at(self, t: float) -> int:
+        """Both clocks read now, then the ROS clock at monotonic ``t`` (at or before
+        now). On the wall clock (``wall()``: no sim time) that is the wall time less how
+        long ago ``t`` was: no readings kept, the cost of two clock reads a frame."""
+        if self._wall():
+            mono = self._monotonic()
+            return time.time_ns() - int((mono - t) * NS)
+        self.read()
+        return self.at(t)
 
     def read(self) -> None:
         """Both clocks now, one right after the other (not again within ``APART``)."""

@@ -53,7 +53,7 @@ class Driver:
         self.master_watch = MasterWatch()
         self.core = NodeCore(settings, opened, capture, Ways(
             rospy.loginfo, rospy.logwarn, logging.getLogger("rosout.mctrl_link"),
-            now_ns, stamp))
+            now_ns, stamp, wall=rospy.rostime.is_wallclock))
         self.core.attach(self._outputs)
 
     @property

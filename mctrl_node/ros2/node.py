@@ -82,7 +82,8 @@ class Driver:
         self.core = NodeCore(s, opened, capture, Ways(
             self.log.info, self.log.warning, self._link_logger(),
             lambda: self._clock.now().nanoseconds, stamp,
-            motion.Voice(private="~/", activate=activate)))
+            motion.Voice(private="~/", activate=activate),
+            lambda: not self._clock.ros_time_is_active))
         self.core.attach(self._outputs)
         self.live = params.LiveParameters(node, lambda: self.core.settings,
                                           self.core.apply_settings)

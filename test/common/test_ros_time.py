@@ -39,3 +39,20 @@ def test_a_sim_clock_at_half_rate_is_read_at_its_own_rate() -> None:
     assert rt.at(0.5) == NS // 4
     rt.read()                           # a burst's next frame: no reading taken
     assert rt.at(1.0) == NS // 2
+
+
+def test_on_the_wall_clock_a_frame_is_the_wall_time_less_its_age() -> None:
+    import time
+    rt = RosTime(clock([]), time.monotonic, wall=lambda: True)   # no sim clock read
+    age = 0.15
+    before = time.time_ns()
+    at = rt.now_at(time.monotonic() - age)
+    after = time.time_ns()
+    assert before - age * NS - 1e6 <= at <= after - age * NS + 1e6
+
+
+def test_under_sim_time_now_at_reads_the_sim_clock() -> None:
+    rt = RosTime(clock([1000 * NS, 1000 * NS]), clock([5.0, 5.05]),  # type: ignore[list-item]
+                 wall=lambda: False)
+    assert rt.now_at(5.0) == 1000 * NS
+    assert rt.now_at(5.03) == 1000 * NS        # standing still
