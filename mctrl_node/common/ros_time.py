@@ -18,6 +18,12 @@ KEPT = 64
 #: Readings closer than this to the last one are not taken (a burst's frames), s.
 APART = 0.001
 NS = 1_000_000_000
+#: On the wall clock, stamps strictly increasing frames get: a later moment's stamp no
+#: more than JITTER ns below the last, or less than STEP_NS above it (the wall and
+#: monotonic clocks are read one after the other), is put STEP_NS after it (a
+#: microsecond: still apart as float seconds); further below, the wall clock was set
+#: back.
+JITTER, STEP_NS = 1_000_000, 1_000
 
 
 class RosTime:
@@ -26,10 +32,12 @@ class RosTime:
 
     def __init__(self, now_ns: Callable[[], int],
                  monotonic: Callable[[], float] = time.monotonic,
-                 wall: Callable[[], bool] = lambda: False) -> None:
+                 wall: Callable[[], bool] = lambda: False,
+                 wall_ns: Callable[[], int] = time.time_ns) -> None:
         self._now_ns = now_ns
         self._monotonic = monotonic
-        self._wall = wall
+        self._wall, self._wall_ns = wall, wall_ns
+        self._last = 0
         self._readings: Deque[Tuple[float, int]] = collections.deque(maxlen=KEPT)
 
     def now_at(self, t: float) -> int:
@@ -38,7 +46,11 @@ class RosTime:
         long ago ``t`` was: no readings kept, the cost of two clock reads a frame."""
         if self._wall():
             mono = self._monotonic()
-            return time.time_ns() - int((mono - t) * NS)
+            ns = self._wall_ns() - int((mono - t) * NS)
+            if self._last - JITTER < ns < self._last + STEP_NS:
+                ns = self._last + STEP_NS     # the two clocks' reads jittered
+            self._last = ns
+            return ns
         self.read()
         return self.at(t)
 
