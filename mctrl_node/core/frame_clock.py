@@ -204,6 +204,12 @@ class FrameClock:
         period = long_chord(list(points))
         if period is None:
             return
+        # every frame of the stretch was read: their mean gap is the period, give or
+        # take a burst at either end (a line through a drain, or through a few low
+        # points of reads in bursts, is far from it)
+        mean = (points[-1][1] - points[0][1]) / (points[-1][0] - points[0][0])
+        if abs(period - mean) > RATE_CHANGED * mean:
+            return
         line = [(t, t - period * k) for k, t in points]     # (arrival, its line's phase)
         phase = min(at0 for _, at0 in line)
         first = min(at0 for t, at0 in line if t <= points[0][1] + LEARN / 3.0)
