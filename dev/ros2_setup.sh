@@ -40,7 +40,9 @@ ROS_WHEELS="rclpy rmw-fastrtps-cpp rmw-implementation std-msgs geometry-msgs nav
   rosidl-pycommon python-cmake-module fastrtps-cmake-module"
 OTHER_WHEELS="catkin_pkg numpy colcon-common-extensions pyserial pyyaml ruamel.yaml scipy pytest pytest-xdist hypothesis
   rosbags matplotlib vermin"
-APT_PKGS="python3-dev python3-venv cmake g++ make tmux python3-serial python3-yaml"
+# mctrl-tool runs on the system's Python: what it imports (package.xml) comes from apt too
+APT_PKGS="python3-dev python3-venv cmake g++ make tmux python3-serial python3-yaml
+  python3-ruamel.yaml python3-numpy python3-scipy"
 
 # --- 0. the system's tools ---------------------------------------------------------------
 need=""
