@@ -167,7 +167,7 @@ def stamp_errors(stamps: Sequence[Tuple[float, Tuple[int, ...]]], made,
 
 #: The stamps' spread is judged p1 to p99 within 4 ms by ``make soak`` (30 s, alone on
 #: the machine); ``make test``, beside the rest of the suite on two cores, judges p5 to
-#: p95 within 8 ms (stamped when read, the holds alone put p95 near 0.1 s).
+#: p95 within 8 ms (stamped when read, the holds alone would put p95 near 0.1 s).
 SOAK = os.environ.get("MCTRL_SOAK") == "1"
 TAIL = 1.0 if SOAK else 5.0
 #: Bounds of the stamps: their spread and how far their median may be from the truth, s.

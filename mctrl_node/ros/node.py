@@ -10,7 +10,6 @@ module holds what is rospy's (the start-up is ``ros.startup``'s).
 from __future__ import annotations
 
 import logging
-import time
 from typing import Any, List, Optional
 
 import rospy
@@ -29,14 +28,6 @@ from ..core.settings import Settings
 from .master_watch import MasterWatch
 
 
-def now_ns() -> int:
-    """The ROS clock in ns: rospy's wall clock is ``time.time()``; read as an integer
-    without the two ``rospy.Time`` a frame would otherwise make."""
-    if rospy.rostime.is_wallclock():
-        return time.time_ns()
-    return rospy.get_rostime().to_nsec()
-
-
 def stamp(ns: int) -> rospy.Time:
     return rospy.Time(ns // NS, ns % NS)
 
@@ -53,7 +44,8 @@ class Driver:
         self.master_watch = MasterWatch()
         self.core = NodeCore(settings, opened, capture, Ways(
             rospy.loginfo, rospy.logwarn, logging.getLogger("rosout.mctrl_link"),
-            now_ns, stamp, wall=rospy.rostime.is_wallclock))
+            lambda: rospy.get_rostime().to_nsec(), stamp,
+            wall=rospy.rostime.is_wallclock))
         self.core.attach(self._outputs)
 
     @property
