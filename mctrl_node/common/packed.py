@@ -86,7 +86,8 @@ class Template:
         self.names = frozenset(name for _, _, name in placed)
         names = [name for _, _, name in placed]
         self._values = itemgetter(*names) if len(names) > 1 else lambda v: (v[names[0]],)
-        self._runs = runs([at for at, _, _ in placed], [code for _, code, _ in placed])
+        self._runs = runs([at for at, _, _ in placed], [code for _, code, _ in placed],
+                          bytes(base))
 
     def fill(self, values: Mapping[str, Any]) -> bytes:
         """The serialized message with each field's value, taken from ``values`` by the
@@ -111,19 +112,29 @@ def _offset(base: bytes, marked: bytes, packed: bytes, path: str) -> int:
     return found[0]
 
 
-def runs(offsets: List[int], codes: List[str]) -> List[Tuple[Any, int, int, int]]:
-    """The fields as runs of adjacent numbers, each one ``pack_into`` (padding would
-    overwrite the bytes between them): (pack_into, offset, first value, end)."""
+def runs(offsets: List[int], codes: List[str],
+         base: bytes = b"") -> List[Tuple[Any, int, int, int]]:
+    """The fields as runs of numbers, each one ``pack_into``: (pack_into, offset, first
+    value, end). A run goes on over a gap whose bytes are all zero in ``base`` (the
+    template: an unmeasured axis, a zero orientation), packed as pad bytes, which
+    ``struct`` writes as zeros; any other gap ends it (padding would overwrite it)."""
     out = []
     first = 0
+    fmt = "<"
     for i in range(1, len(offsets) + 1):
+        fmt += codes[i - 1]
         end = offsets[i - 1] + struct.calcsize("<" + codes[i - 1])
-        if i < len(offsets) and offsets[i] == end:
+        if i < len(offsets) and _zeros(base, end, offsets[i]):
+            fmt += "{}x".format(offsets[i] - end) if offsets[i] > end else ""
             continue
-        fmt = "<" + "".join(codes[first:i])
         out.append((struct.Struct(fmt).pack_into, offsets[first], first, i))
-        first = i
+        first, fmt = i, "<"
     return out
+
+
+def _zeros(base: bytes, start: int, end: int) -> bool:
+    """Whether ``base[start:end]`` is there and all zero (nothing, when they meet)."""
+    return start == end or (start < end <= len(base) and not any(base[start:end]))
 
 
 class Prebuilt:

@@ -107,3 +107,13 @@ def test_a_field_added_to_a_layout_is_asked_for_by_name_and_shifts_nothing() -> 
 def test_runs_of_adjacent_numbers_are_one_pack_each() -> None:
     out = packed.runs([0, 4, 8, 20, 28], ["i", "I", "d", "d", "H"])
     assert [(at, first, last) for _, at, first, last in out] == [(0, 0, 3), (20, 3, 5)]
+
+
+def test_a_run_goes_on_over_zero_bytes_and_stops_at_any_other() -> None:
+    base = bytes(8) + b"\x01" + bytes(11) + bytes(8)
+    out = packed.runs([0, 12, 20], ["i", "d", "d"], base)
+    assert [(at, first, last) for _, at, first, last in out] == [(0, 0, 1), (12, 1, 3)]
+    buf = bytearray(base)
+    for pack, at, first, last in out:
+        pack(buf, at, *[7, 2.5, -1.0][first:last])
+    assert bytes(buf) == struct.pack("<i4xBxxxdd", 7, 1, 2.5, -1.0)
