@@ -67,12 +67,27 @@ class StallRule:
         self._since = [None] * len(chassis.WHEELS)
         self._last_t = None
 
+    def watches(self, commanded: Tuple[int, int]) -> bool:
+        """Whether either side of the physical (left, right) command is fast enough to
+        be watched."""
+        return abs(commanded[0]) >= self.stall_rpm or abs(commanded[1]) >= self.stall_rpm
+
+    def rest(self, t: float) -> None:
+        """A frame at ``t`` with no side watched (``watches`` False): every wheel
+        follows, at no cost of the wheels' speeds (most frames: standing, slow)."""
+        if any(began is not None for began in self._since):
+            self._since = [None] * len(chassis.WHEELS)
+        self._last_t = t
+
     def update(self, t: float, commanded: Tuple[int, int],
                measured: Sequence[float]) -> Optional[Stall]:
         """One frame at ``t``: the physical (left, right) command and each wheel's motor
         RPM (LF RF LB RB). A ``Stall`` when a side has not followed for the timeout,
         counted from the last frame that saw the wheel follow (it stopped after it)."""
         if not self.enabled:
+            return None
+        if not self.watches(commanded):
+            self.rest(t)
             return None
         seen_following = t if self._last_t is None else max(self._last_t, t - BACKDATE_MAX)
         self._last_t = t
@@ -117,9 +132,12 @@ class StallWatch:
         stopped: send its stop frame), None when nothing new stalled."""
         if not self.rule.enabled:
             return None
+        commanded = kinematics.wired(drive.last_sides, drive.swap_sides)
+        if not self.rule.watches(commanded):
+            self.rule.rest(t)
+            return None
         gear = drive.geometry.gear_ratio
         measured = [joints.motor_rpm(v, gear) for v in odometry.wheel_rate]
-        commanded = kinematics.wired(drive.last_sides, drive.swap_sides)
         stall = self.rule.update(t, commanded, measured)
         if stall is None or drive.gate.stalled:
             return None

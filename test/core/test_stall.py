@@ -63,6 +63,15 @@ def test_a_wheel_that_recovers_restarts_the_clock_and_reset_forgets() -> None:
     assert run(rule, 0.9, (500, 500), [0.0] * 4, t0=10.0)[0] is None
 
 
+def test_a_command_slowed_below_stall_rpm_forgets_the_wheels_watched() -> None:
+    rule = StallRule(300, 1.0)
+    assert run(rule, 0.9, (500, 500), [0.0] * 4)[0] is None         # watched, not yet
+    assert not rule.watches((299, -299)) and rule.watches((0, -300))
+    assert rule.update(0.95, (299, 299), [0.0] * 4) is None          # slowed: all follow
+    got, t = run(rule, 3.0, (500, 500), [0.0] * 4, t0=1.0)
+    assert got is not None and t >= 1.95 - 1e-9      # counted again from the slow frame
+
+
 def test_after_a_stall_is_said_the_rule_starts_again() -> None:
     rule = StallRule(300, 0.5)
     stalls: List[Stall] = []
