@@ -73,6 +73,13 @@ class Odometry:
         self.fields = SWAPPED if swap_sides else STRAIGHT
         self.max_wheel_speed = geometry.wheel_speed(max_rpm)
         self.dropped = 0
+        # what each frame needs of the geometry, worked out once (it runs per frame)
+        self._m = geometry.mm_per_count / 1000.0                  # m per count
+        self._scale = tuple(self._m * s for s in self.dirs)       # m per count, signed
+        self._track = geometry.track
+        self._radius = geometry.wheel_diameter / 2.0
+        self._count = self._m * max(geometry.left_radius_multiplier,
+                                    geometry.right_radius_multiplier)
         self._last: Optional[Sequence[int]] = None
         self._last_t = 0.0
         self._travel = self._heading = 0.0
@@ -84,8 +91,8 @@ class Odometry:
         """Pose back to zero (wheel positions too); the next frame is the new origin."""
         self.x = self.y = self.theta = 0.0
         self.v = self.w = 0.0
-        self.wheel_pos: List[float] = [0.0, 0.0, 0.0, 0.0]
-        self.wheel_vel: List[float] = [0.0, 0.0, 0.0, 0.0]
+        self.wheel_pos: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
+        self.wheel_vel: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
         self.wheel_rate: List[float] = [0.0, 0.0, 0.0, 0.0]
         self.cov = ZERO
         self.var_v = self.var_w = 0.0
@@ -98,18 +105,18 @@ class Odometry:
         last_t, self._last_t = self._last_t, t
         if last is None:
             return None
-        geo = self.geo
-        m = geo.mm_per_count / 1000.0
-        raw = [protocol.encoder_delta(c, p) * m * s for c, p, s in zip(counts, last, self.dirs)]
-        limit = 2.0 * self.max_wheel_speed * (max(t - last_t, 0.0) + READ_LATENESS) + 2.0 * m
-        if any(abs(x) > limit for x in raw):
+        raw = [d * k for d, k in zip(protocol.encoder_deltas(counts, last), self._scale)]
+        limit = 2.0 * self.max_wheel_speed * (max(t - last_t, 0.0) + READ_LATENESS) + \
+            2.0 * self._m
+        if max(raw) > limit or min(raw) < -limit:
             self.dropped += 1
             return None
         d = raw if self.fields is STRAIGHT else [raw[i] for i in self.fields]
+        geo = self.geo
         dl = (d[0] + d[2]) / 2.0 * geo.left_radius_multiplier
         dr = (d[1] + d[3]) / 2.0 * geo.right_radius_multiplier
         ds = (dl + dr) / 2.0
-        track = geo.track
+        track = self._track
         dth = (dr - dl) / track
         mid = self.theta + dth / 2.0
         self.x += ds * math.cos(mid)
@@ -122,19 +129,20 @@ class Odometry:
         self._left += abs(dl)
         self._right += abs(dr)
         self._turned += abs(dth)
-        radius = self.geo.wheel_diameter / 2.0
+        radius = self._radius
+        turned = [x / radius for x in d]              # rad, each wheel
+        self.wheel_pos = tuple([p + a for p, a in zip(self.wheel_pos, turned)])
         gap = t - last_t
-        for i in range(4):
-            self.wheel_pos[i] += d[i] / radius
-            if gap > 0.0:
-                self.wheel_rate[i] = d[i] / radius / gap
+        if gap > 0.0:
+            self.wheel_rate = [a / gap for a in turned]
         self._velocities(t)
         return self.state()
 
     def _velocities(self, t: float) -> None:
         """Body and wheel velocities over the window that ends with this frame."""
         window = self._window
-        window.append(_Sample(t, self._travel, self._heading, tuple(self.wheel_pos),
+        pos = self.wheel_pos
+        window.append(_Sample(t, self._travel, self._heading, pos,
                               self._left, self._right, self._turned))
         while len(window) > 1 and window[1].t <= t - VELOCITY_WINDOW:
             window.popleft()            # the oldest left is the newest a window ago
@@ -144,16 +152,12 @@ class Odometry:
             return                      # read together with the first: nothing to go on
         self.v = (self._travel - base.travel) / span
         self.w = (self._heading - base.heading) / span
-        geo = self.geo
         self.var_v, self.var_w = twist_variances(
             span, self._left - base.left, self._right - base.right,
-            self._turned - base.turned, geo.track,
-            geo.mm_per_count / 1000.0 * max(geo.left_radius_multiplier,
-                                            geo.right_radius_multiplier), self.model)
-        for i in range(4):
-            self.wheel_vel[i] = (self.wheel_pos[i] - base.wheel_pos[i]) / span
+            self._turned - base.turned, self._track, self._count, self.model)
+        self.wheel_vel = tuple([(a - b) / span for a, b in zip(pos, base.wheel_pos)])
 
     def state(self) -> OdomState:
         return OdomState(self.x, self.y, self.theta, self.v, self.w,
-                         tuple(self.wheel_pos), tuple(self.wheel_vel),  # type: ignore[arg-type]
+                         self.wheel_pos, self.wheel_vel,  # type: ignore[arg-type]
                          self.cov, self.var_v, self.var_w)

@@ -59,10 +59,16 @@ OBST_FRONT = 0x01
 OBST_REAR = 0x02
 COMM1_DRIVER_BITS = (0x01, 0x02, 0x04, 0x08)  # LF, RF, LB, RB: 1 = communication lost
 COMM1_RC = 0x10
+COMM1_DRIVERS = sum(COMM1_DRIVER_BITS)
+#: ``Feedback.driver_lost`` for each value of comm1's driver bits (read every frame).
+DRIVERS_LOST: Dict[int, Tuple[bool, bool, bool, bool]] = {
+    bits: tuple(bool(bits & bit) for bit in COMM1_DRIVER_BITS)  # type: ignore[misc]
+    for bits in range(COMM1_DRIVERS + 1) if bits & ~COMM1_DRIVERS == 0}
 COMM2_BMS = 0x01
 COMM2_SENSOR1 = 0x02
 
 ENCODER_MODULUS = 1 << 32
+ENCODER_HALF = ENCODER_MODULUS // 2
 
 # Precompiled layouts; the checksum byte is handled apart from the body.
 _CMD_BODY = struct.Struct(">2sBBBhh4x")
@@ -195,8 +201,7 @@ class Feedback(NamedTuple):
     @property
     def driver_lost(self) -> Tuple[bool, bool, bool, bool]:
         """LF, RF, LB, RB: True where that motor driver lost communication."""
-        c = self.comm1
-        return tuple(bool(c & bit) for bit in COMM1_DRIVER_BITS)  # type: ignore[return-value]
+        return DRIVERS_LOST[self.comm1 & COMM1_DRIVERS]
 
     @property
     def lost_wheels(self) -> Tuple[str, ...]:
@@ -272,8 +277,12 @@ def unpack_command(buf: Bytes, offset: int = 0) -> Command:
 
 def encoder_delta(new: int, old: int) -> int:
     """Counts travelled from ``old`` to ``new``: the difference modulo 2^32 read as int32."""
-    d = (new - old) % ENCODER_MODULUS
-    return d - ENCODER_MODULUS if d >= ENCODER_MODULUS // 2 else d
+    return (new - old + ENCODER_HALF) % ENCODER_MODULUS - ENCODER_HALF
+
+
+def encoder_deltas(new: Iterable[int], old: Iterable[int]) -> List[int]:
+    """``encoder_delta`` of each pair (a frame's four counts: in one go, per frame)."""
+    return [(n - o + ENCODER_HALF) % ENCODER_MODULUS - ENCODER_HALF for n, o in zip(new, old)]
 
 
 class ParserStats:

@@ -148,6 +148,7 @@ def test_make_feedback_wraps_encoders() -> None:
 ])
 def test_encoder_delta_modulo_2_32_as_int32(new: int, old: int, delta: int) -> None:
     assert p.encoder_delta(new, old) == delta
+    assert p.encoder_deltas((new, 7, new), (old, 7, old)) == [delta, 0, delta]
 
 
 # --- the streaming parser: ladders ------------------------------------------------------
