@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import logging
 import time
-from typing import Any, Callable, Iterable, List, NamedTuple, Optional, Sequence, Tuple
+from typing import Callable, Iterable, List, NamedTuple, Optional, Sequence, Tuple
 
 import serial
 
@@ -40,8 +40,6 @@ class Ways(NamedTuple):
     link_log: logging.Logger
     #: The ROS clock now (sim time too), ns.
     now_ns: Callable[[], int]
-    #: A message stamp of the generation for the ROS clock's ns.
-    stamp: Callable[[int], Any]
     voice: motion.Voice = motion.DEFAULT_VOICE
     #: Whether the ROS clock is the wall clock now (no sim time): stamps are then the
     #: wall time less the frame's age, with no readings kept.
@@ -189,12 +187,13 @@ class NodeCore:
             self._from_line = stamp.from_line
             self.ways.info(stamp_source(stamp.from_line, self.frame_clock))
         t = stamp.t
-        ros = self.ways.stamp(self.ros_time.now_at(t))
-        if self.outputs is None or not self.outputs.state.on_frame(fb, t, ros):
+        if self.outputs is None or \
+                not self.outputs.state.on_frame(fb, t, self.ros_time.now_at(t)):
             return                      # not attached yet, or ROS is shutting down
         self.schedule.on_frame()
         self.motion.on_frame(fb, t)
-        self.say(feedback_warnings(prev, fb))
+        if prev is None or prev.comm1 != fb.comm1:
+            self.say(feedback_warnings(prev, fb))
 
     # --- exit ----------------------------------------------------------------------------
     def shutdown(self) -> Optional[bool]:

@@ -10,13 +10,14 @@ numbers rewritten per frame (``packed``): serializing them was most of a node's 
 """
 from __future__ import annotations
 
-from typing import Any, Callable, Dict, List, NamedTuple, Optional
+from typing import Any, Callable, Dict, List, NamedTuple, Optional, Tuple
 
 from ..core import protocol
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.odometry import OdomState
 from ..core.settings import Settings
 from . import messages, packed
+from .ros_time import NS
 from .throttle import Warning
 from .topics import BATTERY, ENCOUNTERS, HUMIDITY, JOINTS, ODOM, TEMPERATURE, TF
 
@@ -44,6 +45,9 @@ class MessageTypes(NamedTuple):
     serialize: Callable[[Any], bytes]
     #: Serialized bytes as what the generation's publisher takes.
     wrap: Callable[[bytes], Any]
+    #: A stamp message of the generation for the ROS clock's ns (made only for the
+    #: messages not prebuilt: the per-frame ones take the two numbers).
+    time: Callable[[int], Any]
 
 
 
@@ -72,6 +76,7 @@ class StateFeed:
         self.topics = topics
         self.wanted = wanted
         self._flag_state: Dict[str, Optional[bool]] = {name: None for name, _ in messages.FLAGS}
+        self._flag_key: Optional[Tuple[int, int]] = None
         stamp, seq, ser = types.stamp, types.header_seq, types.serialize
         tf = types.TFMessage(transforms=[messages.new_transform(types.TransformStamped(), s)])
         self._tf = packed.Template(tf, messages.transform_fields(stamp), ser)
@@ -83,7 +88,6 @@ class StateFeed:
         self._encounters = packed.Template(
             messages.new_encounters(types.EncounterV, types.Encounter, s.frame_id),
             messages.encounter_fields(stamp, types.status_field, seq), ser)
-        self._sec, self._nsec = (name for name, _ in stamp)
         self._seq = {ODOM: 0, JOINTS: 0}    # ROS 1's header.seq, per topic as rospy counts
         self._frames = 0
         self._last_status: Optional[float] = None
@@ -97,11 +101,11 @@ class StateFeed:
         """Zero the pose at the next frame (applied in the reader thread, no lock needed)."""
         self._reset = True
 
-    def on_frame(self, fb: protocol.Feedback, t: float, stamp: Any) -> bool:
-        """Publish what one frame sets off; False when ROS is shutting down (a
-        generation's publisher says so)."""
+    def on_frame(self, fb: protocol.Feedback, t: float, ns: int) -> bool:
+        """Publish what one frame sets off, stamped ``ns`` (the ROS clock's); False
+        when ROS is shutting down (a generation's publisher says so)."""
         self._frames += 1
-        sec, nsec = getattr(stamp, self._sec), getattr(stamp, self._nsec)
+        sec, nsec = divmod(ns, NS)
         pub = self._listened(ENCOUNTERS)
         if pub is not None:
             pub.publish(self.types.wrap(self._encounters.fill(messages.encounter_values(
@@ -115,7 +119,7 @@ class StateFeed:
         self._publish_flags(fb)
         if self._last_status is None or t - self._last_status >= self.s.status_period:
             self._last_status = t
-            self._publish_status(fb, stamp)
+            self._publish_status(fb, self.types.time(ns))
         return True
 
     def _listened(self, name: str) -> Optional[Any]:
@@ -144,6 +148,10 @@ class StateFeed:
                 self._next_seq(JOINTS), sec, nsec, st))))
 
     def _publish_flags(self, fb: protocol.Feedback) -> None:
+        key = (fb.obstacle, fb.comm1)   # the bytes every flag is read from
+        if key == self._flag_key:
+            return
+        self._flag_key = key
         for name, field in messages.FLAGS:
             value = bool(getattr(fb, field))
             if self._flag_state[name] != value:

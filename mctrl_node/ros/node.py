@@ -21,15 +21,10 @@ from dgvmsg.msg import DriverVelocity, MotionState
 
 from ..common import messages, startup, topics
 from ..common.node import GOODBYE, NodeCore, Outputs, Ways
-from ..common.ros_time import NS
 from ..core import motion
 from ..core.capture import CaptureWriter
 from ..core.settings import Settings
 from .master_watch import MasterWatch
-
-
-def stamp(ns: int) -> rospy.Time:
-    return rospy.Time(ns // NS, ns % NS)
 
 
 class Driver:
@@ -44,7 +39,7 @@ class Driver:
         self.master_watch = MasterWatch()
         self.core = NodeCore(settings, opened, capture, Ways(
             rospy.loginfo, rospy.logwarn, logging.getLogger("rosout.mctrl_link"),
-            lambda: rospy.get_rostime().to_nsec(), stamp,
+            lambda: rospy.get_rostime().to_nsec(),
             wall=rospy.rostime.is_wallclock))
         self.core.attach(self._outputs)
 

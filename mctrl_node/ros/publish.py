@@ -39,6 +39,11 @@ class DirectPublisher:
     def get_num_connections(self) -> int:
         return self._pub.get_num_connections()
 
+    def listened(self) -> bool:
+        """Whether any subscriber is connected: asked every frame, so without rospy's
+        lock (it replaces the list of connections, never changes one in place)."""
+        return bool(self._impl.connections)
+
     def publish(self, msg: Any) -> None:
         """Send ``msg`` to every subscriber that can take it now. Raises
         rospy.ROSException once the topic is closed (as rospy's publish does)."""

@@ -19,6 +19,7 @@ from tf2_msgs.msg import TFMessage
 from dgvmsg.msg import Encounter, EncounterV
 
 from ..common import messages, packed, state, topics
+from ..common.ros_time import NS
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from .publish import DirectPublisher
@@ -35,7 +36,13 @@ TYPES = state.MessageTypes(Odometry, TransformStamped, TFMessage, JointState, Ba
                            Temperature, RelativeHumidity, Bool, EncounterV, Encounter,
                            status_field="DrivStatus", header_seq=True,
                            stamp=(("secs", "I"), ("nsecs", "I")), serialize=serialize,
-                           wrap=packed.Prebuilt)
+                           wrap=packed.Prebuilt, time=lambda ns: rospy.Time(*divmod(ns, NS)))
+
+
+def listened(pub: Any) -> bool:
+    """Whether anybody subscribes to ``pub``: a DirectPublisher's own quick answer, a
+    rospy publisher's count."""
+    return pub.listened() if isinstance(pub, DirectPublisher) else pub.get_num_connections() > 0
 
 
 class StatePublisher(state.StateFeed):
@@ -58,7 +65,7 @@ class StatePublisher(state.StateFeed):
             (topics.HUMIDITY, RelativeHumidity))})
         pubs.update({name: rospy.Publisher(name, Bool, queue_size=1, latch=True)
                        for name, _ in messages.FLAGS})
-        super().__init__(s, odometry, TYPES, pubs, lambda p: p.get_num_connections() > 0)
+        super().__init__(s, odometry, TYPES, pubs, listened)
 
     def on_frame(self, fb: Any, t: float, stamp: Any) -> bool:
         try:

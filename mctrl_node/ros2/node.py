@@ -12,7 +12,6 @@ import logging
 from typing import Any, List, Optional
 
 import serial
-from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Twist, TwistStamped
 from rclpy.node import Node
 from rclpy.publisher import Publisher
@@ -37,10 +36,6 @@ from .watch import CommandTypeWatch
 #: How the node's entities are destroyed, by kind.
 DESTROY = {Publisher: "destroy_publisher", Subscription: "destroy_subscription",
            Service: "destroy_service"}
-
-
-def stamp(ns: int) -> Time:
-    return Time(sec=ns // NS, nanosec=ns % NS)
 
 
 class ToRclpy(logging.Handler):
@@ -81,7 +76,7 @@ class Driver:
         activate = "ros2 lifecycle set {} activate".format(node.get_fully_qualified_name())
         self.core = NodeCore(s, opened, capture, Ways(
             self.log.info, self.log.warning, self._link_logger(),
-            lambda: self._clock.now().nanoseconds, stamp,
+            lambda: self._clock.now().nanoseconds,
             motion.Voice(private="~/", activate=activate),
             lambda: not self._clock.ros_time_is_active))
         self.core.attach(self._outputs)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from typing import Any, Dict
 
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -17,6 +18,7 @@ from tf2_msgs.msg import TFMessage
 from dgvmsg.msg import Encounter, EncounterV
 
 from ..common import messages, state, topics
+from ..common.ros_time import NS
 from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from . import qos
@@ -43,7 +45,8 @@ TYPES = state.MessageTypes(Odometry, TransformStamped, TFMessage, JointState, Ba
                            Temperature, RelativeHumidity, Bool, EncounterV, Encounter,
                            status_field="driv_status", header_seq=False,
                            stamp=(("sec", "i"), ("nanosec", "I")),
-                           serialize=serialize, wrap=lambda data: data)
+                           serialize=serialize, wrap=lambda data: data,
+                           time=lambda ns: Time(sec=ns // NS, nanosec=ns % NS))
 #: Each topic's message class and QoS.
 TOPICS = ((topics.ENCOUNTERS, EncounterV, qos.STATE), (topics.JOINTS, JointState, qos.STATE),
           (topics.BATTERY, BatteryState, qos.STATE),

@@ -55,23 +55,15 @@ def decode(published: Any, cls: type) -> Any:
     return cls().deserialize(published.data)
 
 
-def stamp() -> Any:
-    if ROS2:
-        from builtin_interfaces.msg import Time
-        return Time()
-    import rospy
-    return rospy.Time(0)
-
-
 def test_no_reader_nothing_published_and_a_late_reader_gets_the_next_frame() -> None:
     f, topics = feed()
     for k in range(5):
-        f.on_frame(frame(k), 0.02 * k, stamp())
+        f.on_frame(frame(k), 0.02 * k, 0)
     assert all(not topics[name].sent for name in PER_FRAME), \
         {n: len(topics[n].sent) for n in PER_FRAME}
     for name in PER_FRAME:
         topics[name].readers = 1
-    f.on_frame(frame(5), 0.1, stamp())
+    f.on_frame(frame(5), 0.1, 0)
     assert {n: len(topics[n].sent) for n in PER_FRAME} == {n: 1 for n in PER_FRAME}
     odom = decode(topics[state.ODOM].sent[0], types().Odometry)
     assert odom.pose.pose.position.x > 0                      # the odometry went on meanwhile
@@ -79,6 +71,6 @@ def test_no_reader_nothing_published_and_a_late_reader_gets_the_next_frame() -> 
 
 def test_the_flags_go_out_on_a_change_whoever_reads() -> None:
     f, topics = feed()
-    f.on_frame(frame(0), 0.0, stamp())
-    f.on_frame(frame(1), 0.02, stamp())
+    f.on_frame(frame(0), 0.0, 0)
+    f.on_frame(frame(1), 0.02, 0)
     assert all(len(topics[name].sent) == 1 for name, _ in messages.FLAGS)   # latched

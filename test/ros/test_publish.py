@@ -27,6 +27,7 @@ def test_a_stalled_subscriber_misses_messages_and_the_others_get_them(roscore,
     stalled = None
     try:
         assert wait_until(lambda: pub.get_num_connections() == 1, 10.0)
+        assert pub.listened()
         stalled = StalledSubscriber(roscore.uri, pub.name, String)
         assert wait_until(lambda: pub.get_num_connections() == 2, 10.0)
         done = threading.Event()
@@ -52,3 +53,17 @@ def test_a_stalled_subscriber_misses_messages_and_the_others_get_them(roscore,
             stalled.close()
         live.unregister()
         pub.unregister()
+
+
+def test_listened_follows_the_subscribers_and_the_close(roscore, rosclient) -> None:
+    from std_msgs.msg import String
+    pub = DirectPublisher("/direct_publisher_listened", String)
+    try:
+        assert not pub.listened()
+        sub = rosclient.Subscriber("/direct_publisher_listened", String, lambda m: None)
+        assert wait_until(pub.listened, 10.0)
+        sub.unregister()
+        assert wait_until(lambda: not pub.listened(), 10.0)
+    finally:
+        pub.unregister()
+    assert not pub.listened()          # closed: rospy's list of connections is gone

@@ -269,7 +269,7 @@ def test_nothing_is_published_while_nobody_subscribes(rcl) -> None:
                 sent[name] += 1
                 publish(msg)
             pub.publish = counting
-        stamp = node.get_clock().now().to_msg()
+        stamp = node.get_clock().now().nanoseconds
         for k in range(5):
             feed.on_frame(p.make_feedback((10 * k,) * 4), 0.05 * k, stamp)
         flags = {name for name, _ in messages.FLAGS}
