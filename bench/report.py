@@ -96,6 +96,22 @@ def threads_line(cpu: Dict[str, Dict], who: str, names: Dict[str, str]) -> str:
     return "{} threads (CPU % of a core, wakeups/s): {}".format(who, ", ".join(parts))
 
 
+def frame_path_rows(path: Dict[str, Dict[str, float]]) -> List[Row]:
+    """The node's Python per frame, in process (bench/frame_path.py), and against the
+    baseline clone's."""
+    if "node" not in path:
+        return []
+    node = path["node"]
+    rows: List[Row] = [("frame path, in process", "node {:.1f} us best / {:.1f} median".format(
+        node["best_us"], node["median_us"]), "publishers that send nothing", "", None)]
+    if "base" in path:
+        base = path["base"]
+        rows.append(("frame path vs baseline", "node {:.1f} us".format(node["best_us"]),
+                     "base {:.1f} us".format(base["best_us"]),
+                     "{:.2f}x".format(ratio(node["best_us"], base["best_us"])), None))
+    return rows
+
+
 def table(r: Dict) -> List[str]:
     side = r["side"]
     rss = side["cpu_line_rate_fb"]
@@ -105,6 +121,7 @@ def table(r: Dict) -> List[str]:
             r["parser"]["parse_fps"], r["parser"]["parse_vs_line"]), "line 221.5 frames/s",
          ">= 1000x", r["parser"]["parse_vs_line"] >= 1000),
     ]
+    rows += frame_path_rows(r.get("frame_path", {}))
     rows += latency_rows(side["latency"])
     rows += cpu_rows("10 Hz cmd + 50 Hz fb", side["cpu_10hz_cmd_50hz_fb"])
     rows += cpu_rows("line-rate fb (221/s)", side["cpu_line_rate_fb"])

@@ -68,6 +68,34 @@ def wait(pred: Callable[[], bool], timeout: float) -> bool:
     return False
 
 
+# --- the frame path, in process ---------------------------------------------------------
+#: Rounds of bench/frame_path.py per clone, taken in turn (the best round counts: a
+#: shared machine's other load only ever adds).
+FRAME_PATH_ROUNDS = 3
+
+
+def bench_frame_path(rounds: int = FRAME_PATH_ROUNDS,
+                     frames: int = 20000) -> Dict[str, Dict[str, float]]:
+    """The node's per-frame Python cost, in process (bench/frame_path.py): this clone's,
+    and the baseline clone's when there is one, in turn; best and median chunk, us."""
+    trees = {"node": ROOT}
+    if BASELINE:
+        trees["base"] = BASELINE
+    found: Dict[str, List[List[float]]] = {name: [] for name in trees}
+    for _ in range(rounds):
+        for name, tree in trees.items():
+            res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "frame_path.py"),
+                                  "--tree", tree, "--frames", str(frames), "--json"],
+                                 capture_output=True, text=True, timeout=300)
+            if res.returncode != 0:
+                raise RuntimeError("bench/frame_path.py --tree {}: {}".format(
+                    tree, res.stderr.strip().splitlines()[-1:]))
+            found[name].append(json.loads(res.stdout))
+    return {name: {"best_us": min(r[0] for r in runs),
+                   "median_us": sorted(r[1] for r in runs)[len(runs) // 2]}
+            for name, runs in found.items()}
+
+
 # --- the parser and the encoder ---------------------------------------------------------
 def bench_parser(seconds: float = 2.0) -> Dict[str, float]:
     rng = random.Random(7)
@@ -507,6 +535,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     results: Dict = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S")}
     print("bench: parser ...", flush=True)
     results["parser"] = bench_parser()
+    print("bench: the frame path in process ...", flush=True)
+    results["frame_path"] = bench_frame_path()
     core = RosCore(log_dir=workdir).start()
     try:
         os.environ.update(core.env())

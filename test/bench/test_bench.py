@@ -9,7 +9,8 @@ import sys
 
 from helpers import LONG_ROS_FREE, ROOT
 
-ROWS = ("command latency", "feedback latency", "CPU, 10 Hz cmd + 50 Hz fb",
+ROWS = ("frame path, in process", "command latency", "feedback latency",
+        "CPU, 10 Hz cmd + 50 Hz fb",
         "CPU, line-rate fb", "CPU, 10/50 Hz, odom unsubscribed", "odom topic, one subscriber",
         "RSS after the run", "keepalive gap, idle", "keepalive gap, beside 2 CPU hogs",
         "start-up, rosrun -> 1st frame", "node threads", "floor threads",
