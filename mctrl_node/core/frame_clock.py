@@ -149,7 +149,7 @@ class FrameClock:
         self._k = k = self._k + 1
         sent_by = read_at - self.wire_time        # the latest it can have been sent
         points = self._points
-        points.append((float(k), sent_by))
+        points.append((k, sent_by))
         while sent_by - points[0][1] > WINDOW:
             points.popleft()
         period = self.period
@@ -174,7 +174,9 @@ class FrameClock:
             line = self.phase + self._k * period
         if sent_by - self._fitted_at >= REFIT:
             self._fit(sent_by)
-        return self._strictly(line, True)
+        last = self._last + MIN_STEP            # _strictly's, inline: it runs per frame
+        self._last = line = line if line > last else last
+        return Stamp(line, True)
 
     def _strictly(self, t: float, from_line: bool) -> Stamp:
         last = self._last + MIN_STEP
