@@ -47,9 +47,10 @@ bench: setup setup-ros2
 	@$(RUN) .venv/bin/python bench/ros1_bench.py
 	@$(RUN2) python3 bench/ros2_bench.py --ros1 bench-results/latest.json
 
-soak: setup
+soak: setup setup-ros2
 	@MCTRL_SOAK=1 $(RUN) $(PYTEST) test/ros/test_faults.py test/core/test_fuzz.py \
 	  test/tools/test_calibrate.py test/ros/test_motion_state.py test/ros/test_stamps.py
+	@MCTRL_SOAK=1 $(RUN2) python3 -m pytest test/ros2/test_ros2_stamps.py
 	@$(RUN) .venv/bin/python test/core/fuzz_parser.py --runs 1000000
 
 # ROS 2 (Jazzy by default; MCTRL_ROS2_DISTRO=kilted): the wheels' venv, colcon, the node.
