@@ -64,7 +64,8 @@ def frame_handler(s: Any) -> Callable[[Any, float], None]:
         fields = node.Ways._fields
         given: Dict[str, Any] = {"info": log.info, "warn": log.warning, "link_log": log,
                                  "now_ns": time.time_ns, "now": rospy.Time.now,
-                                 "wall": rospy.rostime.is_wallclock}
+                                 "wall": rospy.rostime.is_wallclock,
+                                 "stamp": lambda ns: rospy.Time(*divmod(ns, 10 ** 9))}
         core = node.NodeCore(s, None, None, node.Ways(**{k: v for k, v in given.items()
                                                         if k in fields}))
         core.attach(lambda c: node.Outputs(state_feed(c.settings, c.odometry),
