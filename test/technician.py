@@ -71,6 +71,9 @@ def start_pose_answers(emu: emulator.Emulator) -> Callable[[str], Optional[str]]
             return "yes"
         if "x [m]" in question:
             return "{:.4f}".format(dx * math.cos(s.theta) + dy * math.sin(s.theta))
+        if "faces" in question:      # asked before the end point's x and y, from one start
+            turned = pose.theta - s.theta
+            return "{:.3f}".format(math.degrees(math.atan2(math.sin(turned), math.cos(turned))))
         start[0] = pose
         if "y [m]" in question:
             return "{:.4f}".format(-dx * math.sin(s.theta) + dy * math.cos(s.theta))

@@ -127,22 +127,24 @@ class OdometryDriver:
         return self.state is not None
 
     def straight(self, distance: float) -> float:
-        """Drive ``distance`` m forward by odometry; the travel along the start heading."""
+        """Drive ``distance`` m along the start heading by odometry (below zero:
+        backwards, the heading kept); the travel along it, signed."""
         self.cruise.clear()
         self.update()
         x0, y0, h0 = self.pose()
+        sign = -1.0 if distance < 0 else 1.0
 
-        def along() -> float:
+        def along() -> float:              # the way it drives
             x, y, _ = self.pose()
-            return (x - x0) * math.cos(h0) + (y - y0) * math.sin(h0)
+            return sign * ((x - x0) * math.cos(h0) + (y - y0) * math.sin(h0))
 
         def step(left: float) -> Tuple[float, float]:
             err = math.atan2(math.sin(self.pose()[2] - h0), math.cos(self.pose()[2] - h0))
-            return (max(CREEP, min(self.speed, math.sqrt(2.0 * DECEL * left))),
+            return (sign * max(CREEP, min(self.speed, math.sqrt(2.0 * DECEL * left))),
                     -HEADING_GAIN * err)
-        self._go(lambda: distance - along(), step, distance / self.speed,
+        self._go(lambda: abs(distance) - along(), step, abs(distance) / self.speed,
                  "the straight run did not reach {:.2f} m".format(distance))
-        return along()
+        return sign * along()
 
     def pose(self) -> Tuple[float, float, float]:
         """The odometry's pose now (after ``start()``)."""
@@ -325,12 +327,15 @@ class Calibration:
                        "x{:.4f}".format(e_max, errors.e_d, errors.e_b))
 
     def random_errors(self, count: int, distance: float, turns: float) -> None:
-        """The odometry's random errors: ``count`` out-and-back runs of ``distance`` m
-        (there, a half turn, back, a half turn) whose end point is measured, and
-        ``count`` turns in place of ``turns`` whose heading is; the two variances by
+        """The odometry's random errors: ``count`` runs of ``distance`` m there and back
+        in reverse, whose end point and heading are measured (no turn: a half turn's
+        errors would swamp the travel's), and ``count`` turns in place of ``turns`` and
+        back, the heading measured after each way (one measurement a turn bounds the
+        turn's variance only to a factor of two in 30 runs); the two variances by
         maximum likelihood (``noise``), with their intervals and AMCL's alphas."""
         done = [self._noise_run(k, count, distance) for k in range(count)]
-        done += [self._noise_turn(k, count, turns) for k in range(count)]
+        for k in range(count):
+            done += self._noise_turn(k, count, turns)
         track = self.driver.geo.track
         travel, turn = noise.estimate(done, track)
         for name, est in (("odom_travel_variance", travel), ("odom_turn_variance", turn)):
@@ -350,32 +355,42 @@ class Calibration:
         d.update()
         d.steps.clear()
         start = self.where() if self.reference else None
-        for _ in range(2):
-            d.straight(distance)
-            d.turn(math.pi)
+        d.straight(distance)
+        d.straight(-distance)
         odo = umbmark.replay(d.steps, d.geo.track, umbmark.Errors(1.0, 1.0))
+        counted = sum(dr - dl for dl, dr in d.steps) / d.geo.track
         if start is not None:
-            x, y, _ = self.where()
+            x, y, th = self.where()
             dx, dy = x - start[0], y - start[1]
             c, s = math.cos(start[2]), math.sin(start[2])
-            end = (dx * c + dy * s, -dx * s + dy * c)
+            end = (dx * c + dy * s, -dx * s + dy * c, th - start[2])
         else:
+            faces = math.radians(self.asker.number(
+                "noise run {}: which way the robot faces now, from its start heading "
+                "(left positive)".format(k + 1), "deg"))
             end = (self.asker.number("noise run {}: where the robot stopped, forward of its "
                                      "start point along the start heading, x".format(k + 1),
                                      "m"),
                    self.asker.number("noise run {}: where the robot stopped, left of its "
-                                     "start point, y".format(k + 1), "m"))
-        return noise.Run(list(d.steps), (end[0] - odo[0], end[1] - odo[1]),
-                         (noise.X, noise.Y))
+                                     "start point, y".format(k + 1), "m"), faces)
+        turned = end[2] - counted
+        return noise.Run(list(d.steps), (end[0] - odo[0], end[1] - odo[1],
+                                         math.atan2(math.sin(turned), math.cos(turned))),
+                         (noise.X, noise.Y, noise.YAW))
 
-    def _noise_turn(self, k: int, count: int, turns: float) -> noise.Run:
+    def _noise_turn(self, k: int, count: int, turns: float) -> List[noise.Run]:
+        """One turn in place and back: a run for each way (its errors are its own)."""
         d = self.driver
-        self.asker.say("noise turn {} of {}: {:g} turn(s) in place".format(k + 1, count, turns))
-        d.update()
-        d.steps.clear()
-        counted, true = self.turned(turns, "noise turn {}: angle the robot actually "
-                                    "turned".format(k + 1))
-        return noise.Run(list(d.steps), (true - counted,), (noise.YAW,))
+        self.asker.say("noise turn {} of {}: {:g} turn(s) in place and back".format(
+            k + 1, count, turns))
+        out = []
+        for sign, way in ((1.0, "left"), (-1.0, "back")):
+            d.update()
+            d.steps.clear()
+            counted, true = self.turned(sign * turns, "noise turn {}, {}: angle the robot "
+                                        "actually turned".format(k + 1, way))
+            out.append(noise.Run(list(d.steps), (true - counted,), (noise.YAW,)))
+        return out
 
 
 def _interval(est: noise.Estimate) -> str:

@@ -52,22 +52,34 @@ class Robot:
 
 
 def out_and_back(seed: int) -> noise.Run:
+    """As ``calibrate --noise`` drives it: there and back in reverse, the end point and
+    heading measured."""
     r = Robot(seed)
-    for _ in range(2):
-        r.drive(0.4, 0.0, 1.5)
-        r.drive(0.0, 1.5, math.pi / 1.5)
+    r.drive(0.4, 0.0, 1.5)
+    r.drive(0.0, 0.0, 0.3)
+    r.drive(-0.4, 0.0, 1.5)
     return r.run((noise.X, noise.Y, noise.YAW))
 
 
-def turn(seed: int) -> noise.Run:
+def turn(seed: int) -> List[noise.Run]:
+    """A turn in place and back, the heading measured after each way: two runs (the
+    second's error is what it added to the first's)."""
     r = Robot(seed)
     r.drive(0.0, 1.5, 2.0 * math.pi / 1.5)
-    return r.run((noise.YAW,))
+    there = r.run((noise.YAW,))
+    r.steps = []
+    r.drive(0.0, -1.5, 2.0 * math.pi / 1.5)
+    back = r.run((noise.YAW,))
+    added = back.error[0] - there.error[0]
+    return [there, noise.Run(back.steps, [math.atan2(math.sin(added), math.cos(added))],
+                             (noise.YAW,))]
 
 
 def runs(first: int, count: int) -> List[noise.Run]:
-    return [out_and_back(first + k) for k in range(count)] + \
-        [turn(first + 1000 + k) for k in range(count)]
+    out = [out_and_back(first + k) for k in range(count)]
+    for k in range(count):
+        out += turn(first + 1000 + k)
+    return out
 
 
 def test_thirty_runs_of_each_find_both_variances_within_a_factor_of_1_5() -> None:
@@ -76,7 +88,7 @@ def test_thirty_runs_of_each_find_both_variances_within_a_factor_of_1_5() -> Non
         assert truth / 1.5 <= est.value <= truth * 1.5, (est, truth)
         assert est.low is not None and est.high is not None
         assert est.low <= truth <= est.high, (est, truth)
-        assert est.runs == 60
+        assert est.runs == 90
 
 
 def test_the_intervals_hold_the_truth_about_as_often_as_they_say() -> None:
