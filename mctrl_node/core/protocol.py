@@ -277,7 +277,7 @@ def unpack_command(buf: Bytes, offset: int = 0) -> Command:
 
 def encoder_delta(new: int, old: int) -> int:
     """Counts travelled from ``old`` to ``new``: the difference modulo 2^32 read as int32."""
-    return (new - old + ENCODER_HALF) % ENCODER_MODULUS - ENCODER_HALF
+    return encoder_deltas((new,), (old,))[0]
 
 
 def encoder_deltas(new: Iterable[int], old: Iterable[int]) -> List[int]:
