@@ -342,6 +342,13 @@ class Calibration:
             self.report.found(name, float("{:.3g}".format(est.value)), NOISE_AGREES)
             self.report.measured[name + "_95"] = [est.low, est.high]
         self.report.measured["noise_runs"] = len(done)
+        share = noise.Likelihood(done, track).share([math.log(travel.value),
+                                                     math.log(turn.value)])
+        self.report.measured["noise_heading_share"] = round(share, 4)
+        self.asker.say("noise: each heading the runs counted was {:+.1%} off, the same way "
+                       "each time (the track's calibration; wheel_separation_multiplier "
+                       "x{:.4f} would take it): left out of the variances".format(
+                           share, 1.0 / (1.0 + share)))
         alphas = [round(a, 4) for a in noise.amcl_alphas(travel.value, turn.value, track)]
         self.report.measured["amcl_alpha1_4"] = alphas
         self.asker.say("noise: travel {:.3g} m^2/m (95 % {}), turn {:.3g} rad^2/rad (95 % {}) "

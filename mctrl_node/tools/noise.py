@@ -10,6 +10,12 @@ run's own steps), so each run's end error is a zero-mean normal of covariance
 ``travel * A + turn * B`` (plus the measurement's own); the two are the maximum of the
 likelihood of every run's error, and each interval is where the profile likelihood
 stays within chi-square(1)'s 95 % of it.
+
+What the systematic calibration left is not random: one measured turn on a rough floor
+leaves the effective track a few per cent off, and every run's heading then errs by
+that share of the angle it counted (the same way each time it turns that way). The
+share is estimated with the variances (generalised least squares at each pair, the
+restricted likelihood's correction for it), so it is not taken for random error.
 """
 from __future__ import annotations
 
@@ -67,8 +73,14 @@ def unit_blocks(steps: Sequence[Tuple[float, float]], track: float
     return out[0], out[1]
 
 
+def counted_turn(steps: Sequence[Tuple[float, float]], track: float) -> float:
+    """The heading change the odometry counted over a run, rad."""
+    return sum(dr - dl for dl, dr in steps) / track
+
+
 class Likelihood:
-    """The runs' negative log-likelihood of (log travel, log turn)."""
+    """The runs' negative log-likelihood of (log travel, log turn), the track's
+    residual share (``share``) profiled out."""
 
     def __init__(self, runs: Sequence[Run], track: float) -> None:
         self.parts = []
@@ -76,19 +88,38 @@ class Likelihood:
             a, b = unit_blocks(run.steps, track)
             o = list(run.observed)
             r = numpy.diag([MEASURED_YAW if i == YAW else MEASURED_XY for i in o])
+            g = numpy.array([counted_turn(run.steps, track) if i == YAW else 0.0 for i in o])
             self.parts.append((a[numpy.ix_(o, o)], b[numpy.ix_(o, o)], r,
-                               numpy.array(run.error, dtype=float)))
+                               numpy.array(run.error, dtype=float), g))
 
     def __call__(self, logs: Sequence[float]) -> float:
+        return self._fit(logs)[0]
+
+    def share(self, logs: Sequence[float]) -> float:
+        """The heading's systematic error per radian counted at these variances."""
+        return self._fit(logs)[1]
+
+    def _fit(self, logs: Sequence[float]) -> Tuple[float, float]:
         ks, kt = math.exp(logs[0]), math.exp(logs[1])
-        total = 0.0
-        for a, b, r, e in self.parts:
+        total, solved = 0.0, []
+        gg = ge = 0.0
+        for a, b, r, e, g in self.parts:
             s = ks * a + kt * b + r
             sign, logdet = numpy.linalg.slogdet(s)
             if sign <= 0:
-                return float("inf")
-            total += 0.5 * (logdet + float(e @ numpy.linalg.solve(s, e)))
-        return total
+                return float("inf"), 0.0
+            se, sg = numpy.linalg.solve(s, numpy.stack([e, g], axis=1)).T
+            solved.append((e, g, se, sg))
+            total += 0.5 * logdet
+            gg += float(g @ sg)
+            ge += float(g @ se)
+        share = ge / gg if gg > 0.0 else 0.0
+        for e, g, se, sg in solved:       # (e - g share)' S^-1 (e - g share)
+            total += 0.5 * (float(e @ se) - 2.0 * share * float(g @ se) +
+                            share * share * float(g @ sg))
+        if gg > 0.0:
+            total += 0.5 * math.log(gg)  # the restricted likelihood: one parameter fitted
+        return total, share
 
 
 def estimate(runs: Sequence[Run], track: float) -> Tuple[Estimate, Estimate]:

@@ -200,6 +200,7 @@ def test_noise_runs_measure_both_variances_with_intervals(tmp_path) -> None:
         assert got["params"][name] > 0
         low, high = got["measured"][name + "_95"]
         assert high is None or high > got["params"][name]
+    assert "noise_heading_share" in got["measured"]
     assert got["measured"]["noise_runs"] == 6 and len(got["measured"]["amcl_alpha1_4"]) == 4
     assert "nav2 AMCL alpha1-alpha4" in tech.transcript
 

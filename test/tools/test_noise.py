@@ -21,9 +21,9 @@ FRAME, TICK = 0.05, 0.005
 class Robot:
     """The emulated chassis on its floor, its odometry and the travel it counted."""
 
-    def __init__(self, seed: int) -> None:
+    def __init__(self, seed: int, geo: Geometry = GEO) -> None:
         self.fw = Firmware(floor(seed))
-        self.odo = Odometry(GEO)
+        self.odo = Odometry(geo)
         self.odo.update(self.fw.encoders, 0.0)
         self.t = 0.0
         self.steps: List[Tuple[float, float]] = []
@@ -51,20 +51,20 @@ class Robot:
         return noise.Run(self.steps, [err[i] for i in observed], observed)
 
 
-def out_and_back(seed: int) -> noise.Run:
+def out_and_back(seed: int, geo: Geometry = GEO) -> noise.Run:
     """As ``calibrate --noise`` drives it: there and back in reverse, the end point and
     heading measured."""
-    r = Robot(seed)
+    r = Robot(seed, geo)
     r.drive(0.4, 0.0, 1.5)
     r.drive(0.0, 0.0, 0.3)
     r.drive(-0.4, 0.0, 1.5)
     return r.run((noise.X, noise.Y, noise.YAW))
 
 
-def turn(seed: int) -> List[noise.Run]:
+def turn(seed: int, geo: Geometry = GEO) -> List[noise.Run]:
     """A turn in place and back, the heading measured after each way: two runs (the
     second's error is what it added to the first's)."""
-    r = Robot(seed)
+    r = Robot(seed, geo)
     r.drive(0.0, 1.5, 2.0 * math.pi / 1.5)
     there = r.run((noise.YAW,))
     r.steps = []
@@ -75,10 +75,10 @@ def turn(seed: int) -> List[noise.Run]:
                              (noise.YAW,))]
 
 
-def runs(first: int, count: int) -> List[noise.Run]:
-    out = [out_and_back(first + k) for k in range(count)]
+def runs(first: int, count: int, geo: Geometry = GEO) -> List[noise.Run]:
+    out = [out_and_back(first + k, geo) for k in range(count)]
     for k in range(count):
-        out += turn(first + 1000 + k)
+        out += turn(first + 1000 + k, geo)
     return out
 
 
@@ -89,6 +89,21 @@ def test_thirty_runs_of_each_find_both_variances_within_a_factor_of_1_5() -> Non
         assert est.low is not None and est.high is not None
         assert est.low <= truth <= est.high, (est, truth)
         assert est.runs == 90
+
+
+def test_a_track_a_few_per_cent_off_is_not_taken_for_random_error() -> None:
+    """One measured turn on this floor leaves the track ~3 % off; every turn then errs by
+    3 % of its angle, the same way each time. Taken for random error, it put the turn's
+    variance at 1.2x-2.8x the truth's in 16 seeded sets; fitted as the share it is, it
+    leaves the estimate where an exact track does."""
+    off = GEO._replace(wheel_separation_multiplier=GEO.wheel_separation_multiplier * 1.03)
+    done = runs(100, 30, off)
+    travel, turned = noise.estimate(done, off.track)
+    for est, truth in ((travel, TRAVEL), (turned, TURN)):
+        assert truth / 1.5 <= est.value <= truth * 1.5, (est, truth)
+    share = noise.Likelihood(done, off.track).share([math.log(travel.value),
+                                                    math.log(turned.value)])
+    assert 0.02 < share < 0.04, share           # the track's 3 %, found
 
 
 def test_the_intervals_hold_the_truth_about_as_often_as_they_say() -> None:
