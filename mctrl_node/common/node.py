@@ -192,8 +192,9 @@ class NodeCore:
             return                      # not attached yet, or ROS is shutting down
         self.schedule.on_frame()
         self.motion.on_frame(fb, t)
-        if prev is None or prev.comm1 != fb.comm1:
-            self.say(feedback_warnings(prev, fb))
+        warnings = feedback_warnings(prev, fb)
+        if warnings:                    # nearly never: the throttle is not asked
+            self.say(warnings)
 
     # --- exit ----------------------------------------------------------------------------
     def shutdown(self) -> Optional[bool]:

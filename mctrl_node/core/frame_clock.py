@@ -174,9 +174,7 @@ class FrameClock:
             line = self.phase + self._k * period
         if sent_by - self._fitted_at >= REFIT:
             self._fit(sent_by)
-        last = self._last + MIN_STEP            # _strictly's, inline: it runs per frame
-        self._last = line = line if line > last else last
-        return Stamp(line, True)
+        return self._strictly(line, True)
 
     def _strictly(self, t: float, from_line: bool) -> Stamp:
         last = self._last + MIN_STEP

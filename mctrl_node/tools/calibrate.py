@@ -365,7 +365,7 @@ class Calibration:
         d.straight(distance)
         d.straight(-distance)
         odo = umbmark.replay(d.steps, d.geo.track, umbmark.Errors(1.0, 1.0))
-        counted = sum(dr - dl for dl, dr in d.steps) / d.geo.track
+        counted = noise.counted_turn(d.steps, d.geo.track)
         if start is not None:
             x, y, th = self.where()
             dx, dy = x - start[0], y - start[1]

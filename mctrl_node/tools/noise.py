@@ -101,25 +101,21 @@ class Likelihood:
 
     def _fit(self, logs: Sequence[float]) -> Tuple[float, float]:
         ks, kt = math.exp(logs[0]), math.exp(logs[1])
-        total, solved = 0.0, []
-        gg = ge = 0.0
+        logdets = ee = ge = gg = 0.0     # sums over the runs of e'S^-1e, g'S^-1e, g'S^-1g
         for a, b, r, e, g in self.parts:
             s = ks * a + kt * b + r
             sign, logdet = numpy.linalg.slogdet(s)
             if sign <= 0:
                 return float("inf"), 0.0
             se, sg = numpy.linalg.solve(s, numpy.stack([e, g], axis=1)).T
-            solved.append((e, g, se, sg))
-            total += 0.5 * logdet
-            gg += float(g @ sg)
-            ge += float(g @ se)
-        share = ge / gg if gg > 0.0 else 0.0
-        for e, g, se, sg in solved:       # (e - g share)' S^-1 (e - g share)
-            total += 0.5 * (float(e @ se) - 2.0 * share * float(g @ se) +
-                            share * share * float(g @ sg))
-        if gg > 0.0:
-            total += 0.5 * math.log(gg)  # the restricted likelihood: one parameter fitted
-        return total, share
+            logdets += logdet
+            ee, ge, gg = ee + float(e @ se), ge + float(g @ se), gg + float(g @ sg)
+        if gg <= 0.0:                    # no run turned: nothing to fit
+            return 0.5 * (logdets + ee), 0.0
+        share = ge / gg
+        # sum of (e - g share)' S^-1 (e - g share), and the restricted likelihood's term
+        # for the one parameter fitted
+        return 0.5 * (logdets + ee - share * ge + math.log(gg)), share
 
 
 def estimate(runs: Sequence[Run], track: float) -> Tuple[Estimate, Estimate]:
