@@ -195,10 +195,29 @@ def held_drive(pgid: int, command: Callable[[], None]) -> Tuple[float, int]:
     return t0, holder.holds
 
 
+def timer_skips(made, after: float) -> List[Tuple[float, float]]:
+    """Where the emulated controller's timer skipped frames after ``after`` (monotonic):
+    (when, the gap s). Its thread, held up in the test process for longer than
+    ``emulator.CATCH_UP``, skips them as no real controller does, and the frames after
+    the gap are then a truth the node cannot be judged against."""
+    times = [m.time for m in made if m.time > after]
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    if not gaps:
+        return []
+    period = float(numpy.median(gaps))
+    return [(a, b - a) for a, b in zip(times, times[1:]) if b - a > 1.5 * period]
+
+
 def check_stamps(frames: Sequence[Tuple[float, Tuple[int, ...]]], odoms: Sequence[float],
                  made, since: float, holds: int) -> None:
     """The stamps of ``frames`` (DriverEncounterS: wall s, the counts) against when the
     emulated controller made them, and ``odoms``' stamps against theirs."""
+    skips = timer_skips(made, since)
+    assert not skips, (
+        "the emulated controller skipped frames, its thread held up in the test process "
+        "(gaps of {} s, from {:.1f} s into the drive): the truth is off, not the stamps; "
+        "run the test alone".format(", ".join("{:.2f}".format(g) for _, g in skips[:3]),
+                                    skips[0][0] - since))
     errors = stamp_errors(frames, made, since + LEARNT)
     assert len(errors) > 0.5 * (DRIVE_S - LEARNT) * 20, len(errors)
     low, median, high = spread(errors)
