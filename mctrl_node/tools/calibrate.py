@@ -342,8 +342,7 @@ class Calibration:
             self.report.found(name, float("{:.3g}".format(est.value)), NOISE_AGREES)
             self.report.measured[name + "_95"] = [est.low, est.high]
         self.report.measured["noise_runs"] = len(done)
-        share = noise.Likelihood(done, track).share([math.log(travel.value),
-                                                     math.log(turn.value)])
+        share = noise.heading_share(done, track, travel, turn)
         self.report.measured["noise_heading_share"] = round(share, 4)
         self.asker.say("noise: each heading the runs counted was {:+.1%} off, the same way "
                        "each time (the track's calibration; wheel_separation_multiplier "

@@ -141,6 +141,12 @@ def estimate(runs: Sequence[Run], track: float) -> Tuple[Estimate, Estimate]:
     return out[0], out[1]
 
 
+def heading_share(runs: Sequence[Run], track: float, travel: Estimate,
+                  turn: Estimate) -> float:
+    """The heading's systematic error per radian counted, at ``estimate``'s variances."""
+    return Likelihood(runs, track).share([math.log(travel.value), math.log(turn.value)])
+
+
 def _edge(profile: Callable[[float], float], at: float, reach: float) -> Optional[float]:
     """Where the profile climbs through zero between ``at`` and ``at + reach``."""
     far = at + reach

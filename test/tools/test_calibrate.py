@@ -200,7 +200,8 @@ def test_noise_runs_measure_both_variances_with_intervals(tmp_path) -> None:
         assert got["params"][name] > 0
         low, high = got["measured"][name + "_95"]
         assert high is None or high > got["params"][name]
-    assert "noise_heading_share" in got["measured"]
+    assert abs(got["measured"]["noise_heading_share"]) < 0.1, got["measured"]
+    assert "noise: each heading the runs counted was" in tech.transcript
     assert got["measured"]["noise_runs"] == 6 and len(got["measured"]["amcl_alpha1_4"]) == 4
     assert "nav2 AMCL alpha1-alpha4" in tech.transcript
 

@@ -101,8 +101,7 @@ def test_a_track_a_few_per_cent_off_is_not_taken_for_random_error() -> None:
     travel, turned = noise.estimate(done, off.track)
     for est, truth in ((travel, TRAVEL), (turned, TURN)):
         assert truth / 1.5 <= est.value <= truth * 1.5, (est, truth)
-    share = noise.Likelihood(done, off.track).share([math.log(travel.value),
-                                                    math.log(turned.value)])
+    share = noise.heading_share(done, off.track, travel, turned)
     assert 0.02 < share < 0.04, share           # the track's 3 %, found
 
 
