@@ -11,8 +11,11 @@ from __future__ import annotations
 import importlib
 import os
 import sys
+import traceback
 from types import ModuleType
 from typing import Callable, Dict, NoReturn, Optional, Sequence
+
+from . import imports
 
 HINTS = {
     "serial": "install python3-serial (apt) or pyserial (pip)",
@@ -35,6 +38,32 @@ def ros_side(name: str) -> Callable[[], ModuleType]:
     return load
 
 
+def import_failure(err: BaseException, module: str) -> str:
+    """What to say when importing ``module`` raised ``err``: the missing module and how
+    to get it, or the installed one that does not load and why."""
+    broken = failing_package(err)
+    if isinstance(err, AttributeError) and not broken:
+        raise err   # our own code's mistake, not an installation's
+    if imports.is_missing(err):
+        missing = imports.top_name(err)
+        return "cannot import {} with {} ({}): {}".format(
+            missing or module, sys.executable, err, HINTS.get(missing, "check the installation"))
+    broken = broken or module
+    return "cannot import {} with {}: {}".format(
+        module, sys.executable, imports.explain(err, broken, "check the installation"))
+
+
+def failing_package(err: BaseException) -> str:
+    """The top-level package of the installed file that raised ``err``, or ''."""
+    for frame in reversed(traceback.extract_tb(err.__traceback__)):
+        parts = frame.filename.replace(os.sep, "/").split("/")
+        for marker in ("site-packages", "dist-packages"):
+            if marker in parts[:-1]:
+                rest = parts[parts.index(marker) + 1:]
+                return rest[0].rsplit(".", 1)[0] if len(rest) == 1 else rest[0]
+    return ""
+
+
 def run(command: str, module: str, usage: Optional[str] = None,
         sides: Sequence[str] = (), block_exit_signals: bool = False) -> NoReturn:
     """Import ``module`` and exit with its ``main()``'s status; given a ``usage``, a first
@@ -50,10 +79,7 @@ def run(command: str, module: str, usage: Optional[str] = None,
         signals.block()
     try:
         main = importlib.import_module(module).main
-    except ImportError as err:
-        missing = (getattr(err, "name", None) or "").split(".")[0]
-        hint = HINTS.get(missing, "check the installation")
-        sys.exit("{}: cannot import {} with {} ({}): {}".format(
-            command, missing or module, sys.executable, err, hint))
+    except (ImportError, AttributeError) as err:   # AttributeError: a binary mismatch
+        sys.exit("{}: {}".format(command, import_failure(err, module)))
     loaders: Dict[str, Callable[[], ModuleType]] = {name: ros_side(name) for name in sides}
     sys.exit(main(**loaders))

@@ -9,6 +9,15 @@ from __future__ import annotations
 import math
 from typing import Any, Dict, List, Tuple
 
+from .. import imports
+
+# How each optional module is installed, said when it is missing.
+INSTALL_ROSBAGS = "pip install rosbags (Python >= 3.10), or apt install python3-rosbag"
+INSTALL_MATPLOTLIB = "apt install python3-matplotlib (or pip install matplotlib)"
+# What a module that is there but fails as it loads raises: a binary mismatch comes as
+# either (numpy 2 beside a build for numpy 1 raises AttributeError).
+LOAD_ERRORS = (ImportError, AttributeError)
+
 
 class PlotError(Exception):
     """The bag cannot be plotted; the message says why."""
@@ -53,13 +62,17 @@ def _load(path: str, topics: Tuple[str, ...]) -> Messages:
     """rosbags where it imports, else ROS's rosbag."""
     try:
         import rosbags.highlevel  # noqa: F401
-    except ImportError:
+    except LOAD_ERRORS as err:
+        if not imports.is_missing(err):
+            raise PlotError("plot: " + imports.explain(err, "rosbags", INSTALL_ROSBAGS)) from err
         try:
             import rosbag  # noqa: F401
-        except ImportError:
-            raise PlotError("plot reads bags with rosbags (pip install rosbags, Python >= "
-                            "3.10) or ROS's rosbag module (apt install python3-rosbag)") \
-                from None
+        except LOAD_ERRORS as err2:
+            if not imports.is_missing(err2):
+                raise PlotError("plot: " + imports.explain(err2, "rosbag", INSTALL_ROSBAGS)) \
+                    from err2
+            raise PlotError("plot reads bags with rosbags or ROS's rosbag module, and "
+                            "neither is installed: " + INSTALL_ROSBAGS) from None
         return load_with_rosbag(path, topics)
     return load_with_rosbags(path, topics)
 
@@ -75,8 +88,9 @@ def plot_bag(path: str, output: str, *, odom: str = "/odom", joints: str = "/joi
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-    except ImportError:
-        raise PlotError("plot needs matplotlib: pip install matplotlib") from None
+    except LOAD_ERRORS as err:
+        raise PlotError("plot: " + imports.explain(err, "matplotlib", INSTALL_MATPLOTLIB)) \
+            from err
 
     t0 = min(v[0][0] for v in data.values() if v)
     fig, (ax_path, ax_wheel, ax_bat) = plt.subplots(3, 1, figsize=(8, 12),
