@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `make lint`: ruff (pycodestyle, pyflakes, isort, bugbear: ruff.toml) and mypy (mypy.ini)
-# over mctrl_node/, bench/ and test/, from a venv of their own in build/lint/venv with
+# over mctrl_node/, bench/, test/ and dev/, from a venv of their own in build/lint/venv with
 # the versions of dev/lint-requirements.txt. No ROS is needed: ROS modules are Any.
 set -euo pipefail
 
@@ -25,8 +25,8 @@ if [ ! -f "$stamp" ] || [ "$req" -nt "$stamp" ]; then
   touch "$stamp"
 fi
 status=0
-"$venv/bin/ruff" check mctrl_node bench test || status=1
-"$venv/bin/mypy" mctrl_node bench || status=1
+"$venv/bin/ruff" check mctrl_node bench test dev || status=1
+"$venv/bin/mypy" mctrl_node bench dev/system_stack.py || status=1
 # The tests are modules of their own folders (pytest puts each on sys.path), so the two
 # conftest.py are checked apart; and without strict Optional: a test that meets None
 # where it expects a value fails at once, as an assert before each use would.

@@ -42,7 +42,7 @@ OTHER_WHEELS="catkin_pkg numpy colcon-common-extensions pyserial pyyaml ruamel.y
   rosbags matplotlib vermin"
 # mctrl-tool runs on the system's Python: what it imports (package.xml) comes from apt too
 APT_PKGS="python3-dev python3-venv cmake g++ make tmux python3-serial python3-yaml
-  python3-ruamel.yaml python3-numpy python3-scipy"
+  python3-ruamel.yaml python3-numpy python3-scipy python3-matplotlib"
 
 # --- 0. the system's tools ---------------------------------------------------------------
 need=""
@@ -81,6 +81,8 @@ if [ ! -f "$stamp" ] || [ "${BASH_SOURCE[0]}" -nt "$stamp" ]; then
       -e "s#/opt/python/cp311-cp311/include/python3.11#$py_inc#g"
   touch "$stamp"
 fi
+"$venv/bin/python" "$repo/dev/system_stack.py" --check \
+  || die "the ROS 2 venv's packages do not load together (above); remove ${venv#"$repo"/} to make it anew"
 
 # --- 2. the workspace ------------------------------------------------------------------------
 link_package "$repo" "$ws"

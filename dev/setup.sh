@@ -31,7 +31,8 @@ ROS_SETUPS="/opt/ros/noetic/setup.bash /opt/ros/one/setup.bash"
 DEBIAN_PKGS="python3-rospy python3-rostopic python3-roslaunch python3-rosbag python3-rosmsg
   python3-rosnode python3-rosmaster python3-rosparam python3-rosservice python3-rosunit rosbash
   catkin ros-message-generation ros-message-runtime python3-std-msgs ros-std-msgs libstd-msgs-dev
-  python3-serial python3-ruamel.yaml python3-numpy python3-scipy python3-venv python3-pip python3-geometry-msgs python3-nav-msgs
+  python3-serial python3-ruamel.yaml python3-numpy python3-scipy python3-matplotlib python3-venv
+  python3-pip python3-geometry-msgs python3-nav-msgs
   python3-sensor-msgs python3-diagnostic-msgs python3-tf2-msgs
   python3-std-srvs tmux ros-robot-state-publisher liburdfdom-tools"
 # For view.launch and its headless check (tests skip the RViz check without them).
@@ -39,7 +40,8 @@ DEBIAN_VIEW_PKGS="rviz xvfb"
 OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosunit rosbash catkin
   message-generation message-runtime std-msgs geometry-msgs nav-msgs sensor-msgs std-srvs diagnostic-msgs
   tf2-msgs robot-state-publisher rviz"
-OPT_SYSTEM_PKGS="python3-serial python3-ruamel.yaml python3-numpy python3-scipy python3-venv python3-pip tmux liburdfdom-tools xvfb"
+OPT_SYSTEM_PKGS="python3-serial python3-ruamel.yaml python3-numpy python3-scipy python3-matplotlib
+  python3-venv python3-pip tmux liburdfdom-tools xvfb"
 
 missing_pkgs() { local p; for p in "$@"; do installed "$p" || echo "$p"; done; }
 installable() {
@@ -89,18 +91,37 @@ if [ -n "$ros_setup" ]; then
 fi
 
 # --- 2. test venv ------------------------------------------------------------------------
+# The venv sees the system's packages, and pip only adds what the system lacks: whatever
+# the system holds of the compiled stack (numpy and what is built against it) is pinned
+# (build/system-stack.txt), so pip never puts a second numpy in front of the system's
+# matplotlib or scipy. When that set changes (rosdep installs Debian's matplotlib after
+# a first `make test`, say), the venv is made anew from it.
 stamp="$venv/.requirements.stamp"
+pins="$build/system-stack.txt"
+"$python" "$repo/dev/system_stack.py" >"$pins.new" \
+  || die "cannot read the Python packages of $python (see above)"
+own_venv=$(cd "$(dirname "$python")/.." && pwd)   # the py38 leg's venv is its python's
+if [ -x "$venv/bin/python" ] && ! cmp -s "$pins.new" "$venv/.system-stack.txt" 2>/dev/null \
+    && [ "$(cd "$venv" && pwd)" != "$own_venv" ]; then
+  say "the system's numpy, scipy or matplotlib changed: making the test venv anew"
+  rm -rf "$venv"
+fi
+mv "$pins.new" "$pins"
 if [ ! -x "$venv/bin/python" ]; then
   say "creating the test venv in ${venv#"$repo"/}"
   "$python" -m venv --system-site-packages "$venv" >"$build/venv.log" 2>&1 \
     || { cat "$build/venv.log" >&2; die "cannot create the venv with $python"; }
 fi
-if [ ! -f "$stamp" ] || [ "$req" -nt "$stamp" ]; then
+if [ ! -f "$stamp" ] || [ "$req" -nt "$stamp" ] || ! cmp -s "$pins" "$venv/.system-stack.txt"; then
   say "installing test packages ($(grep -v '^#' "$req" | tr '\n' ' '))"
-  "$venv/bin/python" -m pip install -q --disable-pip-version-check -r "$req" >"$build/pip.log" 2>&1 \
-    || { tail -20 "$build/pip.log" >&2; die "pip install failed (log: build/pip.log)"; }
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check -c "$pins" -r "$req" \
+    >"$build/pip.log" 2>&1 || { tail -20 "$build/pip.log" >&2; die "pip install failed" \
+      "(log: build/pip.log; the system's packages it had to keep: build/system-stack.txt)"; }
+  cp "$pins" "$venv/.system-stack.txt"
   touch "$stamp"
 fi
+"$venv/bin/python" "$repo/dev/system_stack.py" --check \
+  || die "the test venv's packages do not load together (above); 'make clean setup' makes it anew"
 # The coverage-guided fuzzer is optional: where no wheel exists, fuzz_parser.py uses hypothesis.
 if [ ! -f "$venv/.atheris.stamp" ]; then
   "$venv/bin/python" -m pip install -q --disable-pip-version-check atheris >"$build/atheris.log" 2>&1 \
