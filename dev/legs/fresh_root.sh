@@ -60,3 +60,13 @@ fresh_root_run() {
     PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin LEG="$LEG" \
     bash -c "set -e; . /etc/os-release; echo \"\$LEG: \$PRETTY_NAME\"; $1"
 }
+
+# The README's ROS 1 commands in the root, as a user with a ROS desktop runs them: every
+# package.xml key installed from Debian first (dev/rosdep_install.sh, as rosdep install
+# does), then a clone, `make demo` and `make test`.
+readme_ros1_with_keys() {
+  echo "$LEG: in the $SUITE root: git clone, package.xml's keys (rosdep), make demo, make test"
+  fresh_root_run 'git clone -q /repo /root/MCtrlNode && cd /root/MCtrlNode
+    bash dev/rosdep_install.sh
+    make demo && echo "$LEG: $(python3 --version)" && make test'
+}
