@@ -4,16 +4,25 @@ No ROS; every time is ``time.monotonic()`` (injectable for tests). The controlle
 by itself after 500 ms without a frame, so frames go out at a steady rate whatever ROS
 does, at once when a new command arrives (from the thread that brings it), and at the
 instant a command times out.
+
+A fault of the program's own in the writer's thread (building or writing a frame) goes to
+``on_fault``: the node's ``faults.FaultWatch`` counts it and the writer goes on at its
+next tick. A writer without one (the panel's) takes the first as its end: the stop frame
+written, the writer stopped, ``fault`` saying why.
 """
 from __future__ import annotations
 
+import logging
 import threading
 import time
 from typing import Callable, Optional
 
+from . import protocol
 from .command import Drive
+from .faults import one_line
 
 Clock = Callable[[], float]
+LOG = logging.getLogger(__name__)
 
 
 class KeepaliveWriter:
@@ -30,7 +39,8 @@ class KeepaliveWriter:
 
     def __init__(self, drive: Drive, write: Callable[[bytes], bool],
                  connected_since: Callable[[], Optional[float]], *, rate: float = 10.0,
-                 min_gap: float = 0.0, clock: Clock = time.monotonic) -> None:
+                 min_gap: float = 0.0, clock: Clock = time.monotonic,
+                 on_fault: Optional[Callable[[BaseException], None]] = None) -> None:
         if rate <= 0:
             raise ValueError("keepalive rate must be > 0")
         self.drive = drive
@@ -39,6 +49,9 @@ class KeepaliveWriter:
         self.period = 1.0 / rate
         self.min_gap = min_gap
         self._clock = clock
+        self._on_fault = on_fault
+        #: The fault that ended a writer without ``on_fault``: its one line, "" if none.
+        self.fault = ""
         self._lock = threading.Lock()       # one frame at a time, whichever thread sends
         self._wake = threading.Event()
         self._stopping = False
@@ -91,27 +104,51 @@ class KeepaliveWriter:
         return self._line_free - self.min_gap
 
     def _run(self) -> None:
-        clock = self._clock
-        next_tick = clock()
+        next_tick = self._clock()
         while not self._stopping:
-            now = clock()
-            due = self._due(next_tick, now)
-            if now < due:
-                self._waiting_until = due
-                poked = self._wake.wait(due - now)
+            try:
+                next_tick = self._tick(next_tick)
+            except Exception as err:   # the writer's guard: see _faulted
+                self._faulted(err)
+                self._wake.wait(self.period)   # that frame dropped: go on a period later
                 self._wake.clear()
-                self._waiting_until = float("inf")
-                if poked:
-                    continue                 # a command moved the schedule: look again
-                now = clock()                # the moment has come (a timeout's deadline
-            with self._lock:                 # is gone once reached: do not look again)
-                if self._stopping:
-                    break
-                self._send_locked(now)
-            if now >= next_tick:
-                next_tick += self.period
-                if next_tick <= now:  # fell behind (machine stalled): no burst of catch-up
-                    next_tick = now + self.period
+                next_tick = self._clock()
+
+    def _faulted(self, err: BaseException) -> None:
+        """A fault in the writer's thread: ``on_fault``'s; without one, the end of the
+        writer, with a stop frame written in place of the frame it could not send."""
+        if self._on_fault is not None:
+            self._on_fault(err)
+            return
+        self.fault = one_line(err)
+        LOG.error("internal fault in the frame writer: %s: sending the stop frame and "
+                  "stopping", self.fault, exc_info=err)
+        with self._lock:
+            self._stopping = True
+            self._write(protocol.stop_frame())
+
+    def _tick(self, next_tick: float) -> float:
+        """Wait for the next frame's moment and send it; the keepalive tick after it."""
+        clock = self._clock
+        now = clock()
+        due = self._due(next_tick, now)
+        if now < due:
+            self._waiting_until = due
+            poked = self._wake.wait(due - now)
+            self._wake.clear()
+            self._waiting_until = float("inf")
+            if poked:
+                return next_tick         # a command moved the schedule: look again
+            now = clock()                # the moment has come (a timeout's deadline
+        with self._lock:                 # is gone once reached: do not look again)
+            if self._stopping:
+                return next_tick
+            self._send_locked(now)
+        if now >= next_tick:
+            next_tick += self.period
+            if next_tick <= now:  # fell behind (machine stalled): no burst of catch-up
+                next_tick = now + self.period
+        return next_tick
 
     def _due(self, next_tick: float, now: float) -> float:
         """The next frame's moment: the keepalive tick, the drive's own deadline, or when

@@ -6,6 +6,11 @@ why once and retries every ``retry_interval`` seconds, and when the port vanishe
 running (USB unplugged) it closes it and does the same. ``write()`` is safe from any
 thread; ``close(final)`` writes a last frame, flushes it, and latches the link shut so
 nothing is written after it.
+
+A fault of the program's own in the reader (a frame's callback, the capture's tap) goes
+to ``on_fault``: the node's ``faults.FaultWatch`` counts it and the reader goes on. A
+link without one (the field tools') takes the first such fault as the end: the stop
+frame, the link shut, ``fault`` says what happened; the tool sees it and exits.
 """
 from __future__ import annotations
 
@@ -22,6 +27,7 @@ import serial
 
 from . import protocol
 from .capture import FROM_CONTROLLER, TO_CONTROLLER
+from .faults import one_line
 
 LOG = logging.getLogger(__name__)
 
@@ -33,6 +39,7 @@ READ_CHUNK = 4096
 
 FrameCallback = Callable[[protocol.Feedback, float], None]
 StateCallback = Callable[[bool], None]
+FaultCallback = Callable[[BaseException], None]
 #: Sees every chunk read (``<``) and every frame written (``>``): a capture.
 Tap = Callable[[str, bytes], None]
 
@@ -141,76 +148,35 @@ class LinkStats:
         self.last_frame_time: Optional[float] = None
 
 
-class SerialLink:
-    """The port to the controller and the thread that reads it."""
+class LinkPort:
+    """The open port to the controller, shared by the reader and every writer: frames
+    written under one lock, the last one on ``shut``, and the port closed; its reader is
+    ``SerialLink``'s."""
 
-    def __init__(self, port: str, baud: int = protocol.BAUD_DEFAULT, *,
-                 on_frame: FrameCallback, on_connection: Optional[StateCallback] = None,
-                 parser: Optional[protocol.FeedbackParser] = None,
-                 retry_interval: float = RETRY_INTERVAL, read_timeout: float = READ_TIMEOUT,
-                 write_timeout: float = WRITE_TIMEOUT, tap: Optional[Tap] = None,
-                 logger: logging.Logger = LOG) -> None:
+    def __init__(self, port: str, baud: int, tap: Optional[Tap], logger: logging.Logger,
+                 on_connection: Optional[StateCallback]) -> None:
         self.port = port
         self.baud = baud
-        self.parser = parser if parser is not None else protocol.FeedbackParser()
         self.stats = LinkStats()
-        self._on_frame = on_frame
-        self._on_connection = on_connection
         self._tap = tap
-        self._retry = retry_interval
-        self._read_timeout = read_timeout
-        self._write_timeout = write_timeout
         self._log = logger
+        self._on_connection = on_connection
         self._serial: Optional[serial.Serial] = None
         self._lock = threading.Lock()      # guards _serial for writers and _closed
         self._closed = False
-        self._stop = threading.Event()
-        self._thread: Optional[threading.Thread] = None
-        self._last_error: Optional[str] = None
-        self._fresh = False   # a new connection the reader has not announced yet
+        self._final_sent = False
         #: time.monotonic() of the current connection's start, or None while not connected.
         self.connected_since: Optional[float] = None
 
-    # --- lifecycle -----------------------------------------------------------------------
-    def start(self) -> None:
-        """Start the reader thread; it opens the port and keeps it open."""
-        if self._thread is not None:
-            raise RuntimeError("link already started")
-        self._thread = threading.Thread(target=self._run, name="mctrl-link-reader", daemon=True)
-        self._thread.start()
-
-    def open_once(self) -> None:
-        """Open the port now or raise LinkError (for tools that should fail fast)."""
-        self.adopt(open_port(self.port, self.baud, self._read_timeout, self._write_timeout))
-
-    def adopt(self, ser: serial.Serial) -> None:
-        """Use an already open port (before start()); the reader announces it."""
-        self.parser.reset()
-        with self._lock:
-            self._serial = ser
-            self.connected_since = time.monotonic()
-        self.stats.connects += 1
-        self._fresh = True
-
-    def close(self, final: Optional[bytes] = None, timeout: float = 2.0) -> bool:
-        """Write ``final`` (a stop frame) and flush it, then shut the link for good.
-
-        After this returns no thread can write again. Returns True if ``final`` reached
-        the port (False: no port open, or the write failed).
-        """
-        sent = False
+    def _shut(self, final: Optional[bytes]) -> bool:
+        """Latch the port shut, writing ``final`` first; whether the first call's final
+        frame reached the port."""
         with self._lock:
             if not self._closed:
                 self._closed = True
                 if final is not None:
-                    sent = self._write_locked(final, flush=True)
-        self._stop.set()
-        self._cancel_read()
-        if self._thread is not None and self._thread is not threading.current_thread():
-            self._thread.join(timeout)
-        else:
-            self._close_port()
-        return sent
+                    self._final_sent = self._write_locked(final, flush=True)
+            return self._final_sent
 
     @property
     def connected(self) -> bool:
@@ -271,7 +237,6 @@ class SerialLink:
             except (OSError, serial.SerialException):
                 pass
 
-    # --- reading -------------------------------------------------------------------------
     def _close_port(self) -> None:
         with self._lock:
             ser, self._serial = self._serial, None
@@ -285,29 +250,110 @@ class SerialLink:
         if was_connected and self._on_connection is not None:
             self._on_connection(False)
 
+
+class SerialLink(LinkPort):
+    """The port to the controller and the thread that reads it."""
+
+    def __init__(self, port: str, baud: int = protocol.BAUD_DEFAULT, *,
+                 on_frame: FrameCallback, on_connection: Optional[StateCallback] = None,
+                 parser: Optional[protocol.FeedbackParser] = None,
+                 retry_interval: float = RETRY_INTERVAL, read_timeout: float = READ_TIMEOUT,
+                 write_timeout: float = WRITE_TIMEOUT, tap: Optional[Tap] = None,
+                 logger: logging.Logger = LOG, on_fault: Optional[FaultCallback] = None) -> None:
+        super().__init__(port, baud, tap, logger, on_connection)
+        self.parser = parser if parser is not None else protocol.FeedbackParser()
+        self._on_frame = on_frame
+        self._on_fault = on_fault
+        #: The fault that ended a link without ``on_fault``: its one line, "" while none.
+        self.fault = ""
+        self._retry = retry_interval
+        self._read_timeout = read_timeout
+        self._write_timeout = write_timeout
+        self._stop = threading.Event()
+        self._thread: Optional[threading.Thread] = None
+        self._last_error: Optional[str] = None
+        self._fresh = False   # a new connection the reader has not announced yet
+
+    # --- lifecycle -----------------------------------------------------------------------
+    def start(self) -> None:
+        """Start the reader thread; it opens the port and keeps it open."""
+        if self._thread is not None:
+            raise RuntimeError("link already started")
+        self._thread = threading.Thread(target=self._run, name="mctrl-link-reader", daemon=True)
+        self._thread.start()
+
+    def open_once(self) -> None:
+        """Open the port now or raise LinkError (for tools that should fail fast)."""
+        self.adopt(open_port(self.port, self.baud, self._read_timeout, self._write_timeout))
+
+    def adopt(self, ser: serial.Serial) -> None:
+        """Use an already open port (before start()); the reader announces it."""
+        self.parser.reset()
+        with self._lock:
+            self._serial = ser
+            self.connected_since = time.monotonic()
+        self.stats.connects += 1
+        self._fresh = True
+
+    def close(self, final: Optional[bytes] = None, timeout: float = 2.0) -> bool:
+        """Write ``final`` (a stop frame) and flush it, then shut the link for good.
+
+        After this returns no thread can write again. Returns True if ``final`` reached
+        the port (False: no port open, or the write failed); called again, what the
+        first call's final frame did.
+        """
+        sent = self._shut(final)
+        self._stop.set()
+        self._cancel_read()
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join(timeout)
+        else:
+            self._close_port()
+        return sent
+
+    # --- reading -------------------------------------------------------------------------
     def _run(self) -> None:
         try:
             while not self._stop.is_set():
-                if self._serial is None:
-                    err = try_open(self)
-                    if err is not None:
-                        if err != self._last_error:
-                            self._log.error("%s; retrying every %.0f s", err, self._retry)
-                            self._last_error = err
-                        self._stop.wait(self._retry)
-                        continue
-                if self._fresh:
-                    self._fresh = False
-                    if self._last_error is not None or self.stats.connects > 1:
-                        self._log.info("serial port %s open again", self.port)
-                    else:
-                        self._log.info("serial port %s open at %d baud", self.port, self.baud)
-                    self._last_error = None
-                    if self._on_connection is not None:
-                        self._on_connection(True)
-                self._read_some()
+                try:
+                    self._step()
+                except Exception as err:   # the reader's guard: see _faulted
+                    self._faulted(err)
+                    self._stop.wait(self._read_timeout)   # no hot loop on a fault
         finally:
             self._close_port()
+
+    def _faulted(self, err: BaseException) -> None:
+        """A fault of the program's own in the reader: ``on_fault``'s, or, without it,
+        the end of the link: the stop frame, and the link shut."""
+        if self._on_fault is not None:
+            self._on_fault(err)
+            return
+        self.fault = one_line(err)
+        self._log.error("internal fault in the serial reader: %s: sending the stop frame "
+                        "and closing %s", self.fault, self.port, exc_info=err)
+        self.close(final=protocol.stop_frame())
+
+    def _step(self) -> None:
+        """One pass of the reader: open the port if it is not, announce it, read."""
+        if self._serial is None:
+            err = try_open(self)
+            if err is not None:
+                if err != self._last_error:
+                    self._log.error("%s; retrying every %.0f s", err, self._retry)
+                    self._last_error = err
+                self._stop.wait(self._retry)
+                return
+        if self._fresh:
+            self._fresh = False
+            if self._last_error is not None or self.stats.connects > 1:
+                self._log.info("serial port %s open again", self.port)
+            else:
+                self._log.info("serial port %s open at %d baud", self.port, self.baud)
+            self._last_error = None
+            if self._on_connection is not None:
+                self._on_connection(True)
+        self._read_some()
 
     def _read_some(self) -> None:
         ser = self._serial
@@ -339,4 +385,9 @@ class SerialLink:
         if frames:
             self.stats.last_frame_time = now
             for fb in frames:
-                self._on_frame(fb, now)
+                try:
+                    self._on_frame(fb, now)
+                except Exception as err:   # that frame dropped, the next ones handed on
+                    self._faulted(err)
+                    if self._stop.is_set():
+                        return

@@ -126,3 +126,38 @@ def test_the_line_holds_at_most_one_frame_behind_the_one_it_sends() -> None:
     assert w._due(next_tick=now[0] + 0.1, now=now[0]) == pytest.approx(100.01)
     w.send(100.01)
     assert sides(wire.frames[-1][1]) == (6, 6)
+
+
+def test_a_frame_that_cannot_be_built_is_a_fault_and_the_writer_goes_on() -> None:
+    wire = Wire()
+    d = Drive(cmd_timeout=0.0)
+    caught: List[BaseException] = []
+    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=20.0, on_fault=caught.append)
+    real = d.frame
+    broken = {"left": 2}
+
+    def frame(now: float, since: object) -> bytes:
+        if broken["left"]:
+            broken["left"] -= 1
+            raise ZeroDivisionError("division by zero")
+        return real(now, since)  # type: ignore[arg-type]
+    with mock.patch.object(d, "frame", frame):
+        w.start()
+        try:
+            assert wait_until(lambda: len(wire.frames) >= 5, 3.0)
+        finally:
+            w.stop()
+    assert [type(e) for e in caught] == [ZeroDivisionError] * 2 and not w.fault
+
+
+def test_without_a_fault_handler_the_writer_sends_a_stop_and_ends() -> None:
+    """The panel's writer: a frame it cannot build ends it, on a stop frame."""
+    wire = Wire()
+    d = Drive(cmd_timeout=0.0)
+    w = KeepaliveWriter(d, wire.write, lambda: 0.0, rate=20.0)
+    d.set_wheel_rpm(300, 300, stamp=time.monotonic())
+    with mock.patch.object(d, "frame", side_effect=OverflowError("too big")):
+        w.start()
+        assert wait_until(lambda: not w._thread.is_alive(), 3.0)
+    assert w.fault == "OverflowError: too big"
+    assert [f for _, f in wire.frames] == [p.stop_frame()]

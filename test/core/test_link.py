@@ -218,3 +218,41 @@ def test_write_frame_keeps_every_byte_when_the_line_backs_up() -> None:
         ser.close()
         os.close(slave)
         os.close(master)
+
+
+def test_a_frame_callback_that_faults_drops_that_frame_and_the_reader_goes_on(
+        emu: emulator.Emulator) -> None:
+    seen: List[p.Feedback] = []
+    caught: List[BaseException] = []
+
+    def frame(fb: p.Feedback, t: float) -> None:
+        if len(seen) == 2 and not caught:
+            seen.append(fb)
+            raise IndexError("tuple index out of range")
+        seen.append(fb)
+    ln = lk.SerialLink(emu.path, on_frame=frame, on_fault=caught.append)
+    ln.start()
+    try:
+        assert wait_until(lambda: len(seen) >= 10, 3.0)
+        assert [type(e) for e in caught] == [IndexError] and ln.connected and not ln.fault
+        assert ln.write(p.encode_command(5, 5))
+    finally:
+        ln.close()
+
+
+def test_without_a_fault_handler_the_first_fault_sends_a_stop_and_ends_the_link(
+        emu: emulator.Emulator) -> None:
+    """The field tools' link: no tool reads on blind."""
+    def frame(fb: p.Feedback, t: float) -> None:
+        raise KeyError("boom")
+    ln = lk.SerialLink(emu.path, on_frame=frame, logger=logging.getLogger("test.link"))
+    ln.open_once()
+    assert ln.write(p.encode_command(200, 200))
+    ln.start()
+    assert wait_until(lambda: ln.closed, 3.0)
+    assert ln.fault == "KeyError: 'boom'"
+    assert emu.wait_for(lambda: emu.last_command() is not None and
+                        emu.last_command().is_stop, 2.0)
+    assert wait_until(lambda: not ln._thread.is_alive(), 2.0)
+    assert ln.close(final=p.encode_command(300, 300))    # the first close's stop frame
+    assert emu.last_command().is_stop
