@@ -126,9 +126,9 @@ def test_every_runtime_import_is_declared_for_its_generation() -> None:
     assert {"rospy", "rclpy", "numpy", "ruamel"} <= set(third_party_imports())  # it looked
 
 
-def package_module(parts: List[str]) -> Optional[str]:
-    """The file of mctrl_node module PARTS (a package's __init__), or None."""
-    base = os.path.join(ROOT, *parts)
+def package_module(parts: List[str], root: str = ROOT) -> Optional[str]:
+    """The file of mctrl_node module PARTS (a package's __init__) in ``root``, or None."""
+    base = os.path.join(root, *parts)
     for path in (base + ".py", os.path.join(base, "__init__.py")):
         if os.path.isfile(path):
             return path
@@ -149,12 +149,12 @@ def top_level_names(path: str) -> Set[str]:
     return names
 
 
-def broken_package_imports() -> List[str]:
+def broken_package_imports(root: str = ROOT) -> List[str]:
     """Each import of a mctrl_node module (function level too: the lazy ones run only
-    when a command does) that names a module or a name the tree does not have."""
+    when a command does) that names a module or a name the tree at ``root`` lacks."""
     bad = []
-    for folder, _, files in os.walk(os.path.join(ROOT, "mctrl_node")):
-        here = os.path.relpath(folder, ROOT).split(os.sep)
+    for folder, _, files in os.walk(os.path.join(root, "mctrl_node")):
+        here = os.path.relpath(folder, root).split(os.sep)
         for name in (n for n in files if n.endswith(".py")):
             path = os.path.join(folder, name)
             for node in ast.walk(ast.parse(open(path, encoding="utf-8").read())):
@@ -167,15 +167,15 @@ def broken_package_imports() -> List[str]:
                 else:
                     continue
                 module = [m for m in module if m]
-                where = "{}:{}".format(os.path.relpath(path, ROOT), node.lineno)
-                target = package_module(module)
+                where = "{}:{}".format(os.path.relpath(path, root), node.lineno)
+                target = package_module(module, root)
                 if target is None:
                     bad.append("{} imports {}, which does not exist".format(
                         where, ".".join(module)))
                     continue
                 for alias in node.names:
                     if (alias.name not in top_level_names(target)
-                            and package_module(module + [alias.name]) is None):
+                            and package_module(module + [alias.name], root) is None):
                         bad.append("{}: {} has no {}".format(where, ".".join(module), alias.name))
     return bad
 
@@ -185,14 +185,13 @@ def test_every_import_of_the_package_names_what_is_there() -> None:
 
 
 def test_the_import_check_sees_a_lazy_import_of_a_module_that_moved(tmp_path) -> None:
-    stray = os.path.join(ROOT, "mctrl_node", "ros2_io", "_stray_import_probe.py")
-    with open(stray, "w", encoding="utf-8") as f:
-        f.write("def client():\n    from .qos import COMMAND\n"
-                "    from ..core.chassis import NO_SUCH_FACT\n")
-    try:
-        found = broken_package_imports()
-    finally:
-        os.remove(stray)
+    """In a copy of the package: a stray module in the tree itself would be seen by the
+    tests that walk it, run beside this one."""
+    shutil.copytree(os.path.join(ROOT, "mctrl_node"), str(tmp_path / "mctrl_node"))
+    stray = tmp_path / "mctrl_node" / "ros2_io" / "_stray_import_probe.py"
+    stray.write_text("def client():\n    from .qos import COMMAND\n"
+                     "    from ..core.chassis import NO_SUCH_FACT\n")
+    found = broken_package_imports(str(tmp_path))
     assert any("_stray_import_probe.py:2 imports mctrl_node.ros2_io.qos" in b for b in found)
     assert any("_stray_import_probe.py:3: mctrl_node.core.chassis has no NO_SUCH_FACT" in b
                for b in found)
