@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import sys
 import threading
-from typing import Callable, List, Optional
+from typing import Callable, Dict, List, Optional
 
 from helpers import ROOT
 from mctrl_node.sim import emulator
@@ -16,7 +16,8 @@ class Technician:
     in ``]: ``) answered by ``answer(question)`` from what the emulated chassis truly
     did. ``transcript`` is everything the tool printed."""
 
-    def __init__(self, args: List[str], answer: Callable[[str], Optional[str]]) -> None:
+    def __init__(self, args: List[str], answer: Callable[[str], Optional[str]],
+                 env: Optional[Dict[str, str]] = None) -> None:
         import subprocess
         self.answer = answer
         self.questions: List[str] = []
@@ -24,7 +25,7 @@ class Technician:
         self.proc = subprocess.Popen(
             [sys.executable, os.path.join(ROOT, "scripts", "mctrl-tool")] + args,
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-            text=True, bufsize=0, start_new_session=True)
+            text=True, bufsize=0, start_new_session=True, env=env)
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
 

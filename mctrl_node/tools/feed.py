@@ -5,6 +5,7 @@ and its age, filled by the link's reader thread. One holder for ``monitor``, ``d
 from __future__ import annotations
 
 import collections
+import sys
 import threading
 import time
 from typing import Deque, Optional
@@ -69,6 +70,17 @@ def open_link(port: str, baud: int, feed: LatestFeedback,
     except LinkError as err:
         raise ToolError(str(err)) from None
     return link
+
+
+def fault_exit(link: SerialLink, tool: str) -> int:
+    """A tool's end after its reader faulted (the link sent the stop frame and shut):
+    the error on stderr, exit status 1; 0 when there was no fault."""
+    if not link.fault:
+        return 0
+    print("mctrl-tool {}: internal fault in the serial reader: {} ({})".format(
+        tool, link.fault, "stop frame sent" if link.close() else "STOP FRAME NOT SENT"),
+        file=sys.stderr)
+    return 1
 
 
 def motion_reasons(feed: LatestFeedback, link: SerialLink, settings: Settings) -> str:

@@ -12,7 +12,7 @@ from .cli import ToolError, settings_of
 from .guard import SignalGuard
 from .params_file import ParamsError, ParamsFile
 from .report import Report, print_report, write_json
-from .session import Aborted, Asker, PortRefused, Session
+from .session import Aborted, Asker, Faulted, PortRefused, Session
 
 #: The procedure of one tool: the session on the port, the questions, the findings.
 Procedure = Callable[[Session, Asker, Report], None]
@@ -36,11 +36,11 @@ def measured_run(args: argparse.Namespace, out: TextIO, tool: str,
     except (PortRefused, ToolError) as err:
         print("mctrl-tool: {}".format(err), file=sys.stderr)
         return 2
-    except Aborted as err:
+    except (Aborted, Faulted) as err:
         sent = session is not None and session.stop_sent
         print("mctrl-tool {}: stopped: {} ({})".format(
             tool, err, "stop frame sent" if sent else "STOP FRAME NOT SENT"), file=sys.stderr)
-        return 3
+        return 1 if isinstance(err, Faulted) else 3
     print_report(report, out)
     return _written(args, report, tool, out)
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import curses
 import logging
 import os
+import sys
 import threading
 import time
 from typing import Any, List, Optional
@@ -160,14 +161,25 @@ class Panel:
             sent = self.link.close(final=p.stop_frame(self.ctl.front_bumper,
                                                        self.ctl.rear_bumper))
             self.writer.stop()
+        fault = self.fault()
+        if fault:
+            print("mctrl-tool panel: internal fault in {} ({})".format(
+                fault, "stop frame sent" if sent else "STOP FRAME NOT SENT"), file=sys.stderr)
+            return 1
         print("mctrl-tool panel: {}".format("stop frame sent, port closed" if sent else
                                             "port closed (no stop frame: not connected)"))
         return 0
 
+    def fault(self) -> str:
+        """What ended the reader or the writer for a fault of the panel's own ("")."""
+        if self.link.fault:
+            return "the serial reader: " + self.link.fault
+        return "the frame writer: " + self.writer.fault if self.writer.fault else ""
+
     def _loop(self, screen: Any) -> None:
         curses.curs_set(0)
         screen.timeout(int(REDRAW * 1000))
-        while not self.quit.is_set():
+        while not self.quit.is_set() and not self.fault():
             key = screen.getch()
             if key != -1:
                 self._key(key)

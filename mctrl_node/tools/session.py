@@ -6,7 +6,9 @@ No ROS here. One writer thread, owned by ``Session``: it repeats the current fra
 ``PERIOD`` (the manual's keepalive) until the move's time is up, then sends stop frames;
 ``silence()`` sends nothing (the watchdog test). Every way out (the end, an error, a
 signal, EOF on stdin, a lost link) goes through ``close()``, which writes the stop frame
-last.
+last. A fault of the tool's own in the reader or the writer ends the run at once: the
+stop frame, then ``Faulted`` (exit status 1) at the procedure's next wait; no tool
+drives on blind.
 """
 from __future__ import annotations
 
@@ -14,10 +16,12 @@ import bisect
 import collections
 import threading
 import time
+import traceback
 from typing import Callable, Deque, List, Optional, TextIO
 
 from ..core import chassis
 from ..core import protocol as p
+from ..core.faults import one_line
 from ..core.link import LinkError, SerialLink
 from . import measure
 from .measure import Sample
@@ -37,6 +41,11 @@ class PortRefused(Exception):
     """The port cannot be used (missing, busy, not permitted): exit status 2."""
 
 
+class Faulted(Exception):
+    """A fault of the tool's own in its reader or writer ended the run, after the stop
+    frame: exit status 1."""
+
+
 class Session:
     """The port and the tool's one command; use as a context manager."""
 
@@ -54,6 +63,8 @@ class Session:
         self._until = float("inf")
         self.last_write: Optional[float] = None
         self.stop_sent = False
+        #: A fault that ended the writer: its one line, "" while none.
+        self.fault = ""
         self._stop = threading.Event()
         self._wake = threading.Event()
         self._thread = threading.Thread(target=self._run, name="mctrl-session", daemon=True)
@@ -100,15 +111,27 @@ class Session:
             self.last_write = self.clock()
 
     def _run(self) -> None:
+        try:
+            self._repeat()
+        except Exception as err:   # the writer's guard: the stop frame, then the end
+            self.fault = one_line(err)
+            traceback.print_exc()
+            self.stop_sent = self.link.close(final=p.stop_frame())
+
+    def _repeat(self) -> None:
         while not self._stop.is_set():
             self._wake.wait(PERIOD)
             self._wake.clear()
-            with self._lock:
-                if self._frame is not None and self.clock() >= self._until:
-                    self._frame, self._until = p.stop_frame(), float("inf")
-                frame = self._frame
-            if frame is not None and not self._stop.is_set():
-                self._write(frame)
+            self._tick()
+
+    def _tick(self) -> None:
+        """The current frame again, or a stop frame once its time is up."""
+        with self._lock:
+            if self._frame is not None and self.clock() >= self._until:
+                self._frame, self._until = p.stop_frame(), float("inf")
+            frame = self._frame
+        if frame is not None and not self._stop.is_set():
+            self._write(frame)
 
     # --- what comes back -----------------------------------------------------------------
     def _on_frame(self, fb: p.Feedback, t: float) -> None:
@@ -130,7 +153,13 @@ class Session:
         return self.wait_still(timeout)
 
     def check(self) -> None:
-        """Aborted when the link is gone or the feedback stopped."""
+        """Faulted after a fault in the reader or the writer; Aborted when the link is
+        gone or the feedback stopped."""
+        fault = self.link.fault and "the serial reader: " + self.link.fault or \
+            self.fault and "the frame writer: " + self.fault
+        if fault:
+            self.stop_sent = self.link.close(final=p.stop_frame())
+            raise Faulted("internal fault in {}".format(fault))
         if not self.link.connected:
             raise Aborted("the serial link was lost")
         last = self.link.stats.last_frame_time

@@ -155,3 +155,28 @@ def test_usage_errors_exit_2(tmp_path) -> None:
                  ["commission", "/dev/null", "--max-rpm", "0"],
                  ["calibrate", "/dev/null", "--runs", "0"]):
         assert Technician(args, lambda q: None).wait(30.0) == 2
+
+
+@pytest.mark.parametrize("thread, target", [
+    ("reader", "mctrl_node.tools.session:Session._on_frame"),
+    ("writer", "mctrl_node.tools.session:Session._tick")])
+def test_a_fault_in_the_tools_reader_or_writer_stops_and_exits_1(tmp_path, thread,
+                                                                  target) -> None:
+    """The first question asked, the tool's own thread breaks: a stop frame on the
+    wire, exit status 1 with the error; nothing drives on."""
+    from injection import Injection
+    inj = Injection(tmp_path, "reader")
+    inj.target = target
+
+    def answer(question: str) -> Optional[str]:
+        inj.lasting()
+        return "yes"
+    with Emulator(truth=Truth()) as emu:
+        tech = Technician(["commission", emu.path], answer, env=inj.env(dict(os.environ)))
+        code = tech.wait(60.0)
+        last = emu.last_command()
+    assert code == 1, tech.transcript
+    assert last is not None and last.is_stop
+    assert "internal fault in the {}".format("serial reader" if thread == "reader" else
+                                              "frame writer") in tech.transcript
+    assert "stop frame sent" in tech.transcript and "InjectedFault" in tech.transcript

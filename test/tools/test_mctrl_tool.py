@@ -109,6 +109,26 @@ def test_drive_stops_on_ctrl_c(emu: emulator.Emulator, tmp_path) -> None:
     assert emu.wait_for(lambda: emu.last_command().is_stop, 2.0)
 
 
+def test_drive_stops_and_exits_1_when_its_reader_faults(emu: emulator.Emulator,
+                                                        tmp_path) -> None:
+    """A fault of the tool's own in the reader while driving: the stop frame, exit 1
+    with the error, not a drive on blind."""
+    from injection import Injection
+    inj = Injection(tmp_path, "reader")
+    inj.target = "mctrl_node.tools.feed:LatestFeedback.__call__"
+    log = str(tmp_path / "drive.log")
+    proc = harness.spawn(TOOL + ["drive", emu.path, "--rpm", "500", "500"],
+                         inj.env(dict(os.environ)), log)
+    assert emu.wait_for(lambda: emu.last_command() is not None
+                        and emu.last_command().left_rpm == 500, 10.0)
+    inj.lasting()
+    assert proc.wait(10) == 1
+    assert emu.last_command().is_stop
+    said = open(log).read()
+    assert "mctrl-tool drive: internal fault in the serial reader: " in said, said
+    assert "(stop frame sent)" in said
+
+
 def test_stop_command(emu: emulator.Emulator) -> None:
     out = run("stop", emu.path)
     assert out.returncode == 0 and "stop frame sent" in out.stdout

@@ -6,7 +6,7 @@ import time
 from typing import Any, TextIO
 
 from ..cli import ToolError, port_parent
-from ..feed import LatestFeedback, open_link
+from ..feed import LatestFeedback, fault_exit, open_link
 from ..guard import SignalGuard
 
 HELP = "record the controller's traffic to a file (docs/capture.md)"
@@ -41,12 +41,14 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     with SignalGuard() as guard:
         link.start()
         try:
-            while not guard.event.wait(0.1):
+            while not guard.event.wait(0.1) and not link.fault:
                 if (end is not None and time.monotonic() >= end) or writer.capped:
                     break
         finally:
             link.close()
-            writer.close()
+            writer.close()        # flushed and closed whole, whatever ended the run
+    if link.fault:
+        return fault_exit(link, "capture")
     print("captured {} feedback frames, {} bytes written{}".format(
         feed.count, writer.written, " (SIZE CAP REACHED)" if writer.capped else ""), file=out)
     return 0

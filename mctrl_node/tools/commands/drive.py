@@ -8,7 +8,7 @@ from typing import Any, TextIO
 from ...core import chassis
 from ...core import protocol as p
 from ..cli import port_parent, rpm, settings_of
-from ..feed import LatestFeedback, open_link, status_line
+from ..feed import LatestFeedback, fault_exit, open_link, status_line
 from ..guard import SignalGuard
 
 #: How often ``drive`` repeats its frame: the keepalive the manual recommends, s.
@@ -39,12 +39,15 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         link.start()
         next_t = time.monotonic()
         try:
-            while not guard.event.is_set() and (end is None or time.monotonic() < end):
+            while not guard.event.is_set() and not link.fault and \
+                    (end is None or time.monotonic() < end):
                 link.write(frame)
                 next_t += PERIOD
                 guard.event.wait(max(0.0, next_t - time.monotonic()))
         finally:
             sent = link.close(final=p.stop_frame())
+    if link.fault:
+        return fault_exit(link, "drive")
     print("stopped ({})".format("stop frame sent" if sent else "STOP FRAME NOT SENT"), file=out)
     print(status_line(feed, link, settings), file=out)
     return 0 if sent else 1

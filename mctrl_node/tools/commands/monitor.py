@@ -6,7 +6,7 @@ import time
 from typing import Any, TextIO
 
 from ..cli import port_parent, settings_of
-from ..feed import LatestFeedback, open_link, status_line
+from ..feed import LatestFeedback, fault_exit, open_link, status_line
 from ..guard import SignalGuard
 
 HELP = "show decoded feedback live, with frames/s and error counts"
@@ -29,7 +29,7 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     with SignalGuard() as guard:
         link.start()
         try:
-            while not guard.event.is_set():
+            while not guard.event.is_set() and not link.fault:
                 if end is not None and time.monotonic() >= end:
                     break
                 if args.count is not None and feed.count >= args.count:
@@ -42,4 +42,4 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
             link.close()
             if tty:
                 out.write("\n")
-    return 0 if feed.count else 1
+    return fault_exit(link, "monitor") or (0 if feed.count else 1)
