@@ -6,6 +6,7 @@
   <arg name="left_dir" default="1" doc="1 = left side as commanded, -1 (or 0) = inverted"/>
   <arg name="right_dir" default="1" doc="1 = right side as commanded, -1 (or 0) = inverted"/>
 
-  <node pkg="MCtrlNode" type="MCtrlNode" name="MCtrlNode" output="screen" required="true"
+  <node pkg="MCtrlNode" type="MCtrlNode" name="MCtrlNode" output="screen"
+        respawn="true" respawn_delay="2"
         args="$(arg port) $(arg baud) $(arg left_dir) $(arg right_dir)"/>
 </launch>

@@ -17,7 +17,8 @@
   <arg name="controllers_file" default="$(find-pkg-share MCtrlNode)/config/diff_drive.ros2.yaml" description="the controllers' parameter file, made by mctrl-tool controllers"/>
   <arg name="use_sim_time" default="false" description="stamp with /clock (a simulator's or a bag's time)"/>
 
-  <node pkg="MCtrlNode" exec="MCtrlNode" name="MCtrlNode" namespace="$(var namespace)" output="screen">
+  <node pkg="MCtrlNode" exec="MCtrlNode" name="MCtrlNode" namespace="$(var namespace)" output="screen"
+        respawn="true" respawn_delay="2.0">
     <param from="$(var params_file)"/>
     <param from="$(var controllers_file)"/>
     <param name="port" value="$(var port)"/>

@@ -13,7 +13,8 @@
        doc="publish the model's TF (wheels) and robot_description from the parameter file"/>
 
   <group ns="$(arg ns)">
-    <node pkg="MCtrlNode" type="MCtrlNode" name="MCtrlNode" output="screen" required="true">
+    <node pkg="MCtrlNode" type="MCtrlNode" name="MCtrlNode" output="screen"
+          respawn="true" respawn_delay="2">
       <rosparam command="load" file="$(arg config)"/>
       <param name="port" value="$(arg port)"/>
       <param name="odom_frame" value="$(arg frame_prefix)odom"/>

@@ -14,7 +14,8 @@
   <arg name="robot_state_publisher" default="true" description="publish the model's TF (wheels) and robot_description from the parameter file"/>
   <arg name="use_sim_time" default="false" description="stamp with /clock (a simulator's or a bag's time); the safety clocks stay monotonic"/>
 
-  <node pkg="MCtrlNode" exec="MCtrlNode" name="MCtrlNode" namespace="$(var namespace)" output="screen">
+  <node pkg="MCtrlNode" exec="MCtrlNode" name="MCtrlNode" namespace="$(var namespace)" output="screen"
+        respawn="true" respawn_delay="2.0">
     <param from="$(var params_file)"/>
     <param name="port" value="$(var port)"/>
     <param name="odom_frame" value="$(var frame_prefix)odom"/>

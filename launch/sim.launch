@@ -13,7 +13,7 @@
   <node pkg="MCtrlNode" type="mctrl-sim" name="mctrl_sim" output="screen" required="true"
         args="--link $(arg link) --rate $(arg rate)"/>
   <node pkg="MCtrlNode" type="MCtrlNode" name="MCtrlNode" output="screen"
-        args="$(arg link) 115200 1 1">
+        respawn="true" respawn_delay="2" args="$(arg link) 115200 1 1">
     <rosparam command="load" file="$(arg config)"/>
   </node>
   <group if="$(arg robot_state_publisher)">

@@ -13,7 +13,7 @@
   <executable cmd="$(find-pkg-prefix MCtrlNode)/lib/MCtrlNode/mctrl-sim --link $(var link) --rate $(var rate)"
               name="mctrl_sim" output="screen"/>
   <node pkg="MCtrlNode" exec="MCtrlNode" name="MCtrlNode" output="screen"
-        args="$(var link) 115200 1 1">
+        respawn="true" respawn_delay="2.0" args="$(var link) 115200 1 1">
     <param from="$(var params_file)"/>
     <param name="use_sim_time" value="$(var use_sim_time)"/>
   </node>

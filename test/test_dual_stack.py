@@ -220,6 +220,25 @@ def test_ros2_launch_gives_robot_state_publisher_the_nodes_model(name: str, extr
         k.get("name") for k in robot.iter("link")}
 
 
+#: Every shipped launch file that starts the node: the ROS 1 ones and their ROS 2 twins.
+NODE_LAUNCH_FILES = ("Controller-test.launch", "mctrl.launch", "sim.launch", "mctrl.launch.xml",
+                     "sim.launch.xml", "control.launch.xml")
+
+
+@pytest.mark.parametrize("name", NODE_LAUNCH_FILES)
+def test_every_launch_file_respawns_the_node_after_a_short_delay(name: str) -> None:
+    """A node that exits for a fault of its own comes back (docs/safety.md): respawn as
+    roslaunch and launch_ros read it (a boolean, a delay in seconds), never required,
+    which would end the whole launch instead (roslaunch refuses the two together)."""
+    key = "type" if name.endswith(".launch") else "exec"
+    nodes = [n for n in launch(name).iter("node")
+             if n.get("pkg") == "MCtrlNode" and n.get(key) == "MCtrlNode"]
+    assert len(nodes) == 1, name
+    node = nodes[0]
+    assert node.get("respawn") == "true" and node.get("required") is None, node.attrib
+    assert 0.5 <= float(node.get("respawn_delay", "0")) <= 5.0, node.attrib
+
+
 def test_ros2_rviz_config_shows_the_model_tf_and_odometry() -> None:
     with open(os.path.join(ROOT, "rviz", "mctrl.ros2.rviz"), encoding="utf-8") as f:
         config = yaml.safe_load(f)["Visualization Manager"]
