@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import gc
+import inspect
 import json
 import logging
 import os
@@ -48,8 +49,11 @@ def state_feed(s: Any, odometry: Any) -> Any:
     from mctrl_node.ros.state import TYPES
     names = [topics.ENCOUNTERS, topics.JOINTS, topics.ODOM, topics.TF, topics.BATTERY,
              topics.TEMPERATURE, topics.HUMIDITY] + [name for name, _ in messages.FLAGS]
-    return state.StateFeed(s, odometry, TYPES, {name: Sink() for name in names},
-                           lambda pub: True)
+    sinks = {name: Sink() for name in names}
+    feed: Any = state.StateFeed     # its arguments differ by the clone's age
+    if "odometry" in inspect.signature(feed).parameters:   # before the core owned frames
+        return feed(s, odometry, TYPES, sinks, lambda pub: True)
+    return feed(s, TYPES, sinks, lambda pub: True)
 
 
 def frame_handler(s: Any) -> Callable[[Any, float], None]:

@@ -17,6 +17,7 @@ from ..core import kinematics, motion, protocol
 from ..core.capture import CaptureWriter
 from ..core.command import Drive
 from ..core.covariance import ErrorModel
+from ..core.faults import FaultWatch
 from ..core.keepalive import KeepaliveWriter
 from ..core.link import FrameCallback, SerialLink, StateCallback
 from ..core.odometry import Odometry
@@ -69,13 +70,18 @@ class CoreParts:
                  warn: Callable[[str], None], link_log: logging.Logger,
                  opened: Optional[serial.Serial] = None,
                  capture: Optional[CaptureWriter] = None,
-                 voice: motion.Voice = motion.DEFAULT_VOICE) -> None:
+                 voice: motion.Voice = motion.DEFAULT_VOICE,
+                 faults: Optional[FaultWatch] = None) -> None:
         self.drive = make_drive(s)
+        #: The braked stop frame, made once: the last frame, and a lasting fault's.
+        self.stop = self.drive.stop_frame()
         self.capture = capture
+        watch = faults if faults is not None else FaultWatch(warn)
         self.link = SerialLink(s.port, s.baud, on_frame=on_frame, on_connection=on_connection,
                                parser=protocol.FeedbackParser(s.feedback_length_bytes),
                                tap=None if capture is None else capture_tap(capture, warn),
-                               logger=link_log)
+                               logger=link_log,
+                               on_fault=lambda err: watch.caught("reader", err))
         if opened is not None:
             if opened.port == s.port and opened.baudrate == s.baud:
                 self.link.adopt(opened)
@@ -86,7 +92,8 @@ class CoreParts:
                      "command line".format(opened.port, opened.baudrate, s.port, s.baud))
         self.writer = KeepaliveWriter(self.drive, self.link.write,
                                       lambda: self.link.connected_since, rate=s.rate,
-                                      min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud))
+                                      min_gap=protocol.frame_time(protocol.CMD_LEN, s.baud),
+                                      on_fault=lambda err: watch.caught("writer", err))
         self.writer.start()
         self.intake = Intake(self.drive, self.writer, voice)
         self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
@@ -96,7 +103,7 @@ class CoreParts:
     def close(self) -> bool:
         """Write a braked stop frame and flush it, then stop the writer: nothing is
         written after it. True when the frame reached the port."""
-        sent = self.link.close(final=self.drive.stop_frame())
+        sent = self.link.close(final=self.stop)
         self.writer.stop()
         if self.capture is not None:
             self.capture.close()

@@ -9,6 +9,13 @@ the stop frame. A generation's ``Driver`` is a small node class that holds one a
 only what is its ROS's: publishers, subscriptions, services (``ros.node``,
 ``ros2.node``). Adding a command path is a method here and one subscription per
 generation.
+
+Each feedback frame takes one path, owned here: stamped, the odometry advanced, the stall
+rule and the motion state run, and only then the messages filled; no safety decision
+waits on a publisher. Every thread and callback runs under one ``faults.FaultWatch``: a
+fault is caught, said and dropped; a lasting one refuses every command, puts a stop
+frame on the wire at once, says ``internal_fault`` and ends the node through
+``on_fatal``, which each generation sets (docs/safety.md).
 """
 from __future__ import annotations
 
@@ -20,9 +27,11 @@ import serial
 
 from ..core import motion, protocol
 from ..core.capture import CaptureWriter
+from ..core.faults import FaultWatch
 from ..core.frame_clock import LEARN, FrameClock
 from ..core.settings import Settings
 from .driver import CoreParts, limits_of
+from .fault_end import FaultEnd
 from .motion_watch import MotionWatch
 from .ros_time import RosTime
 from .schedule import Schedule
@@ -44,6 +53,8 @@ class Ways(NamedTuple):
     #: Whether the ROS clock is the wall clock now (no sim time): stamps are then the
     #: wall time less the frame's age, with no readings kept.
     wall: Callable[[], bool] = lambda: False
+    #: How the node logs an error (an internal fault, with its traceback); warn if None.
+    error: Optional[Callable[[str], None]] = None
 
 
 class Outputs(NamedTuple):
@@ -64,10 +75,11 @@ class NodeCore:
                  capture: Optional[CaptureWriter], ways: Ways) -> None:
         self.settings = s
         self.ways = ways
+        self.faults = FaultWatch(ways.error or ways.warn)
         # Frames (stops until a command comes) go out from here on: the chassis hears
         # from us before the publishers are set up.
         self.parts = c = CoreParts(s, self._on_frame, self._on_connection, ways.warn,
-                                   ways.link_log, opened, capture, ways.voice)
+                                   ways.link_log, opened, capture, ways.voice, self.faults)
         self.drive, self.link, self.writer = c.drive, c.link, c.writer
         self.intake, self.odometry = c.intake, c.odometry
         self.throttle = Throttle()
@@ -80,11 +92,17 @@ class NodeCore:
         self.motion = MotionWatch(s, self.link, self.drive, self.writer, self.odometry,
                                   lambda: self.feedback, ways.warn, ways.info, ways.voice)
         self.tasks = Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
-                           self.missed, lambda: self.motion.state, self.frame_clock)
+                           self.missed, lambda: self.motion.state, self.frame_clock,
+                           self.faults)
         # Not started until start(); a poke before then (the port closing on a failed
         # start) only sets its event. Its first run publishes the first motion state.
         self.schedule = Schedule(self.tasks, s.diagnostic_period, s.feedback_timeout,
-                                 self._on_schedule)
+                                 self._on_schedule,
+                                 lambda err: self.faults.caught("diagnostics", err))
+        #: A lasting fault's end; each generation sets its ``on_fatal``.
+        self.fault_end = FaultEnd(self.drive, self.link, c.stop, ways.error or ways.warn,
+                                  (self.motion.check, self._on_schedule))
+        self.faults.on_lasting = self.fault_end
 
     def attach(self, make: Callable[["NodeCore"], Outputs]) -> None:
         """The node's publishers, made from the parts; when they cannot be, the stop
@@ -118,16 +136,19 @@ class NodeCore:
     # --- ROS -> wire ---------------------------------------------------------------------
     def on_ctrlcmd(self, entries: Iterable[Tuple[int, int]]) -> None:
         """The (add, rpm) pairs of one CtrlCmd message."""
-        self.say(self.intake.ctrlcmd(entries, time.monotonic()))
+        with self.faults.guard("CtrlCmd"):
+            self.say(self.intake.ctrlcmd(entries, time.monotonic()))
 
     def on_cmd_vel(self, v: float, w: float, age: Optional[float] = None) -> None:
         """``linear.x`` and ``angular.z`` of one cmd_vel; ``age`` of a stamped one."""
-        self.say(self.intake.cmd_vel(v, w, time.monotonic(), age))
+        with self.faults.guard("cmd_vel"):
+            self.say(self.intake.cmd_vel(v, w, time.monotonic(), age))
 
     def on_joint_commands(self, names: Sequence[str], velocities: Sequence[float]) -> None:
         """``name`` and ``velocity`` (rad/s) of one JointState wheel command."""
-        self.say(self.intake.joint_commands(names, velocities, self.settings.joint_names,
-                                            time.monotonic()))
+        with self.faults.guard("joint_commands"):
+            self.say(self.intake.joint_commands(names, velocities, self.settings.joint_names,
+                                                time.monotonic()))
 
     def set_active(self, active: bool) -> None:
         """A managed node's activate / deactivate: inactive, the keepalive sends braked
@@ -138,24 +159,38 @@ class NodeCore:
 
     def set_motors_enabled(self, enabled: bool) -> str:
         """~set_motors_enabled: its answer, also logged."""
-        text = self.intake.set_enabled(enabled, time.monotonic())
-        self.ways.info(self.ways.voice.private + "set_motors_enabled: " + text)
-        self.motion.check()
-        return text
+        with self.faults.guard("set_motors_enabled"):
+            text = self.intake.set_enabled(enabled, time.monotonic())
+            self.ways.info(self.ways.voice.private + "set_motors_enabled: " + text)
+            self.motion.check()
+            return text
+        return self.fault_answer()
 
     def clear_fault(self) -> Tuple[bool, str]:
-        """~clear_fault: whether the chassis can move now, and the answer (also logged)."""
-        can_move, text = self.motion.clear()
-        self.ways.info(self.ways.voice.private + "clear_fault: " + text)
-        return can_move, text
+        """~clear_fault: whether the chassis can move now, and the answer (also logged).
+        An internal fault is not cleared: the node ends for it."""
+        with self.faults.guard("clear_fault"):
+            can_move, text = self.motion.clear()
+            self.ways.info(self.ways.voice.private + "clear_fault: " + text)
+            return can_move, text
+        return False, self.fault_answer()
 
     def reset_odometry(self) -> None:
-        if self.outputs is not None:
-            self.outputs.state.reset_odometry()
-        self.ways.info(self.ways.voice.private + "reset_odometry: pose reset to zero")
+        """~reset_odometry: the pose is zero from the next frame on."""
+        with self.faults.guard("reset_odometry"):
+            self.odometry.request_reset()
+            self.ways.info(self.ways.voice.private + "reset_odometry: pose reset to zero")
+
+    def fault_answer(self) -> str:
+        """What a service whose work faulted answers."""
+        return "internal fault: {} (the log has the traceback)".format(self.faults.last)
 
     def apply_settings(self, new: Settings) -> None:
         """Live parameters changed (already checked): from the next frame on."""
+        with self.faults.guard("parameters"):
+            self._apply(new)
+
+    def _apply(self, new: Settings) -> None:
         self.settings = new
         self.drive.set_limits(new.max_rpm, new.cmd_timeout, limits_of(new))
         self.writer.poke()
@@ -177,9 +212,10 @@ class NodeCore:
 
     # --- wire -> ROS ---------------------------------------------------------------------
     def _on_frame(self, fb: protocol.Feedback, read_at: float) -> None:
-        """One frame read at ``read_at``, stamped with when the controller sent it (the
-        frame clock's line; the read time until it is learnt): the odometry, the stall
-        rule and every message of the frame use that time."""
+        """One frame read at ``read_at`` (the reader's thread, under its guard), stamped
+        with when the controller sent it (the frame clock's line; the read time until it
+        is learnt): the odometry advanced, the stall rule and the motion state, then the
+        messages, all at that time."""
         prev = self.feedback
         self.feedback = fb
         stamp = self.frame_clock.stamp(read_at)
@@ -187,14 +223,20 @@ class NodeCore:
             self._from_line = stamp.from_line
             self.ways.info(stamp_source(stamp.from_line, self.frame_clock))
         t = stamp.t
-        if self.outputs is None or \
-                not self.outputs.state.on_frame(fb, t, self.ros_time.now_at(t)):
-            return                      # not attached yet, or ROS is shutting down
-        self.schedule.on_frame()
+        odom = self.odometry.update(fb.encoders, t)
         self.motion.on_frame(fb, t)
+        self.schedule.on_frame()
+        if self.outputs is not None:    # attached: the messages, from what was worked out
+            self.outputs.state.on_frame(fb, t, self.ros_time.now_at(t), odom)
         warnings = feedback_warnings(prev, fb)
         if warnings:                    # nearly never: the throttle is not asked
             self.say(warnings)
+
+    # --- faults of our own ---------------------------------------------------------------
+    @property
+    def fault(self) -> str:
+        """The lasting internal fault that ends the node ("" while there is none)."""
+        return self.drive.gate.fault
 
     # --- exit ----------------------------------------------------------------------------
     def shutdown(self) -> Optional[bool]:
@@ -205,6 +247,7 @@ class NodeCore:
         self._shut = True
         sent = self.parts.close()
         self.schedule.stop()
+        self.fault_end.join()
         return sent
 
 

@@ -107,6 +107,9 @@ class Node(Protocol):
 
     def warn(self, text: str) -> None: ...
 
+    @property
+    def fault(self) -> str: ...
+
     def start(self) -> None: ...
 
     def shutdown(self, reason: str = "") -> None: ...
@@ -117,7 +120,8 @@ def serve(settings: Settings, opened: Optional[serial.Serial],
           wait: Callable[[Node], None], say: Callable[[str], None],
           fatal: Callable[[str], None]) -> int:
     """Step 4: open the capture, make and start the node, ``wait`` until it should end,
-    then shut it down (the stop frame last, whatever ended it)."""
+    then shut it down (the stop frame last, whatever ended it); 1 after a lasting
+    internal fault, so that respawn starts it again."""
     sys.setswitchinterval(SWITCH_INTERVAL)
     try:
         capture = capture_for(settings, opened, say)
@@ -130,6 +134,18 @@ def serve(settings: Settings, opened: Optional[serial.Serial],
         wait(node)
     finally:
         node.shutdown("exit")
+    return exit_status(node)
+
+
+#: The exit status of a node a lasting internal fault ended.
+FAULT_STATUS = 1
+
+
+def exit_status(node: Node) -> int:
+    """0, or ``FAULT_STATUS`` with the fault on stderr when a lasting one ended it."""
+    if node.fault:
+        return fail("exiting for an internal fault: {} (stop frame sent; respawn starts "
+                    "the node again)".format(node.fault), FAULT_STATUS)
     return 0
 
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 from typing import Any, Callable, Dict, List, NamedTuple, Optional, Tuple
 
 from ..core import protocol
-from ..core.odometry import Odometry as EncoderOdometry
 from ..core.odometry import OdomState
 from ..core.settings import Settings
 from . import messages, packed
@@ -68,10 +67,9 @@ def feedback_warnings(prev: Optional[protocol.Feedback],
 class StateFeed:
     """What each feedback frame publishes, given the publishers by topic name."""
 
-    def __init__(self, s: Settings, odometry: EncoderOdometry, types: MessageTypes,
-                 topics: Dict[str, Any], wanted: Callable[[Any], bool]) -> None:
+    def __init__(self, s: Settings, types: MessageTypes, topics: Dict[str, Any],
+                 wanted: Callable[[Any], bool]) -> None:
         self.s = s
-        self.odometry = odometry
         self.types = types
         self.topics = topics
         self.wanted = wanted
@@ -91,36 +89,27 @@ class StateFeed:
         self._seq = {ODOM: 0, JOINTS: 0}    # ROS 1's header.seq, per topic as rospy counts
         self._frames = 0
         self._last_status: Optional[float] = None
-        self._reset = False
 
     def missed(self) -> int:
         """Messages that subscribers not reading missed (where the generation counts)."""
         return 0
 
-    def reset_odometry(self) -> None:
-        """Zero the pose at the next frame (applied in the reader thread, no lock needed)."""
-        self._reset = True
-
-    def on_frame(self, fb: protocol.Feedback, t: float, ns: int) -> bool:
-        """Publish what one frame sets off, stamped ``ns`` (the ROS clock's); False
-        when ROS is shutting down (a generation's publisher says so)."""
+    def on_frame(self, fb: protocol.Feedback, t: float, ns: int,
+                 state: Optional[OdomState]) -> None:
+        """Publish what one frame sets off, stamped ``ns`` (the ROS clock's): the frame
+        itself, and ``state``, what the odometry made of it (None: nothing new)."""
         self._frames += 1
         sec, nsec = divmod(ns, NS)
         pub = self._listened(ENCOUNTERS)
         if pub is not None:
             pub.publish(self.types.wrap(self._encounters.fill(messages.encounter_values(
                 self._frames, sec, nsec, fb))))
-        if self._reset:
-            self._reset = False
-            self.odometry.reset()
-        state = self.odometry.update(fb.encoders, t)
         if state is not None:
             self._publish_odom(state, sec, nsec)
         self._publish_flags(fb)
         if self._last_status is None or t - self._last_status >= self.s.status_period:
             self._last_status = t
             self._publish_status(fb, self.types.time(ns))
-        return True
 
     def _listened(self, name: str) -> Optional[Any]:
         """The publisher of ``name`` when somebody listens to it, else None."""

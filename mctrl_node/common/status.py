@@ -12,6 +12,7 @@ from typing import Any, Callable, List, NamedTuple, Optional, Tuple
 
 from ..core import chassis, health, protocol
 from ..core.command import SOURCE_NONE, Drive
+from ..core.faults import FaultWatch
 from ..core.frame_clock import FrameClock
 from ..core.link import SerialLink
 from ..core.motion import FAULTS, MotionState
@@ -101,6 +102,8 @@ class Tasks:
     motion: Callable[[], Optional[MotionState]] = lambda: None
     #: When the controller sent each frame (the stamps), None where nobody tracks it.
     frame_clock: Optional[FrameClock] = None
+    #: The node's faults of its own, None where nobody counts them.
+    faults: Optional[FaultWatch] = None
 
     def __post_init__(self) -> None:
         link, drive = self.link, self.drive
@@ -270,6 +273,13 @@ class Tasks:
         stat.summary(level, st.detail)
         stat.add("can move", st.can_move)
         stat.add("reasons", " ".join(st.reasons) or "none")
+        faults = self.faults
+        if faults is not None:
+            if faults.count and level == OK:
+                stat.merge_summary(WARN, "{} internal fault(s) caught, the last: {}".format(
+                    faults.count, faults.last))
+            stat.add("internal faults", faults.count)
+            stat.add("last internal fault", faults.last or "none")
         return stat
 
 

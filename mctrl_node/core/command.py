@@ -244,7 +244,7 @@ class Drive:
         gate = self.gate
         if gate.stalled and gate.quiet(now, self.cmd_timeout):
             gate.stalled = False          # the commands stopped: the timeout clears it
-        if gate.held or gate.stalled:
+        if gate.held or gate.stalled or gate.fault:
             self.last_sides = (0, 0)
             return self.frames.stop
         if not gate.enabled:

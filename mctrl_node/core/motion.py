@@ -11,6 +11,8 @@ from typing import Dict, NamedTuple, Optional, Tuple
 
 from . import health, protocol
 
+#: A fault of the node's own came back (``faults``): it stops the chassis and exits.
+INTERNAL_FAULT = "internal_fault"
 #: The port is missing or unplugged.
 NO_LINK = "no_link"
 #: The port is open but the controller sends no feedback.
@@ -29,12 +31,12 @@ STALLED = "stalled"
 BUMPER_FRONT = "bumper_front"
 BUMPER_REAR = "bumper_rear"
 #: Every reason, in the order a list of them is given.
-REASONS = (NO_LINK, NO_FEEDBACK, INACTIVE, MOTORS_DISABLED, RC_OVERRIDE, DRIVER_FAULT,
-           STALLED, BUMPER_FRONT, BUMPER_REAR)
+REASONS = (INTERNAL_FAULT, NO_LINK, NO_FEEDBACK, INACTIVE, MOTORS_DISABLED, RC_OVERRIDE,
+           DRIVER_FAULT, STALLED, BUMPER_FRONT, BUMPER_REAR)
 #: What ``Gate.refusal`` may answer, in its order.
-REFUSALS = (INACTIVE, MOTORS_DISABLED, STALLED)
+REFUSALS = (INTERNAL_FAULT, INACTIVE, MOTORS_DISABLED, STALLED)
 #: The reasons that are faults (diagnostics ERROR); the others are a switch or a state.
-FAULTS = (NO_LINK, NO_FEEDBACK, DRIVER_FAULT, STALLED)
+FAULTS = (INTERNAL_FAULT, NO_LINK, NO_FEEDBACK, DRIVER_FAULT, STALLED)
 #: A command refused for what it is, not for the chassis' state: NaN or infinite.
 NOT_FINITE = "not_finite"
 
@@ -47,6 +49,8 @@ class Gate:
         self.held = False
         self.enabled = True
         self.stalled = False
+        #: The lasting internal fault's line ("" while none): nothing is obeyed again.
+        self.fault = ""
         #: When the last command arrived, obeyed or not.
         self.attempted: Optional[float] = None
 
@@ -64,6 +68,8 @@ class Gate:
 
     def refusal(self) -> Optional[str]:
         """The first reason a command would not be obeyed, None when it would."""
+        if self.fault:
+            return INTERNAL_FAULT
         if self.held:
             return INACTIVE
         if not self.enabled:
@@ -112,6 +118,9 @@ class Words(NamedTuple):
 
 #: Every reason's words: the one table, for the motion state and for refused commands.
 WORDS: Dict[str, Words] = {
+    INTERNAL_FAULT: Words("internal fault in {fault}: the chassis is stopped and the node "
+                          "exits (respawn starts it again; the log has the traceback)",
+                          " ignored: the node has an internal fault and is exiting"),
     NO_LINK: Words("serial port {port} is not open: check the cable and that the controller "
                    "is powered (the port is opened again by itself)"),
     NO_FEEDBACK: Words("the controller on {port} sends no feedback: check its power, the baud "
@@ -156,6 +165,8 @@ def assess(i: Inputs, voice: Voice = DEFAULT_VOICE, port: str = "") -> MotionSta
     for the first, in ``voice``. Without the link or fresh feedback, what the last frame
     said is not current, so it is left out."""
     reasons = []
+    if i.gate.fault:
+        reasons.append(INTERNAL_FAULT)
     if not i.linked:
         reasons.append(NO_LINK)
     elif not i.heard:
@@ -174,7 +185,7 @@ def assess(i: Inputs, voice: Voice = DEFAULT_VOICE, port: str = "") -> MotionSta
     if not reasons:
         return MotionState(True, (), CAN_MOVE)
     detail = voice.fill(WORDS[reasons[0]].detail, port=port, wheels=", ".join(lost),
-                        stall=i.stall or "a wheel did not turn")
+                        stall=i.stall or "a wheel did not turn", fault=i.gate.fault)
     if len(reasons) > 1:
         detail += " (also: {})".format(", ".join(reasons[1:]))
     return MotionState(False, tuple(reasons), detail)

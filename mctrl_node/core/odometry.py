@@ -85,6 +85,7 @@ class Odometry:
         self._travel = self._heading = 0.0
         self._left = self._right = self._turned = 0.0
         self._window: Deque[_Sample] = deque()
+        self._reset_asked = False
         self.reset()
 
     def reset(self) -> None:
@@ -98,9 +99,17 @@ class Odometry:
         self.var_v = self.var_w = 0.0
         self._window.clear()
 
+    def request_reset(self) -> None:
+        """``reset`` at the next frame, from any thread (a service's): the frame's own
+        thread applies it, so no frame is integrated half before and half after."""
+        self._reset_asked = True
+
     def update(self, counts: Sequence[int], t: float) -> Optional[OdomState]:
         """Integrate one frame's counts read at monotonic time ``t``; None for the first
         frame or a dropped one."""
+        if self._reset_asked:
+            self._reset_asked = False
+            self.reset()
         last, self._last = self._last, counts
         last_t, self._last_t = self._last_t, t
         if last is None:

@@ -40,12 +40,18 @@ class Driver:
         self.core = NodeCore(settings, opened, capture, Ways(
             rospy.loginfo, rospy.logwarn, logging.getLogger("rosout.mctrl_link"),
             lambda: rospy.get_rostime().to_nsec(),
-            wall=rospy.rostime.is_wallclock))
+            wall=rospy.rostime.is_wallclock, error=rospy.logerr))
+        # A lasting fault ends rospy.spin(): the stop frame, then exit 1 (respawn).
+        self.core.fault_end.on_fatal = lambda line: rospy.signal_shutdown("internal fault: " + line)
         self.core.attach(self._outputs)
 
     @property
     def settings(self) -> Settings:
         return self.core.settings
+
+    @property
+    def fault(self) -> str:
+        return self.core.fault
 
     def info(self, text: str) -> None:
         rospy.loginfo(text)
@@ -64,7 +70,7 @@ class Driver:
                                                   self.settings))
             except rospy.ROSException:
                 pass                # shutting down
-        return Outputs(StatePublisher(core.settings, core.odometry), publish,
+        return Outputs(StatePublisher(core.settings), publish,
                        Diagnostics(core.tasks).publish)
 
     def start(self) -> None:

@@ -20,7 +20,6 @@ from dgvmsg.msg import Encounter, EncounterV
 
 from ..common import messages, packed, state, topics
 from ..common.ros_time import NS
-from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from .publish import DirectPublisher
 
@@ -49,7 +48,7 @@ class StatePublisher(state.StateFeed):
     """Publishes DriverEncounterS, odom (+TF), joint_states, battery, bumpers,
     rc_override and climate."""
 
-    def __init__(self, s: Settings, odometry: EncoderOdometry) -> None:
+    def __init__(self, s: Settings) -> None:
         # Per-frame topics: written from the reader's thread (see .publish). /tf is what
         # tf2_ros.TransformBroadcaster does (one TFMessage), without its queue thread.
         pubs: Dict[str, Any] = {
@@ -65,13 +64,13 @@ class StatePublisher(state.StateFeed):
             (topics.HUMIDITY, RelativeHumidity))})
         pubs.update({name: rospy.Publisher(name, Bool, queue_size=1, latch=True)
                        for name, _ in messages.FLAGS})
-        super().__init__(s, odometry, TYPES, pubs, listened)
+        super().__init__(s, TYPES, pubs, listened)
 
-    def on_frame(self, fb: Any, t: float, stamp: Any) -> bool:
+    def on_frame(self, fb: Any, t: float, ns: int, state: Any) -> None:
         try:
-            return super().on_frame(fb, t, stamp)
+            super().on_frame(fb, t, ns, state)
         except rospy.ROSException:
-            return False  # shutting down
+            pass          # shutting down: the frame's work is done, its messages not sent
 
     def missed(self) -> int:
         """Messages that subscribers not reading missed (see .publish)."""

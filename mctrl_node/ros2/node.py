@@ -78,7 +78,7 @@ class Driver:
             self.log.info, self.log.warning, self._link_logger(),
             lambda: self._clock.now().nanoseconds,
             motion.Voice(private="~/", activate=activate),
-            lambda: not self._clock.ros_time_is_active))
+            lambda: not self._clock.ros_time_is_active, self.log.error))
         self.core.attach(self._outputs)
         self.live = params.LiveParameters(node, lambda: self.core.settings,
                                           self.core.apply_settings)
@@ -106,10 +106,15 @@ class Driver:
     def now(self) -> Any:
         return self._clock.now().to_msg()
 
+    @property
+    def fault(self) -> str:
+        """The lasting internal fault that ends this driver ("" while none)."""
+        return self.core.fault
+
 
 
     def _outputs(self, core: NodeCore) -> Outputs:
-        state = StatePublisher(self.node, core.settings, core.odometry)
+        state = StatePublisher(self.node, core.settings)
         self.handles += state.topics.values()
         diagnostics = Diagnostics(self.node, core.tasks, self.now, self._on_diagnostics)
         self.handles.append(diagnostics.publisher)
@@ -153,11 +158,12 @@ class Driver:
             getattr(self.node, DESTROY[type(handle)])(handle)
 
     def _on_cmd_vel_stamped(self, msg: TwistStamped) -> None:
-        stamp = msg.header.stamp
-        age = None
-        if stamp.sec or stamp.nanosec:    # a zero stamp is "now", as diff_drive_controller
-            age = (self._clock.now().nanoseconds - stamp.sec * NS - stamp.nanosec) / NS
-        self.core.on_cmd_vel(msg.twist.linear.x, msg.twist.angular.z, age)
+        with self.core.faults.guard("cmd_vel"):
+            stamp = msg.header.stamp
+            age = None
+            if stamp.sec or stamp.nanosec:  # a zero stamp is "now", as diff_drive_controller
+                age = (self._clock.now().nanoseconds - stamp.sec * NS - stamp.nanosec) / NS
+            self.core.on_cmd_vel(msg.twist.linear.x, msg.twist.angular.z, age)
 
     def _on_diagnostics(self) -> None:
         """Once per diagnostics period, on its thread: the graph checks."""

@@ -13,6 +13,7 @@ import gc
 import signal
 import sys
 import threading
+import traceback
 from typing import Callable, List, Optional
 
 import rclpy
@@ -26,6 +27,7 @@ from rclpy.qos_overriding_options import InvalidQosOverridesError
 from rclpy.signals import SignalHandlerOptions
 
 from ..common import parameters, signals, startup
+from ..core.faults import one_line
 from ..core.link import LinkError
 from ..core.settings import USAGE_ROS2, UsageError, make_settings
 from . import params, qos
@@ -126,12 +128,18 @@ class Maker:
 
 def serve(maker: Maker, opened: Optional[serial.Serial]) -> int:
     """Make the driver now (or, managed, on configure), spin until a signal, then the
-    stop frame last, whatever ended it."""
+    stop frame last, whatever ended it. The unmanaged node exits 1 after a lasting
+    internal fault (a managed one goes through on_error and stays)."""
     node = maker.node
     sys.setswitchinterval(startup.SWITCH_INTERVAL)
+    driver: Optional[Driver] = None
     try:
         try:
-            end = owner(maker) if maker.managed else started(maker, opened)
+            if maker.managed:
+                end = owner(maker)
+            else:
+                driver = started(maker, opened)
+                end = driver.shutdown
         except startup.Refused as err:
             node.get_logger().fatal(err.text)
             if opened is not None:
@@ -150,18 +158,24 @@ def serve(maker: Maker, opened: Optional[serial.Serial]) -> int:
                 finalize(node)
     finally:
         node.destroy_node()
-    return 0
+    if spinner.error:
+        return startup.fail("the executor ended with {}: exiting (respawn starts the node "
+                            "again)".format(spinner.error), startup.FAULT_STATUS)
+    return 0 if driver is None else startup.exit_status(driver)
 
 
-def started(maker: Maker, opened: Optional[serial.Serial]) -> Callable[[], None]:
-    """The unmanaged node: its driver made and started now; what ends it."""
+def started(maker: Maker, opened: Optional[serial.Serial]) -> Driver:
+    """The unmanaged node: its driver made and started now; a lasting internal fault
+    wakes the main thread's sigwait (the node's own stop signal)."""
     driver = maker.driver(opened, False)
+    main = threading.get_ident()       # serve() runs on the main thread
+    driver.core.fault_end.on_fatal = lambda line: signal.pthread_kill(main, signal.SIGUSR1)
     try:
         startup.begin(driver)
     except BaseException:
         driver.shutdown("failed to start")
         raise
-    return driver.shutdown
+    return driver
 
 
 def owner(maker: Maker) -> Callable[[], None]:
@@ -214,12 +228,14 @@ def overrides(given: dict) -> List[rclpy.parameter.Parameter]:
 
 class Spinner:
     """The executor on a thread of its own (owner: ``serve``); when it ends by itself, it
-    ends the node too."""
+    ends the node too, and when an exception ended it, ``error`` says which (the node
+    then exits 1: a node whose callbacks no longer run must not look alive)."""
 
     def __init__(self, node: Node) -> None:
         self.executor = SingleThreadedExecutor()
         self.executor.add_node(node)
         self._stopping = False
+        self.error = ""
         self._main = threading.get_ident()        # made by serve(), on the main thread
         self._thread = threading.Thread(target=self._run, name="mctrl-executor", daemon=True)
 
@@ -229,6 +245,9 @@ class Spinner:
     def _run(self) -> None:
         try:
             self.executor.spin()
+        except Exception as err:   # the executor's guard: the node ends for it
+            self.error = one_line(err)
+            traceback.print_exc()
         finally:
             if not self._stopping:
                 signal.pthread_kill(self._main, signal.SIGUSR1)

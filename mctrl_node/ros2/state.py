@@ -19,7 +19,6 @@ from dgvmsg.msg import Encounter, EncounterV
 
 from ..common import messages, state, topics
 from ..common.ros_time import NS
-from ..core.odometry import Odometry as EncoderOdometry
 from ..core.settings import Settings
 from . import qos
 
@@ -57,7 +56,7 @@ TOPICS = ((topics.ENCOUNTERS, EncounterV, qos.STATE), (topics.JOINTS, JointState
 class StatePublisher(state.StateFeed):
     """Every topic the feedback frames feed."""
 
-    def __init__(self, node: Node, s: Settings, odometry: EncoderOdometry) -> None:
+    def __init__(self, node: Node, s: Settings) -> None:
         def pub(cls: type, name: str, profile: Any, overridable: bool = True) -> Any:
             return node.create_publisher(
                 cls, name, qos.own(profile), event_callbacks=qos.NO_EVENTS,
@@ -69,4 +68,4 @@ class StatePublisher(state.StateFeed):
             pubs[topics.ODOM] = pub(Odometry, topics.ODOM, qos.STATE)
         if s.publish_tf:
             pubs[topics.TF] = pub(TFMessage, topics.TF, qos.TF)
-        super().__init__(s, odometry, TYPES, pubs, lambda p: p.get_subscription_count() > 0)
+        super().__init__(s, TYPES, pubs, lambda p: p.get_subscription_count() > 0)

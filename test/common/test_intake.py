@@ -73,6 +73,7 @@ def test_every_refusal_of_the_gate_is_a_warning_on_every_command_path() -> None:
         it.drive.gate.held = reason == motion.INACTIVE
         it.drive.gate.enabled = reason != motion.MOTORS_DISABLED
         it.drive.gate.stalled = reason == motion.STALLED
+        it.drive.gate.fault = "reader: ValueError: x" if reason == motion.INTERNAL_FAULT else ""
         assert it.drive.gate.refusal() == reason
         for said in (it.ctrlcmd([(100, 500), (101, 500)], 1.0), it.cmd_vel(0.3, 0.0, 1.0),
                      it.joint_commands(names, [1.0] * 4, names, 1.0)):

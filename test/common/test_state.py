@@ -34,13 +34,20 @@ class Counting:
         self.sent.append(msg)
 
 
-def feed(**params: Any) -> Any:
-    s = make_settings(params, {})
-    topics = {name: Counting() for name in PER_FRAME + (state.BATTERY, state.TEMPERATURE,
-                                                        state.HUMIDITY)}
-    topics.update({name: Counting() for name, _ in messages.FLAGS})
-    odometry = Odometry(make_drive(s).geometry)
-    return state.StateFeed(s, odometry, types(), topics, lambda pub: pub.readers > 0), topics
+class Frames:
+    """Frames through the odometry, then the feed, as the node's frame path runs them."""
+
+    def __init__(self, **params: Any) -> None:
+        s = make_settings(params, {})
+        self.topics = {name: Counting() for name in PER_FRAME + (
+            state.BATTERY, state.TEMPERATURE, state.HUMIDITY)}
+        self.topics.update({name: Counting() for name, _ in messages.FLAGS})
+        self.odometry = Odometry(make_drive(s).geometry)
+        self.feed = state.StateFeed(s, types(), self.topics, lambda pub: pub.readers > 0)
+
+    def __call__(self, k: int, t: float) -> None:
+        fb = frame(k)
+        self.feed.on_frame(fb, t, 0, self.odometry.update(fb.encoders, t))
 
 
 def frame(k: int) -> p.Feedback:
@@ -56,21 +63,31 @@ def decode(published: Any, cls: type) -> Any:
 
 
 def test_no_reader_nothing_published_and_a_late_reader_gets_the_next_frame() -> None:
-    f, topics = feed()
+    run = Frames()
+    topics = run.topics
     for k in range(5):
-        f.on_frame(frame(k), 0.02 * k, 0)
+        run(k, 0.02 * k)
     assert all(not topics[name].sent for name in PER_FRAME), \
         {n: len(topics[n].sent) for n in PER_FRAME}
     for name in PER_FRAME:
         topics[name].readers = 1
-    f.on_frame(frame(5), 0.1, 0)
+    run(5, 0.1)
     assert {n: len(topics[n].sent) for n in PER_FRAME} == {n: 1 for n in PER_FRAME}
     odom = decode(topics[state.ODOM].sent[0], types().Odometry)
     assert odom.pose.pose.position.x > 0                      # the odometry went on meanwhile
 
 
+def test_a_frame_the_odometry_made_nothing_of_publishes_no_pose() -> None:
+    run = Frames()
+    for name in PER_FRAME:
+        run.topics[name].readers = 1
+    run.feed.on_frame(frame(0), 0.0, 0, None)
+    assert len(run.topics[state.ENCOUNTERS].sent) == 1
+    assert not run.topics[state.ODOM].sent and not run.topics[state.TF].sent
+
+
 def test_the_flags_go_out_on_a_change_whoever_reads() -> None:
-    f, topics = feed()
-    f.on_frame(frame(0), 0.0, 0)
-    f.on_frame(frame(1), 0.02, 0)
-    assert all(len(topics[name].sent) == 1 for name, _ in messages.FLAGS)   # latched
+    run = Frames()
+    run(0, 0.0)
+    run(1, 0.02)
+    assert all(len(run.topics[name].sent) == 1 for name, _ in messages.FLAGS)   # latched

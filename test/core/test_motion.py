@@ -34,13 +34,23 @@ def test_every_reason_in_order_and_the_detail_of_the_first() -> None:
     g.held, g.enabled, g.stalled = True, False, True
     st = assess(gate=g, rc_active=True, lost_wheels=("RF", "RB"),
                 front_pressed=True, rear_pressed=True, stall="the left side ...")
-    assert st.reasons == motion.REASONS[2:] and not st.can_move
+    assert st.reasons == motion.REASONS[3:] and not st.can_move
     assert st.detail.startswith("the node is inactive") and "also: motors_disabled" in st.detail
     only = assess(lost_wheels=("RF", "RB"))
     assert only.reasons == (motion.DRIVER_FAULT,) and "RF, RB" in only.detail
     stalled = motion.Gate()
     stalled.stalled = True
     assert "~clear_fault" in assess(gate=stalled, stall="the left side x").detail
+
+
+def test_an_internal_fault_comes_before_every_other_reason_and_refuses_all() -> None:
+    g = motion.Gate()
+    g.held, g.fault = True, "writer: IndexError: tuple index out of range"
+    st = assess(linked=False, gate=g)
+    assert st.reasons == (motion.INTERNAL_FAULT, motion.NO_LINK, motion.INACTIVE)
+    assert st.detail.startswith("internal fault in writer: IndexError: tuple index out of "
+                                "range: the chassis is stopped and the node exits")
+    assert g.refusal() == motion.INTERNAL_FAULT and g.command(True, 1.0) == motion.INTERNAL_FAULT
 
 
 def test_without_the_link_or_fresh_feedback_the_last_frame_is_not_believed() -> None:

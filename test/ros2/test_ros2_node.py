@@ -262,7 +262,8 @@ def test_nothing_is_published_while_nobody_subscribes(rcl) -> None:
     from mctrl_node.ros2.state import StatePublisher
     node = rclpy.create_node("state_under_test", context=rcl.context)
     try:
-        feed = StatePublisher(node, Settings(), EncoderOdometry(Geometry()))
+        odometry = EncoderOdometry(Geometry())
+        feed = StatePublisher(node, Settings())
         sent = {name: 0 for name in feed.topics}
         for name, pub in feed.topics.items():
             def counting(msg, name=name, publish=pub.publish) -> None:
@@ -271,13 +272,15 @@ def test_nothing_is_published_while_nobody_subscribes(rcl) -> None:
             pub.publish = counting
         stamp = node.get_clock().now().nanoseconds
         for k in range(5):
-            feed.on_frame(p.make_feedback((10 * k,) * 4), 0.05 * k, stamp)
+            fb = p.make_feedback((10 * k,) * 4)
+            feed.on_frame(fb, 0.05 * k, stamp, odometry.update(fb.encoders, 0.05 * k))
         flags = {name for name, _ in messages.FLAGS}
         assert {n: c for n, c in sent.items() if c and n not in flags} == {}
         assert len(sent) - len(flags) >= 6                    # it counted every topic
         late = Recorder(rcl, Odometry, "/odom")
         assert wait_until(lambda: feed.topics[topics.ODOM].get_subscription_count() > 0, 10.0)
-        feed.on_frame(p.make_feedback((60,) * 4), 0.3, stamp)
+        fb = p.make_feedback((60,) * 4)
+        feed.on_frame(fb, 0.3, stamp, odometry.update(fb.encoders, 0.3))
         assert sent[topics.ODOM] == 1
         assert late.wait(1, 10.0)[-1].pose.pose.position.x > 0  # counted on meanwhile
         late.close()
