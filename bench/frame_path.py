@@ -9,7 +9,7 @@ the figure is the node's own work without the system calls and wakeups that
 ``ros1_bench.py`` measures around it. Frames come at 50 Hz with the arrival jitter of a
 busy host, the wheels turning; CPU is ``time.thread_time`` over chunks of 2000 frames
 (the best and the median chunk). ``--tree`` times another clone's node the same way
-(a git worktree of the commit before a change), nodes from before ``NodeCore`` included.
+(a git worktree of the commit before a change) that has ``common.node.NodeCore``.
 Needs rospy's message modules (``dev/rosenv``); no master.
 """
 from __future__ import annotations
@@ -64,38 +64,15 @@ def frame_handler(s: Any) -> Callable[[Any, float], None]:
     from mctrl_node.common.status import OK
     log = logging.getLogger("frame_path")
     rospy.rostime.set_rostime_initialized(True)
-    if hasattr(node, "NodeCore"):
-        fields = node.Ways._fields
-        given: Dict[str, Any] = {"info": log.info, "warn": log.warning, "link_log": log,
-                                 "now_ns": time.time_ns, "now": rospy.Time.now,
-                                 "wall": rospy.rostime.is_wallclock,
-                                 "stamp": lambda ns: rospy.Time(*divmod(ns, 10 ** 9))}
-        core = node.NodeCore(s, None, None, node.Ways(**{k: v for k, v in given.items()
-                                                        if k in fields}))
-        core.attach(lambda c: node.Outputs(state_feed(c.settings, c.odometry),
-                                           lambda m: None, lambda: None))
-    else:                                  # before the third pass: a template class
-        class Driver(node.BaseDriver):    # type: ignore[name-defined]
-            info, warn = log.info, log.warning
-
-            def link_logger(self) -> logging.Logger:
-                return log
-
-            def now(self) -> Any:
-                return rospy.Time.now()
-
-            def make_state(self) -> Any:
-                return state_feed(self.settings, self.odometry)
-
-            def make_diagnostics(self, tasks: Any) -> Callable[[], None]:
-                return lambda: None
-
-            def make_motion_publisher(self) -> Callable[[Any], None]:
-                return lambda m: None
-
-            def subscribe(self) -> None:
-                pass
-        core = Driver(s, None, None)
+    fields = node.Ways._fields
+    given: Dict[str, Any] = {"info": log.info, "warn": log.warning, "link_log": log,
+                             "now_ns": time.time_ns, "now": rospy.Time.now,
+                             "wall": rospy.rostime.is_wallclock,
+                             "stamp": lambda ns: rospy.Time(*divmod(ns, 10 ** 9))}
+    core = node.NodeCore(s, None, None, node.Ways(**{k: v for k, v in given.items()
+                                                    if k in fields}))
+    core.attach(lambda c: node.Outputs(state_feed(c.settings, c.odometry),
+                                       lambda m: None, lambda: None))
     core.schedule.level = OK               # the link is up: no wakeup of the schedule
     return core._on_frame
 

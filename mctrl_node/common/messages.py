@@ -101,8 +101,6 @@ def humidity(m: Any, fb: protocol.Feedback, s: Settings) -> Any:
 
 #: The 6x6 covariances' axes, in their order.
 X, Y, Z, ROLL, PITCH, YAW = range(6)
-#: What the odometry does not measure: each diagonal's z, roll and pitch (the parameters').
-UNMEASURED = (Z, ROLL, PITCH)
 
 
 def new_odometry(o: Any, s: Settings) -> Any:

@@ -8,7 +8,7 @@ variance ``turn`` (rad^2 per radian turned: a skid-steer's slipping turns). Each
 motion (the midpoint step of ``odometry``) carries the covariance through its
 Jacobians: the x/y/yaw block with its correlations, on the effective track. The numbers
 are kept as the six of the symmetric block, in plain floats: a frame costs tens of
-multiplications, no allocation.
+multiplications and one new tuple (``propagated`` returns the next block).
 """
 from __future__ import annotations
 

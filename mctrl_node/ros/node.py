@@ -35,7 +35,6 @@ class Driver:
                  capture: Optional[CaptureWriter] = None) -> None:
         self.log = logging.getLogger("rosout.mctrl")
         self._subs: List[rospy.Subscriber] = []
-        self._services: List[rospy.Service] = []
         self.master_watch = MasterWatch()
         self.core = NodeCore(settings, opened, capture, Ways(
             rospy.loginfo, rospy.logwarn, logging.getLogger("rosout.mctrl_link"),
@@ -88,13 +87,11 @@ class Driver:
                              lambda m: core.on_cmd_vel(m.linear.x, m.angular.z),
                              queue_size=1, tcp_nodelay=True),
         ]
-        self._services = [
-            rospy.Service("~set_motors_enabled", SetBool, lambda req: SetBoolResponse(
-                success=True, message=core.set_motors_enabled(bool(req.data)))),
-            rospy.Service("~reset_odometry", Empty, self._on_reset_odometry),
-            rospy.Service("~clear_fault", Trigger,
-                          lambda _req: TriggerResponse(*core.clear_fault())),
-        ]
+        # rospy keeps each service registered until shutdown: no handle to hold
+        rospy.Service("~set_motors_enabled", SetBool, lambda req: SetBoolResponse(
+            success=True, message=core.set_motors_enabled(bool(req.data))))
+        rospy.Service("~reset_odometry", Empty, self._on_reset_odometry)
+        rospy.Service("~clear_fault", Trigger, lambda _req: TriggerResponse(*core.clear_fault()))
         self.master_watch.start()
 
     def _on_reset_odometry(self, _req: Any) -> EmptyResponse:

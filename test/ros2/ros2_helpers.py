@@ -133,3 +133,26 @@ class Lifecycle:
     def close(self) -> None:
         self._rcl.node.destroy_client(self._change)
         self._rcl.node.destroy_client(self._get)
+
+
+class Diag:
+    """The latest /diagnostics status of each name."""
+
+    def __init__(self, rcl) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+        self.rec = Recorder(rcl, DiagnosticArray, "/diagnostics")
+
+    def status(self, name: str):
+        for m in reversed(self.rec.snapshot()):
+            for s in m.status:
+                if s.name == "MCtrlNode: " + name:
+                    return s
+        return None
+
+    def level(self, name: str) -> int:
+        s = self.status(name)
+        return -1 if s is None else s.level[0]
+
+    def value(self, name: str, key: str) -> str:
+        s = self.status(name)
+        return {} if s is None else {kv.key: kv.value for kv in s.values}.get(key)

@@ -9,34 +9,11 @@ from typing import List, Tuple
 from helpers import send_until, wait_until
 from mctrl_node.core import protocol as p
 from processes import node_rss_kib, up
-from ros2_helpers import Recorder, command_publisher, drive_until
+from ros2_helpers import Diag, Recorder, command_publisher, drive_until
 from ros_messages import cmd
 from wire import matched_both_ways, seeded_stream, sides_since, unplug_while_driving
 
 STREAM, STREAM_FRAMES = seeded_stream(frames=300, size=512 * 1024)
-
-
-class Diag:
-    """The latest /diagnostics status of each name."""
-
-    def __init__(self, rcl) -> None:
-        from diagnostic_msgs.msg import DiagnosticArray
-        self.rec = Recorder(rcl, DiagnosticArray, "/diagnostics")
-
-    def status(self, name: str):
-        for m in reversed(self.rec.snapshot()):
-            for s in m.status:
-                if s.name == "MCtrlNode: " + name:
-                    return s
-        return None
-
-    def level(self, name: str) -> int:
-        s = self.status(name)
-        return -1 if s is None else s.level[0]
-
-    def value(self, name: str, key: str) -> str:
-        s = self.status(name)
-        return {} if s is None else {kv.key: kv.value for kv in s.values}.get(key)
 
 
 def test_garbage_and_chunks_give_exactly_the_embedded_frames(rcl, emu, start_node2) -> None:
