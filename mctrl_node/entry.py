@@ -26,6 +26,8 @@ HINTS = {
 
 
 HELP = ("-h", "--help")
+#: This package: an error raised in it is its own bug (a traceback), wherever installed.
+OWN_PACKAGE = __name__.split(".")[0]
 
 
 def ros_side(name: str) -> Callable[[], ModuleType]:
@@ -42,7 +44,7 @@ def import_failure(err: BaseException, module: str) -> str:
     """What to say when importing ``module`` raised ``err``: the missing module and how
     to get it, or the installed one that does not load and why."""
     broken = failing_package(err)
-    if isinstance(err, AttributeError) and not broken:
+    if isinstance(err, AttributeError) and broken in ("", OWN_PACKAGE):
         raise err   # our own code's mistake, not an installation's
     if imports.is_missing(err):
         missing = imports.top_name(err)

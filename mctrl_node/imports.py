@@ -15,8 +15,10 @@ import sys
 import traceback
 from typing import Optional
 
-# The one package whose second copy breaks the others' compiled parts.
+# The one package whose second copy breaks the others' compiled parts ...
 ABI_ROOT = "numpy"
+# ... and what the errors of a module built for another numpy say.
+ABI_SIGNS = ("_ARRAY_API", "numpy", "multiarray")
 
 
 def top_name(err: BaseException) -> str:
@@ -49,9 +51,12 @@ def last_line(err: BaseException) -> str:
     return traceback.format_exception_only(type(err), err)[-1].strip()
 
 
-def abi_hint(broken: str) -> str:
-    """What to say of numpy when ``broken`` fails to load beside it: its version and
-    place, when it is loaded from another folder than ``broken``."""
+def abi_hint(broken: str, line: str) -> str:
+    """What to say of numpy when ``broken`` fails to load beside it with ``line``, an
+    error of numpy's binary interface: its version and place, when it is loaded from
+    another folder than ``broken``."""
+    if not any(sign in line for sign in ABI_SIGNS):
+        return ""
     numpy = sys.modules.get(ABI_ROOT)
     numpy_at = where(ABI_ROOT) if broken != ABI_ROOT else None
     broken_at = where(broken)
@@ -74,5 +79,6 @@ def explain(err: BaseException, wanted: str, install: str) -> str:
             return "{} is not installed: {}".format(missing, install)
         return "{} needs {}, which is not installed".format(wanted, missing)
     top = wanted.split(".")[0]
+    line = last_line(err)
     return "{} is installed ({}) but does not load: {}{}".format(
-        top, where(top) or "?", last_line(err), abi_hint(top))
+        top, where(top) or "?", line, abi_hint(top, line))
