@@ -46,9 +46,7 @@ class MotionWatch:
         stall = self.stall.on_frame(t, self.drive, self.odometry)
         if stall is not None:
             self.writer.poke()            # the stop frame at once
-            self._warn("stalled: {}: both sides stopped; commands are ignored until they "
-                       "return to zero (or the command timeout), or call {}clear_fault"
-                       .format(stall.sentence(), self.voice.private))
+            self._warn(motion.words(motion.STALLED, self.voice, stall=stall.sentence()))
         gate = self.drive.gate
         key = (gate.stalled, gate.held, gate.enabled, fb.comm1, fb.obstacle)
         if key != self._key:              # the frames' path, nearly always: nothing new

@@ -93,7 +93,7 @@ class NodeCore:
                                   lambda: self.feedback, ways.warn, ways.info, ways.voice)
         self.tasks = Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
                            self.missed, lambda: self.motion.state, self.frame_clock,
-                           self.faults)
+                           self.faults, ways.voice)
         # Not started until start(); a poke before then (the port closing on a failed
         # start) only sets its event. Its first run publishes the first motion state.
         self.schedule = Schedule(self.tasks, s.diagnostic_period, s.feedback_timeout,

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any, Callable, Dict, List, NamedTuple, Optional, Tuple
 
-from ..core import protocol
+from ..core import motion, protocol
 from ..core.odometry import OdomState
 from ..core.settings import Settings
 from . import messages, packed
@@ -57,11 +57,10 @@ def feedback_warnings(prev: Optional[protocol.Feedback],
         return []
     out: List[Warning] = []
     if fb.rc_active and (prev is None or not prev.rc_active):
-        out.append(("rc", "the RC transmitter has taken control of the chassis: ROS "
-                    "commands are overridden"))
+        out.append(("rc", motion.words(motion.RC_OVERRIDE)))
     lost = fb.lost_wheels
     if lost:
-        out.append(("driver", "motor driver(s) {} lost communication".format(", ".join(lost))))
+        out.append(("driver", motion.words(motion.DRIVER_FAULT, wheels=", ".join(lost))))
     return out
 
 class StateFeed:

@@ -15,7 +15,17 @@ from ..core.command import SOURCE_NONE, Drive
 from ..core.faults import FaultWatch
 from ..core.frame_clock import FrameClock
 from ..core.link import SerialLink
-from ..core.motion import FAULTS, MotionState
+from ..core.motion import (
+    DEFAULT_VOICE,
+    DRIVER_FAULT,
+    FAULTS,
+    INACTIVE,
+    MOTORS_DISABLED,
+    RC_OVERRIDE,
+    MotionState,
+    Voice,
+    words,
+)
 from ..core.odometry import Odometry
 from ..core.settings import Settings
 
@@ -104,6 +114,8 @@ class Tasks:
     frame_clock: Optional[FrameClock] = None
     #: The node's faults of its own, None where nobody counts them.
     faults: Optional[FaultWatch] = None
+    #: How the node words what differs in it (its private names, how to activate it).
+    voice: Voice = DEFAULT_VOICE
 
     def __post_init__(self) -> None:
         link, drive = self.link, self.drive
@@ -179,7 +191,7 @@ class Tasks:
     def drivers(self, stat: Status, fb: protocol.Feedback) -> None:
         lost = fb.lost_wheels
         if lost:
-            stat.summary(ERROR, "communication lost: " + ", ".join(lost))
+            stat.summary(ERROR, words(DRIVER_FAULT, wheels=", ".join(lost)))
         else:
             stat.summary(OK, "all four drivers answer")
         for n, down in zip(chassis.WHEELS, fb.driver_lost):
@@ -219,7 +231,7 @@ class Tasks:
     @from_feedback
     def rc(self, stat: Status, fb: protocol.Feedback) -> None:
         if fb.rc_active:
-            stat.summary(WARN, "the RC transmitter has control: ROS commands are overridden")
+            stat.summary(WARN, words(RC_OVERRIDE))
         else:
             stat.summary(OK, "RC transmitter idle")
         stat.add("RC active", fb.rc_active)
@@ -237,9 +249,9 @@ class Tasks:
         d, gate, now = self.drive, self.drive.gate, time.monotonic()
         holding = d.timed_out(now)
         if gate.held:
-            stat.summary(OK, "inactive (managed node): braked, commands not obeyed")
+            stat.summary(OK, words(INACTIVE, self.voice))
         elif not gate.enabled:
-            stat.summary(WARN, "motors disabled (coasting): commands ignored")
+            stat.summary(WARN, words(MOTORS_DISABLED, self.voice))
         elif holding:
             stat.summary(OK, "command timeout holds the robot at 0 (last source {})"
                          .format(d.source))

@@ -184,11 +184,17 @@ def assess(i: Inputs, voice: Voice = DEFAULT_VOICE, port: str = "") -> MotionSta
             reasons.append(key)
     if not reasons:
         return MotionState(True, (), CAN_MOVE)
-    detail = voice.fill(WORDS[reasons[0]].detail, port=port, wheels=", ".join(lost),
-                        stall=i.stall or "a wheel did not turn", fault=i.gate.fault)
+    detail = words(reasons[0], voice, port=port, wheels=", ".join(lost),
+                   stall=i.stall or "a wheel did not turn", fault=i.gate.fault)
     if len(reasons) > 1:
         detail += " (also: {})".format(", ".join(reasons[1:]))
     return MotionState(False, tuple(reasons), detail)
+
+
+def words(reason: str, voice: Voice = DEFAULT_VOICE, **particulars: str) -> str:
+    """``reason``'s line from ``WORDS``, in ``voice``, with its particulars: what every
+    log line, status and state that names a reason says."""
+    return voice.fill(WORDS[reason].detail, **particulars)
 
 
 def refused(voice: Voice) -> Dict[str, str]:

@@ -233,7 +233,7 @@ def test_warns_when_rc_takes_over_or_a_driver_is_lost(roscore, emu, start_node) 
     node = start_node(emu.path, "115200", "1", "1")
     up(node, emu)
     emu.firmware.set_rc(True)
-    assert wait_until(lambda: "RC transmitter has taken control" in node.log(), 5.0)
+    assert wait_until(lambda: "RC transmitter has control of the chassis" in node.log(), 5.0)
     emu.firmware.set_reported(comm1=0b1000)
     assert wait_until(lambda: "RB lost communication" in node.log(), 5.0)
 
