@@ -30,7 +30,8 @@ def measured_run(args: argparse.Namespace, out: TextIO, tool: str,
     session = None
     try:
         with SignalGuard(raise_=Aborted):
-            session = Session(args.port, args.baud)
+            session = Session(args.port, args.baud,
+                              feedback_timeout=report.settings.feedback_timeout)
             with session:
                 procedure(session, Asker(sys.stdin, out), report)
     except (PortRefused, ToolError) as err:

@@ -19,16 +19,15 @@ import time
 import traceback
 from typing import Callable, Deque, List, Optional, TextIO
 
-from ..core import chassis
+from ..core import chassis, health
 from ..core import protocol as p
 from ..core.faults import one_line
 from ..core.link import LinkError, SerialLink
+from ..core.settings import Settings
 from . import measure
 from .measure import Sample
 
 PERIOD = 1.0 / chassis.KEEPALIVE_RATE
-#: No feedback for this long while moving: the link is lost (s).
-FEEDBACK_LOST = 1.0
 #: Every length byte: the session records what the controller sends, right or wrong.
 ANY_LENGTH = range(256)
 
@@ -49,8 +48,11 @@ class Faulted(Exception):
 class Session:
     """The port and the tool's one command; use as a context manager."""
 
-    def __init__(self, port: str, baud: int, clock: Callable[[], float] = time.monotonic) -> None:
+    def __init__(self, port: str, baud: int, clock: Callable[[], float] = time.monotonic,
+                 feedback_timeout: float = Settings().feedback_timeout) -> None:
         self.clock = clock
+        #: No feedback for this long: the controller stopped answering (the node's rule).
+        self.feedback_timeout = feedback_timeout
         self.samples: Deque[Sample] = collections.deque(maxlen=200000)
         self.link = SerialLink(port, baud, on_frame=self._on_frame,
                                parser=p.FeedbackParser(ANY_LENGTH))
@@ -163,9 +165,9 @@ class Session:
         if not self.link.connected:
             raise Aborted("the serial link was lost")
         last = self.link.stats.last_frame_time
-        if last is not None and self.clock() - last > FEEDBACK_LOST:
-            raise Aborted("no feedback for {:.0f} s: the controller stopped answering".format(
-                FEEDBACK_LOST))
+        if last is not None and not health.fresh(last, self.clock(), self.feedback_timeout):
+            raise Aborted("no feedback for {:g} s (feedback_timeout): the controller stopped "
+                          "answering".format(self.feedback_timeout))
 
     def wait(self, seconds: float, until: Optional[Callable[[], bool]] = None) -> bool:
         """Wait ``seconds`` (or until ``until()``), checking the link; True if ``until``
