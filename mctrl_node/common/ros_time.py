@@ -13,6 +13,8 @@ import collections
 import time
 from typing import Callable, Deque, Tuple
 
+from ..core.frame_clock import MIN_STEP
+
 #: Readings kept: more than a burst of frames read late spans.
 KEPT = 64
 #: Readings closer than this to the last one are not taken (a burst's frames), s.
@@ -20,10 +22,11 @@ APART = 0.001
 NS = 1_000_000_000
 #: On the wall clock, stamps strictly increasing frames get: a later moment's stamp no
 #: more than JITTER ns below the last, or less than STEP_NS above it (the wall and
-#: monotonic clocks are read one after the other), is put STEP_NS after it (a
-#: microsecond: still apart as float seconds); further below, the wall clock was set
-#: back.
-JITTER, STEP_NS = 1_000_000, 1_000
+#: monotonic clocks are read one after the other), is put STEP_NS after it: the frame
+#: clock's own step between two stamps (``frame_clock.MIN_STEP``, still apart as float
+#: seconds); further below, the wall clock was set back.
+JITTER = 1_000_000
+STEP_NS = int(round(MIN_STEP * NS))
 
 
 class RosTime:
