@@ -51,6 +51,7 @@ def test_one_fault_is_said_dropped_and_the_node_goes_on(roscore, emu, start_node
         one_fault_then_obeyed(emu, inj, commander.set)
         feedback.clear()
         assert wait_until(lambda: feedback.last is not None, 2.0)   # published again
+    feedback.close()        # the module's client: a subscriber left behind is counted later
     log = node.log()
     assert "internal fault in " in log and inj.logged in log, log
     assert "Traceback" in log and node.proc.poll() is None
@@ -73,6 +74,8 @@ def test_a_lasting_fault_stops_the_chassis_says_so_and_exits_1(roscore, emu, sta
             assert wait_until(lambda: diag.level("motion") == 2, 5.0)
             assert diag.status("motion").message.startswith("internal fault in ")
         assert wait_until(lambda: node.proc.poll() is not None, 10.0), node.log()
+    motion.close()
+    diag.sub.unregister()
     assert node.proc.returncode == 1, node.log()
     assert emu.last_command().is_stop
     assert "exiting for an internal fault" in node.log()
@@ -90,6 +93,7 @@ def test_a_dead_diagnostics_tick_does_not_blind_the_node(roscore, emu, start_nod
     emu.faults.silent = True
     assert wait_until(lambda: motion.last is not None and
                       list(motion.last.reasons) == ["no_feedback"], 5.0), motion.last
+    motion.close()
     assert node.proc.poll() is None
 
 

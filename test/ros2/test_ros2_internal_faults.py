@@ -64,6 +64,7 @@ def test_one_fault_is_said_dropped_and_the_node_goes_on(rcl, emu, start_node2, t
         one_fault_then_obeyed(emu, inj, commander.set)
         feedback.clear()
         assert wait_until(lambda: feedback.snapshot(), 2.0)     # published again
+    feedback.close()        # the session's client: a reader left behind is counted later
     log = node.log()
     assert "internal fault in " in log and inj.logged in log, log
     assert "Traceback" in log and node.proc.poll() is None
@@ -81,6 +82,8 @@ def test_a_lasting_fault_stops_the_chassis_says_so_and_exits_1(rcl, emu, start_n
         if thread != "diagnostics":      # its own publishing is what broke there
             assert wait_until(lambda: diag.level("motion") == 2, 5.0)
         assert wait_until(lambda: node.proc.poll() is not None, 10.0), node.log()
+    motion.close()
+    diag.rec.close()
     assert node.proc.returncode == 1, node.log()
     assert emu.last_command().is_stop
     assert "exiting for an internal fault" in node.log()
@@ -110,6 +113,7 @@ def test_a_managed_node_goes_through_on_error_and_can_be_configured_again(
         assert emu.wait_for(lambda: len(emu.received_since(t)) > 3, 5.0)
         assert node.proc.poll() is None
     finally:
+        motion.close()
         life.close()
 
 
@@ -122,4 +126,5 @@ def test_a_dead_diagnostics_tick_does_not_blind_the_node(rcl, emu, start_node2,
     emu.faults.silent = True
     assert wait_until(lambda: motion.snapshot() and
                       list(motion.snapshot()[-1].reasons) == ["no_feedback"], 5.0)
+    motion.close()
     assert node.proc.poll() is None
