@@ -51,6 +51,14 @@ def make_drive(s: Settings) -> Drive:
                  limits=limits_of(s), swap_sides=s.swap_sides)
 
 
+def make_odometry(s: Settings, geometry: Optional[kinematics.Geometry] = None) -> Odometry:
+    """The odometry for these settings (``geometry`` in place of theirs: a calibration
+    under way), as the node counts: the one way the node, calibrate and the panel make it."""
+    return Odometry(geometry_of(s) if geometry is None else geometry, left_dir=s.left_dir,
+                    right_dir=s.right_dir, max_rpm=min(abs(s.max_rpm), protocol.RPM_MAX),
+                    swap_sides=s.swap_sides, model=error_model(s))
+
+
 def capture_tap(cap: CaptureWriter, warn: Callable[[str], None]) -> Callable[[str, bytes], None]:
     """The link's tap into a capture file, saying once when the file reaches its cap."""
     def record(direction: str, data: bytes) -> None:
@@ -96,9 +104,7 @@ class CoreParts:
                                       on_fault=lambda err: watch.caught("writer", err))
         self.writer.start()
         self.intake = Intake(self.drive, self.writer, voice)
-        self.odometry = Odometry(self.drive.geometry, left_dir=s.left_dir,
-                                 right_dir=s.right_dir, max_rpm=self.drive.max_rpm,
-                                 swap_sides=s.swap_sides, model=error_model(s))
+        self.odometry = make_odometry(s)
 
     def close(self) -> bool:
         """Write a braked stop frame and flush it, then stop the writer: nothing is

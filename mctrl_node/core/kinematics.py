@@ -11,7 +11,7 @@ them into the addresses' order (100, 101).
 from __future__ import annotations
 
 import math
-from typing import NamedTuple, Tuple, TypeVar
+from typing import NamedTuple, Sequence, Tuple, TypeVar
 
 from . import chassis
 
@@ -56,6 +56,29 @@ class Geometry(NamedTuple):
         """The fastest wheel's surface speed in m/s at a motor speed."""
         scale = max(self.left_radius_multiplier, self.right_radius_multiplier)
         return rpm * self.m_per_motor_rev / 60.0 * scale
+
+
+def wrap(angle: float) -> float:
+    """``angle`` in (-pi, pi], rad."""
+    return math.atan2(math.sin(angle), math.cos(angle))
+
+
+def side_travel(wheels: Sequence[float], geo: Geometry) -> Tuple[float, float]:
+    """Each side's travel (left, right, m) from its wheels' (LF RF LB RB, m): the mean
+    of its front and back wheel, times its radius multiplier."""
+    return ((wheels[0] + wheels[2]) / 2.0 * geo.left_radius_multiplier,
+            (wheels[1] + wheels[3]) / 2.0 * geo.right_radius_multiplier)
+
+
+def midpoint_step(x: float, y: float, th: float, dl: float, dr: float,
+                  track: float) -> Tuple[float, float, float, float, float, float]:
+    """One step of dead reckoning: the sides travel ``dl`` and ``dr`` (m) from pose
+    (x, y, th), the body along the heading at the step's middle. The pose after it (its
+    heading not wrapped), the travel ``ds``, the turn ``dth`` and that middle heading."""
+    ds = (dl + dr) / 2.0
+    dth = (dr - dl) / track
+    mid = th + dth / 2.0
+    return x + ds * math.cos(mid), y + ds * math.sin(mid), th + dth, ds, dth, mid
 
 
 def gear_ratio_from(counts_per_rev: float, wheel_diameter: float,

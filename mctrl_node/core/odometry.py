@@ -4,13 +4,12 @@ No ROS here; the node turns ``OdomState`` into nav_msgs/Odometry, TF and joint s
 """
 from __future__ import annotations
 
-import math
 from collections import deque
 from typing import Deque, List, NamedTuple, Optional, Sequence, Tuple
 
 from . import protocol
 from .covariance import NO_ERRORS, ZERO, Block, ErrorModel, propagated, twist_variances
-from .kinematics import Geometry
+from .kinematics import Geometry, midpoint_step, side_travel, wrap
 
 #: How late the reader may be: frames that queued meanwhile arrive together, 0 s apart,
 #: so each frame's travel is judged against this much more time than its arrival gap.
@@ -91,6 +90,8 @@ class Odometry:
     def reset(self) -> None:
         """Pose back to zero (wheel positions too); the next frame is the new origin."""
         self.x = self.y = self.theta = 0.0
+        #: The last frame's side travel (left, right, m, radius multipliers applied).
+        self.step: Tuple[float, float] = (0.0, 0.0)
         self.v = self.w = 0.0
         self.wheel_pos: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
         self.wheel_vel: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
@@ -121,16 +122,11 @@ class Odometry:
             self.dropped += 1
             return None
         d = raw if self.fields is STRAIGHT else [raw[i] for i in self.fields]
-        geo = self.geo
-        dl = (d[0] + d[2]) / 2.0 * geo.left_radius_multiplier
-        dr = (d[1] + d[3]) / 2.0 * geo.right_radius_multiplier
-        ds = (dl + dr) / 2.0
+        self.step = dl, dr = side_travel(d, self.geo)
         track = self._track
-        dth = (dr - dl) / track
-        mid = self.theta + dth / 2.0
-        self.x += ds * math.cos(mid)
-        self.y += ds * math.sin(mid)
-        self.theta = math.atan2(math.sin(self.theta + dth), math.cos(self.theta + dth))
+        self.x, self.y, theta, ds, dth, mid = midpoint_step(self.x, self.y, self.theta,
+                                                            dl, dr, track)
+        self.theta = wrap(theta)
         if dl or dr:                    # standing: nothing grows
             self.cov = propagated(self.cov, ds, dth, mid, dl, dr, track, self.model)
         self._travel += ds

@@ -21,6 +21,7 @@ import time
 from typing import Any, Callable, List, Optional, TextIO, Tuple
 
 from ..core import protocol
+from ..core.kinematics import wrap
 from . import emulator, harness
 
 #: (seconds, left RPM, right RPM, what)
@@ -175,7 +176,7 @@ def drive(emu: emulator.Emulator, node: "subprocess.Popen[bytes]", workdir: str,
     print("{}: odometry x {:.3f} m y {:.3f} m yaw {:.1f} deg; the emulator's true pose "
           "x {:.3f} m y {:.3f} m yaw {:.1f} deg".format(
               side.name, x, y, math.degrees(yaw), truth.x, truth.y,
-              math.degrees(math.atan2(math.sin(truth.theta), math.cos(truth.theta)))))
+              math.degrees(wrap(truth.theta))))
 
 
 def hold_until_interrupt(side: Any, emu: emulator.Emulator, table: Table, mon: Any) -> None:

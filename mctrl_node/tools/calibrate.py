@@ -17,10 +17,10 @@ from __future__ import annotations
 import math
 from typing import Callable, Dict, List, Optional, Tuple
 
-from ..common.driver import geometry_of, make_drive
+from ..common.driver import geometry_of, make_drive, make_odometry
 from ..core import chassis, kinematics, protocol
 from ..core.kinematics import Geometry
-from ..core.odometry import Odometry, OdomState
+from ..core.odometry import OdomState
 from ..core.settings import Settings
 from . import measure, noise, umbmark
 from .report import Report
@@ -75,8 +75,7 @@ class OdometryDriver:
         from where it is, the heading too)."""
         self.geo = geo
         self.drive.geometry = geo
-        self.odo = Odometry(geo, left_dir=self.s.left_dir, right_dir=self.s.right_dir,
-                            max_rpm=self.drive.max_rpm, swap_sides=self.s.swap_sides)
+        self.odo = make_odometry(self.s, geo)
         last = self.session.since(self._seen)[-1:]
         if last and self.state is not None:       # the newest frame is the new origin
             self.odo.update(last[0].counts, last[0].t)
@@ -95,11 +94,8 @@ class OdometryDriver:
             if state is None:
                 continue
             if before is not None:
-                r = self.geo.wheel_diameter / 2.0
-                d = [(a - b) * r for a, b in zip(state.wheel_pos, before.wheel_pos)]
-                self.steps.append(((d[0] + d[2]) / 2.0, (d[1] + d[3]) / 2.0))
-                turn = state.theta - before.theta
-                self.heading += math.atan2(math.sin(turn), math.cos(turn))
+                self.steps.append(self.odo.step)   # as the node's odometry counted it
+                self.heading += kinematics.wrap(state.theta - before.theta)
             self.state = state
 
     def command(self, v: float, w: float) -> None:
@@ -139,7 +135,7 @@ class OdometryDriver:
             return sign * ((x - x0) * math.cos(h0) + (y - y0) * math.sin(h0))
 
         def step(left: float) -> Tuple[float, float]:
-            err = math.atan2(math.sin(self.pose()[2] - h0), math.cos(self.pose()[2] - h0))
+            err = kinematics.wrap(self.pose()[2] - h0)
             return (sign * max(CREEP, min(self.speed, math.sqrt(2.0 * DECEL * left))),
                     -HEADING_GAIN * err)
         self._go(lambda: abs(distance) - along(), step, abs(distance) / self.speed,
@@ -278,9 +274,7 @@ class Calibration:
         for _ in range(4):
             d.straight(size)
             d.turn(direction * QUARTER)
-        geo = d.geo
-        steps = [(a * geo.left_radius_multiplier, b * geo.right_radius_multiplier)
-                 for a, b in d.steps]
+        steps = list(d.steps)       # the odometry's: the radius multipliers applied
         if start is not None:
             x, y, _ = self.where()
             dx, dy = x - start[0], y - start[1]
@@ -381,7 +375,7 @@ class Calibration:
                                      "start point, y".format(k + 1), "m"), faces)
         turned = end[2] - counted
         return noise.Run(list(d.steps), (end[0] - odo[0], end[1] - odo[1],
-                                         math.atan2(math.sin(turned), math.cos(turned))),
+                                         kinematics.wrap(turned)),
                          (noise.X, noise.Y, noise.YAW))
 
     def _noise_turn(self, k: int, count: int, turns: float) -> List[noise.Run]:

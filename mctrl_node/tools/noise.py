@@ -27,6 +27,7 @@ from scipy.optimize import brentq, minimize, minimize_scalar
 from scipy.stats import chi2
 
 from ..core.covariance import Block, ErrorModel, propagated
+from ..core.kinematics import midpoint_step
 
 #: Which end components a run measured: x, y (m, the start's frame), yaw (rad).
 X, Y, YAW = 0, 1, 2
@@ -65,9 +66,8 @@ def unit_blocks(steps: Sequence[Tuple[float, float]], track: float
     for model in (ErrorModel(1.0, 0.0), ErrorModel(0.0, 1.0)):
         c, th = Block(0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0
         for dl, dr in steps:
-            ds, dth = (dl + dr) / 2.0, (dr - dl) / track
-            c = propagated(c, ds, dth, th + dth / 2.0, dl, dr, track, model)
-            th += dth
+            th, ds, dth, mid = midpoint_step(0.0, 0.0, th, dl, dr, track)[2:]
+            c = propagated(c, ds, dth, mid, dl, dr, track, model)
         out.append(numpy.array([[c.xx, c.xy, c.xt], [c.xy, c.yy, c.yt],
                                 [c.xt, c.yt, c.tt]]))
     return out[0], out[1]

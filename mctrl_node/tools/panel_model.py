@@ -18,11 +18,10 @@ import threading
 import time
 from typing import Deque, List, Optional, Tuple
 
-from ..common.driver import geometry_of
+from ..common.driver import geometry_of, make_odometry
 from ..core import motion
 from ..core import protocol as p
 from ..core.command import Drive
-from ..core.odometry import Odometry
 from ..core.settings import Settings
 from ..core.stall import StallWatch
 from .capture import feedback_text
@@ -164,8 +163,7 @@ class MotionView:
     def __init__(self, settings: Settings = DEFAULTS) -> None:
         s = self.settings = settings
         self.stall = StallWatch(s.stall_rpm, s.stall_timeout)
-        self.odometry = Odometry(geometry_of(s), left_dir=s.left_dir, right_dir=s.right_dir,
-                                 max_rpm=s.max_rpm, swap_sides=s.swap_sides)
+        self.odometry = make_odometry(s)
 
     def on_frame(self, drive: Drive, fb: p.Feedback, t: float) -> Optional[str]:
         """One frame (the reader's thread): the stall's sentence when the drive stalled

@@ -7,6 +7,8 @@ import math
 import threading
 from typing import Any, Optional, Tuple
 
+from ..core.kinematics import wrap
+
 #: Message types a reference topic may carry (ROS 1 names; ROS 2 adds ``msg/``).
 TYPES = ("nav_msgs/Odometry", "geometry_msgs/PoseStamped")
 #: How long to wait for a reference's first message (s).
@@ -29,7 +31,7 @@ class PoseTrack:
         with self._lock:
             if self._pose is not None:
                 turn = yaw - self._pose[2]
-                yaw = self._pose[2] + math.atan2(math.sin(turn), math.cos(turn))
+                yaw = self._pose[2] + wrap(turn)
             self._pose = (pose.position.x, pose.position.y, yaw)
         self._got.set()
 

@@ -15,6 +15,8 @@ from typing import List, NamedTuple, Sequence, Tuple
 
 import numpy
 
+from ..core.kinematics import midpoint_step
+
 #: Gauss-Newton: steps at most, the finite difference, and when it has converged.
 ITERATIONS = 20
 DELTA = 1e-6
@@ -52,13 +54,7 @@ def replay(steps: Sequence[Tuple[float, float]], track: float,
     x = y = th = 0.0
     kl, kr, b = errors.left, errors.right, track * errors.e_b
     for dl, dr in steps:
-        dl, dr = dl * kl, dr * kr
-        ds = (dl + dr) / 2.0
-        dth = (dr - dl) / b
-        mid = th + dth / 2.0
-        x += ds * math.cos(mid)
-        y += ds * math.sin(mid)
-        th += dth
+        x, y, th = midpoint_step(x, y, th, dl * kl, dr * kr, b)[:3]
     return x, y
 
 

@@ -18,3 +18,29 @@ def test_each_wheel_has_its_side_and_each_side_its_wheels() -> None:
     assert chassis.SIDE_OF == (0, 1, 0, 1)
     assert chassis.WHEELS_OF == ((0, 2), (1, 3))
     assert [chassis.WHEELS[i] for i in chassis.WHEELS_OF[0]] == ["LF", "LB"]
+
+
+def test_wrap_keeps_an_angle_in_one_turn() -> None:
+    import math
+    assert kinematics.wrap(3 * math.pi / 2) == pytest.approx(-math.pi / 2)
+    assert kinematics.wrap(-7.0) == pytest.approx(-7.0 + 2 * math.pi)
+    assert kinematics.wrap(0.25) == pytest.approx(0.25)
+
+
+def test_side_travel_is_each_sides_mean_times_its_radius_multiplier() -> None:
+    geo = kinematics.Geometry(left_radius_multiplier=1.1, right_radius_multiplier=0.9)
+    assert kinematics.side_travel((1.0, 2.0, 3.0, 4.0), geo) == pytest.approx((2.2, 2.7))
+
+
+def test_midpoint_steps_along_a_quarter_circle_end_on_it() -> None:
+    """Many small steps of a left turn on a 1 m radius: the chord's end, not a drift."""
+    import math
+    track, n = 0.5, 1000
+    arc = math.pi / 2 / n                              # rad per step
+    dl, dr = (1.0 - track / 2) * arc, (1.0 + track / 2) * arc
+    x = y = th = 0.0
+    for _ in range(n):
+        x, y, th, ds, dth, mid = kinematics.midpoint_step(x, y, th, dl, dr, track)
+    assert (x, y, th) == pytest.approx((1.0, 1.0, math.pi / 2), abs=1e-6)
+    assert ds == pytest.approx(arc) and dth == pytest.approx(arc)
+    assert mid == pytest.approx(th - arc / 2)

@@ -141,3 +141,23 @@ def test_radius_multipliers_scale_each_sides_travel_not_the_wheel_angle() -> Non
     assert last.x == pytest.approx(0.5, rel=1e-3)              # the mean of 1.01 and 0.99
     assert last.theta == pytest.approx((0.99 - 1.01) * 0.5 / geo.track, rel=1e-3)
     assert last.wheel_pos[0] == pytest.approx(last.wheel_pos[1])  # both turned alike
+
+
+def test_each_frames_side_travel_is_kept_with_the_radius_multipliers() -> None:
+    """What calibrate's squares and noise runs replay: the step the pose took."""
+    odo = Odometry(GEO._replace(left_radius_multiplier=1.02, right_radius_multiplier=0.98))
+    drive(odo, [counts_for(0.0, 0.0), counts_for(0.01, 0.02)], [0.0, 0.05])
+    left, right = odo.step
+    assert left == pytest.approx(0.01 * 1.02, abs=2 * MM)
+    assert right == pytest.approx(0.02 * 0.98, abs=2 * MM)
+
+
+def test_a_reset_asked_from_another_thread_takes_effect_at_the_next_frame() -> None:
+    odo = Odometry(GEO)
+    drive(odo, straight(0.5, 20.0, 10), [i / 20.0 for i in range(11)])   # to 0.25 m
+    assert odo.x == pytest.approx(0.25, abs=2 * MM)
+    odo.request_reset()
+    assert odo.x > 0.2                                   # not in the middle of a frame
+    state = odo.update(counts_for(0.28, 0.28), 0.55)     # from zero: this frame's travel
+    assert state is not None and state.x == pytest.approx(0.03, abs=2 * MM)
+    assert state.cov.xx < 1e-6                           # the covariance began again too
