@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import platform
 import sys
-from typing import Callable, List, Optional, Protocol
+from typing import Callable, List, Optional, Protocol, Tuple
 
 import serial
 
@@ -56,12 +56,11 @@ def fail(text: str, status: int) -> int:
     return status
 
 
-def command_line(user: list) -> dict:
-    """The vendor's positional arguments (``user``: argv[0] and the user's words), checked
-    as settings; UsageError says what is wrong."""
+def command_line(user: list) -> Tuple[dict, Settings]:
+    """The vendor's positional arguments (``user``: argv[0] and the user's words), and
+    the settings they make alone (checked: UsageError says what is wrong)."""
     given = positional(user)
-    make_settings({}, given)
-    return given
+    return given, make_settings({}, given)
 
 
 def claim(port: str, baud: int) -> Optional[serial.Serial]:

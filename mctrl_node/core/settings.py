@@ -285,6 +285,13 @@ def positional(argv: Sequence[str]) -> Dict[str, Any]:
     return dict(zip(POSITIONAL, args))
 
 
+def early_port(get: Callable[[str], Any]) -> Tuple[str, int]:
+    """The port and baud a node claims before it exists, ``get(name)`` giving each raw
+    value where the start finds it first; only these two are checked then (the rest
+    once, with the node's parameters)."""
+    return frame_name(get("port"), "port"), baud(get("baud"), "baud")
+
+
 def make_settings(params: Dict[str, Any], args: Dict[str, Any]) -> Settings:
     """Check and merge private parameters and positional arguments (which win)."""
     values: Dict[str, Any] = {}

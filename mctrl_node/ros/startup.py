@@ -66,7 +66,7 @@ def early_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Tuple[str, int
             pass
         return defaults[key]
 
-    return settings.frame_name(get("port"), "port"), settings.baud(get("baud"), "baud")
+    return settings.early_port(get)
 
 
 def claim_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Optional[serial.Serial]:
@@ -87,7 +87,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(USAGE)
         return 0
     try:
-        args = startup.command_line(argv)
+        args, _ = startup.command_line(argv)
     except UsageError as err:
         return startup.fail("{}. {}".format(err, USAGE), 2)
     try:

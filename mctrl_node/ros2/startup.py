@@ -27,9 +27,10 @@ from rclpy.qos_overriding_options import InvalidQosOverridesError
 from rclpy.signals import SignalHandlerOptions
 
 from ..common import parameters, signals, startup
+from ..core import settings
 from ..core.faults import one_line
 from ..core.link import LinkError
-from ..core.settings import USAGE_ROS2, UsageError, make_settings
+from ..core.settings import USAGE_ROS2, Settings, UsageError, make_settings
 from . import params, qos
 from .node import Driver
 
@@ -44,7 +45,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(USAGE)
         return 0
     try:
-        given = startup.command_line([full[0]] + user)   # before any ROS
+        given, typed = startup.command_line([full[0]] + user)   # before any ROS
         early = parameters.RosArguments(ros).parameters()
         managed = is_managed(early)
     except UsageError as err:
@@ -64,7 +65,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         reason = str(err).split(", at /")[0].rstrip(".")   # rcl's source line is no help
         return startup.fail("bad ROS arguments: {}. {}".format(reason, USAGE), 2)
     try:
-        return serve(Maker(given, early, managed), opened)
+        return serve(Maker(given, typed, early, managed), opened)
     finally:
         if rclpy.ok():
             rclpy.shutdown()
@@ -81,26 +82,27 @@ def is_managed(early: dict) -> bool:
 
 def claim(values: dict) -> Optional[serial.Serial]:
     """The port the parameters name, claimed before the node exists."""
+    defaults = settings.defaults()
     try:
-        s = make_settings(values, {})
+        port, baud = settings.early_port(lambda name: values.get(name, defaults[name]))
     except UsageError:
         return None   # reported with the declared parameters
-    return startup.claim(s.port, s.baud)
+    return startup.claim(port, baud)
 
 
 class Maker:
     """The node and its ``Driver``, from the command line: the steps both kinds take."""
 
-    def __init__(self, given: dict, early: dict, managed: bool) -> None:
+    def __init__(self, given: dict, typed: Settings, early: dict, managed: bool) -> None:
         self.given, self.early, self.managed = given, early, managed
         self.refused = ""
         if managed:
             from rclpy.lifecycle import LifecycleNode
             self.node: Node = LifecycleNode(parameters.NODE_NAME,
-                                            parameter_overrides=overrides(given))
+                                            parameter_overrides=overrides(given, typed))
         else:
             self.node = rclpy.create_node(parameters.NODE_NAME,
-                                          parameter_overrides=overrides(given))
+                                          parameter_overrides=overrides(given, typed))
         try:
             params.declare(self.node)
         except UsageError as err:      # a managed node still comes up: configure says why
@@ -220,10 +222,10 @@ def freeze() -> None:
     gc.freeze()
 
 
-def overrides(given: dict) -> List[rclpy.parameter.Parameter]:
-    """The positional arguments as parameter values of their declared types."""
-    s = make_settings({}, given)
-    return [rclpy.parameter.Parameter(k, value=getattr(s, k)) for k in given]
+def overrides(given: dict, typed: Settings) -> List[rclpy.parameter.Parameter]:
+    """The positional arguments as parameter values of their declared types (``typed``:
+    the settings they make)."""
+    return [rclpy.parameter.Parameter(k, value=getattr(typed, k)) for k in given]
 
 
 class Spinner:
