@@ -93,3 +93,17 @@ def lasting_fault_stops(emu, inj: Injection, set_rpm) -> float:
     assert all(c.command.is_stop for c in emu.received_since(first)), \
         [c.command for c in emu.received_since(first)][:5]
     return t
+
+
+def said_and_alive(node, inj: Injection) -> None:
+    """The node logged the injected fault with its traceback, and runs on."""
+    log = node.log()
+    assert "internal fault in " in log and inj.logged in log, log
+    assert "Traceback" in log and node.proc.poll() is None
+
+
+def exited_for_the_fault(node, emu) -> None:
+    """The node exited 1 for a lasting fault, its last frame a stop, and said why."""
+    assert node.proc.returncode == 1, node.log()
+    assert emu.last_command().is_stop
+    assert "exiting for an internal fault" in node.log()

@@ -9,7 +9,14 @@ import time
 import pytest
 
 from helpers import ROOT, wait_until
-from injection import THREADS, Injection, lasting_fault_stops, one_fault_then_obeyed
+from injection import (
+    THREADS,
+    Injection,
+    exited_for_the_fault,
+    lasting_fault_stops,
+    one_fault_then_obeyed,
+    said_and_alive,
+)
 from processes import up
 from ros1_helpers import Diag, Latest
 from wire import Repeater
@@ -52,9 +59,7 @@ def test_one_fault_is_said_dropped_and_the_node_goes_on(roscore, emu, start_node
         feedback.clear()
         assert wait_until(lambda: feedback.last is not None, 2.0)   # published again
     feedback.close()        # the module's client: a subscriber left behind is counted later
-    log = node.log()
-    assert "internal fault in " in log and inj.logged in log, log
-    assert "Traceback" in log and node.proc.poll() is None
+    said_and_alive(node, inj)
 
 
 @pytest.mark.parametrize("thread", sorted(THREADS))
@@ -76,9 +81,7 @@ def test_a_lasting_fault_stops_the_chassis_says_so_and_exits_1(roscore, emu, sta
         assert wait_until(lambda: node.proc.poll() is not None, 10.0), node.log()
     motion.close()
     diag.sub.unregister()
-    assert node.proc.returncode == 1, node.log()
-    assert emu.last_command().is_stop
-    assert "exiting for an internal fault" in node.log()
+    exited_for_the_fault(node, emu)
 
 
 def test_a_dead_diagnostics_tick_does_not_blind_the_node(roscore, emu, start_node,

@@ -11,7 +11,14 @@ import time
 import pytest
 
 from helpers import wait_until
-from injection import THREADS, Injection, lasting_fault_stops, one_fault_then_obeyed
+from injection import (
+    THREADS,
+    Injection,
+    exited_for_the_fault,
+    lasting_fault_stops,
+    one_fault_then_obeyed,
+    said_and_alive,
+)
 from processes import up
 from ros2_helpers import Diag, Lifecycle, Recorder, command_publisher
 from ros_messages import cmd
@@ -65,9 +72,7 @@ def test_one_fault_is_said_dropped_and_the_node_goes_on(rcl, emu, start_node2, t
         feedback.clear()
         assert wait_until(lambda: feedback.snapshot(), 2.0)     # published again
     feedback.close()        # the session's client: a reader left behind is counted later
-    log = node.log()
-    assert "internal fault in " in log and inj.logged in log, log
-    assert "Traceback" in log and node.proc.poll() is None
+    said_and_alive(node, inj)
 
 
 @pytest.mark.parametrize("thread", sorted(THREADS))
@@ -84,9 +89,7 @@ def test_a_lasting_fault_stops_the_chassis_says_so_and_exits_1(rcl, emu, start_n
         assert wait_until(lambda: node.proc.poll() is not None, 10.0), node.log()
     motion.close()
     diag.rec.close()
-    assert node.proc.returncode == 1, node.log()
-    assert emu.last_command().is_stop
-    assert "exiting for an internal fault" in node.log()
+    exited_for_the_fault(node, emu)
 
 
 @pytest.mark.parametrize("thread", ["reader", "writer"])
