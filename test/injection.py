@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 from typing import Dict
 
-from helpers import ROOT, wait_until
+from helpers import ROOT, holds_for, wait_until
 
 INJECTOR = os.path.join(ROOT, "test", "inject")
 #: Where each thread's work is broken: the method it runs, and the names its faults
@@ -89,9 +89,8 @@ def lasting_fault_stops(emu, inj: Injection, set_rpm) -> float:
     first = next(c.time for c in emu.received_since(t) if c.command.is_stop)
     assert first - t <= STOPPED_WITHIN, first - t
     set_rpm(300)     # refused: an internal fault obeys nothing
-    time.sleep(0.5)  # pacing: the commander goes on meanwhile
-    assert all(c.command.is_stop for c in emu.received_since(first)), \
-        [c.command for c in emu.received_since(first)][:5]
+    assert holds_for(lambda: all(c.command.is_stop for c in emu.received_since(first)),
+                     0.5), [c.command for c in emu.received_since(first)][:5]
     return t
 
 

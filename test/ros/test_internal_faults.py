@@ -4,7 +4,6 @@ one stops the chassis, says ``internal_fault`` and exits 1 for respawn."""
 from __future__ import annotations
 
 import os
-import time
 
 import pytest
 
@@ -87,12 +86,17 @@ def test_a_lasting_fault_stops_the_chassis_says_so_and_exits_1(roscore, emu, sta
 def test_a_dead_diagnostics_tick_does_not_blind_the_node(roscore, emu, start_node,
                                                         rosclient, tmp_path) -> None:
     """After a fault in the tick, a controller that falls silent is still reported."""
+    from diagnostic_msgs.msg import DiagnosticArray
+
     from dgvmsg.msg import MotionState
     inj, node, commander = started(roscore, emu, start_node, rosclient, tmp_path,
                                    "diagnostics")
     motion = Latest(rosclient, "/motion_state", MotionState)
+    diag = Latest(rosclient, "/diagnostics", DiagnosticArray)
     assert inj.once()
-    time.sleep(0.5)       # pacing: the tick after the faulted one has run
+    diag.clear()
+    assert wait_until(lambda: diag.last is not None, 5.0)   # a tick after the faulted one
+    diag.close()
     emu.faults.silent = True
     assert wait_until(lambda: motion.last is not None and
                       list(motion.last.reasons) == ["no_feedback"], 5.0), motion.last

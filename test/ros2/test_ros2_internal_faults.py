@@ -124,8 +124,11 @@ def test_a_dead_diagnostics_tick_does_not_blind_the_node(rcl, emu, start_node2,
                                                         tmp_path) -> None:
     inj, node, _ = started(rcl, emu, start_node2, tmp_path, "diagnostics")
     motion = motion_log(rcl)
+    diag = Diag(rcl)
     assert inj.once()
-    time.sleep(0.5)       # pacing: the tick after the faulted one has run
+    seen = len(diag.rec.snapshot())
+    assert wait_until(lambda: len(diag.rec.snapshot()) > seen, 5.0)  # a tick after it
+    diag.rec.close()
     emu.faults.silent = True
     assert wait_until(lambda: motion.snapshot() and
                       list(motion.snapshot()[-1].reasons) == ["no_feedback"], 5.0)

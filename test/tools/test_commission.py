@@ -165,8 +165,8 @@ def test_a_fault_in_the_tools_reader_or_writer_stops_and_exits_1(tmp_path, threa
     """The first question asked, the tool's own thread breaks: a stop frame on the
     wire, exit status 1 with the error; nothing drives on."""
     from injection import Injection
-    inj = Injection(tmp_path, "reader")
-    inj.target = target
+    inj = Injection(tmp_path, thread)
+    inj.target = target             # the tool's own thread, not the node's
 
     def answer(question: str) -> Optional[str]:
         inj.lasting()
