@@ -4,16 +4,17 @@ load.
 The two want different fixes. A missing module is installed; a module that is there but
 fails as it loads is most often built against another numpy than the one found first
 (pip's numpy 2 in front of a system matplotlib built for numpy 1), and installing it
-again changes nothing. The standard library only: ``entry`` uses it before anything else
-can be imported.
+again changes nothing. The standard library only (and ``core.faults``, which is too):
+``entry`` uses it before anything else can be imported.
 """
 from __future__ import annotations
 
 import importlib.util
 import os
 import sys
-import traceback
 from typing import Optional
+
+from .core.faults import one_line
 
 # The one package whose second copy breaks the others' compiled parts ...
 ABI_ROOT = "numpy"
@@ -46,11 +47,6 @@ def where(module: str) -> Optional[str]:
     return spec.origin
 
 
-def last_line(err: BaseException) -> str:
-    """The error's own one line, as the traceback would end."""
-    return traceback.format_exception_only(type(err), err)[-1].strip()
-
-
 def abi_hint(broken: str, line: str) -> str:
     """What to say of numpy when ``broken`` fails to load beside it with ``line``, an
     error of numpy's binary interface: its version and place, when it is loaded from
@@ -79,6 +75,6 @@ def explain(err: BaseException, wanted: str, install: str) -> str:
             return "{} is not installed: {}".format(missing, install)
         return "{} needs {}, which is not installed".format(wanted, missing)
     top = wanted.split(".")[0]
-    line = last_line(err)
+    line = one_line(err)
     return "{} is installed ({}) but does not load: {}{}".format(
         top, where(top) or "?", line, abi_hint(top, line))

@@ -75,7 +75,8 @@ class NodeCore:
                  capture: Optional[CaptureWriter], ways: Ways) -> None:
         self.settings = s
         self.ways = ways
-        self.faults = FaultWatch(ways.error or ways.warn)
+        error = ways.error or ways.warn
+        self.faults = FaultWatch(error)
         # Frames (stops until a command comes) go out from here on: the chassis hears
         # from us before the publishers are set up.
         self.parts = c = CoreParts(s, self._on_frame, self._on_connection, ways.warn,
@@ -100,7 +101,7 @@ class NodeCore:
                                  self._on_schedule,
                                  lambda err: self.faults.caught("diagnostics", err))
         #: A lasting fault's end; each generation sets its ``on_fatal``.
-        self.fault_end = FaultEnd(self.drive, self.link, c.stop, ways.error or ways.warn,
+        self.fault_end = FaultEnd(self.drive, self.link, c.stop, error,
                                   (self.motion.check, self._on_schedule))
         self.faults.on_lasting = self.fault_end
 

@@ -50,6 +50,7 @@ class FaultWatch:
         self._lock = threading.Lock()
         self._times: Dict[str, Deque[float]] = {}
         self._said: Dict[str, float] = {}
+        self._guards: Dict[str, Guard] = {}
         #: Every fault caught so far.
         self.count = 0
         #: The latest fault: ``where: Type: message``, "" before the first.
@@ -87,8 +88,12 @@ class FaultWatch:
             self.on_lasting(where, line)
 
     def guard(self, where: str) -> "Guard":
-        """A context manager that catches any exception of its block as a fault."""
-        return Guard(self, where)
+        """A context manager that catches any exception of its block as a fault (one per
+        place, made once: the command callbacks take one per message)."""
+        guard = self._guards.get(where)
+        if guard is None:
+            guard = self._guards[where] = Guard(self, where)
+        return guard
 
 
 class Guard:

@@ -72,14 +72,22 @@ def open_link(port: str, baud: int, feed: LatestFeedback,
     return link
 
 
+def own_fault(link: SerialLink, writer_fault: str = "") -> str:
+    """What a fault of a tool's own ended: ``internal fault in the serial reader: ...``
+    (or the frame writer's); "" while there is none."""
+    if link.fault:
+        return "internal fault in the serial reader: " + link.fault
+    return "internal fault in the frame writer: " + writer_fault if writer_fault else ""
+
+
 def fault_exit(link: SerialLink, tool: str) -> int:
     """A tool's end after its reader faulted (the link sent the stop frame and shut):
     the error on stderr, exit status 1; 0 when there was no fault."""
     if not link.fault:
         return 0
-    print("mctrl-tool {}: internal fault in the serial reader: {} ({})".format(
-        tool, link.fault, "stop frame sent" if link.close() else "STOP FRAME NOT SENT"),
-        file=sys.stderr)
+    print("mctrl-tool {}: {} ({})".format(tool, own_fault(link), "stop frame sent"
+                                          if link.close() else "STOP FRAME NOT SENT"),
+          file=sys.stderr)
     return 1
 
 

@@ -24,6 +24,7 @@ from ..core.link import SerialLink
 from ..core.settings import Settings
 from .capture import command_text
 from .explain import battery_text
+from .feed import own_fault
 from .guard import SignalGuard
 from .panel_model import DEADMAN, DriveControl, FeedbackView
 
@@ -163,7 +164,7 @@ class Panel:
             self.writer.stop()
         fault = self.fault()
         if fault:
-            print("mctrl-tool panel: internal fault in {} ({})".format(
+            print("mctrl-tool panel: {} ({})".format(
                 fault, "stop frame sent" if sent else "STOP FRAME NOT SENT"), file=sys.stderr)
             return 1
         print("mctrl-tool panel: {}".format("stop frame sent, port closed" if sent else
@@ -172,9 +173,7 @@ class Panel:
 
     def fault(self) -> str:
         """What ended the reader or the writer for a fault of the panel's own ("")."""
-        if self.link.fault:
-            return "the serial reader: " + self.link.fault
-        return "the frame writer: " + self.writer.fault if self.writer.fault else ""
+        return own_fault(self.link, self.writer.fault)
 
     def _loop(self, screen: Any) -> None:
         curses.curs_set(0)

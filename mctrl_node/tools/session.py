@@ -25,6 +25,7 @@ from ..core.faults import one_line
 from ..core.link import LinkError, SerialLink
 from ..core.settings import Settings
 from . import measure
+from .feed import own_fault
 from .measure import Sample
 
 PERIOD = 1.0 / chassis.KEEPALIVE_RATE
@@ -157,11 +158,10 @@ class Session:
     def check(self) -> None:
         """Faulted after a fault in the reader or the writer; Aborted when the link is
         gone or the feedback stopped."""
-        fault = self.link.fault and "the serial reader: " + self.link.fault or \
-            self.fault and "the frame writer: " + self.fault
+        fault = own_fault(self.link, self.fault)
         if fault:
             self.stop_sent = self.link.close(final=p.stop_frame())
-            raise Faulted("internal fault in {}".format(fault))
+            raise Faulted(fault)
         if not self.link.connected:
             raise Aborted("the serial link was lost")
         last = self.link.stats.last_frame_time
