@@ -33,6 +33,7 @@ from ..common.parameters import (
     yaml_value,
 )
 from ..core.settings import UsageError, unknown
+from .atomic import write_beside
 
 DEFAULT_NODE = "/" + NODE_NAME
 #: How a value the tools wrote is marked; an old mark of ours is replaced, not kept.
@@ -280,29 +281,23 @@ class ParamsFile:
     def save(self) -> None:
         """The text written beside the file and renamed over it (the old one whole until
         then), with the old file's permissions."""
-        path = os.path.abspath(self.path)
-        folder = os.path.dirname(path)
-        fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", dir=folder)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write(self.text)
-                f.flush()
-                os.fsync(f.fileno())
-            if os.path.exists(path):
-                os.chmod(tmp, os.stat(path).st_mode & 0o7777)
-            else:
-                os.chmod(tmp, 0o666 & ~_umask())
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        write_beside(self.path, self.text)
 
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+    def notes(self, node: str) -> Dict[str, str]:
+        """The comment on each of ``node``'s parameters' lines (``gear_ratio: 16.0  # the
+        sticker``), as the file says them, for the report beside each setting."""
+        mappings = [self.tree] if not self.ros2 else [
+            s.params for s in self.sections
+            if s.params is not None and (s.name == ANY_NODE or
+                                         fully_qualified(s.name) == fully_qualified(node))]
+        out: Dict[str, str] = {}
+        for mapping in (m for m in mappings if m is not None):
+            for key in mapping:
+                token = (mapping.ca.items.get(key) or [None] * 3)[2]
+                text = token.value.split("\n", 1)[0].lstrip("#").strip() if token else ""
+                if text and str(key) != PARAMS_KEY:
+                    out[str(key)] = text
+        return out
 
 
 def replaced(mapping: CommentedMap, name: str, value: Any, mark: str, lines: List[str],

@@ -183,3 +183,14 @@ def test_a_template_is_copied_and_left_alone(tmp_path) -> None:
     doc.save()
     assert template.read_text() == before and target.exists()
     assert file_parameters(str(target), "/MCtrlNode")["gear_ratio"] == 19.9
+
+
+def test_the_notes_are_each_parameters_own_line_comment_for_its_node(tmp_path) -> None:
+    path = tmp_path / "robots.yaml"
+    path.write_text(TWO_ROBOTS)
+    doc = ParamsFile.read(str(path))
+    assert doc.notes("/robot1/MCtrlNode") == {"left_dir": "as wired"}
+    assert doc.notes("/robot2/MCtrlNode") == {"gear_ratio": "its 1:20 gearbox"}
+    ros1 = tmp_path / "mctrl.yaml"
+    ros1.write_text("# the robot\ngear_ratio: 16.0  # the sticker\n# next\nrate: 10.0\n")
+    assert ParamsFile.read(str(ros1)).notes("/MCtrlNode") == {"gear_ratio": "the sticker"}
