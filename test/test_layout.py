@@ -143,9 +143,8 @@ def test_no_class_of_the_runtime_code_is_over_200_lines() -> None:
 
 #: Each subpackage's layer: a module imports only from its own layer or those below
 #: (function-level imports too). ``entry`` is above all: it hands the ROS side down.
-LAYERS = {"imports": 0, "core": 0, "common": 1, "sim": 1, "tools": 2, "ros": 3, "ros2": 3,
-          "ros_io": 3, "ros2_io": 3, "entry": 4,
-          "__init__": 4}
+LAYERS = {"imports": 0, "version": 0, "core": 0, "common": 1, "sim": 1, "tools": 2, "ros": 3,
+          "ros2": 3, "ros_io": 3, "ros2_io": 3, "entry": 4, "__init__": 4}
 
 
 def modules() -> Iterator[Tuple[str, str]]:

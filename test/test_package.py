@@ -72,6 +72,12 @@ def test_package_xml_names_the_vendor_package() -> None:
     assert msgs.findtext("name") == "dgvmsg"
 
 
+def test_the_version_the_reports_say_is_package_xmls() -> None:
+    from mctrl_node.version import VERSION
+    root = ET.parse(os.path.join(ROOT, "package.xml")).getroot()
+    assert VERSION == root.findtext("version")
+
+
 #: An import's rosdep key where it is not the import's own name.
 ROSDEP_KEYS = {"serial": "python3-serial", "yaml": "python3-yaml",
                "ruamel": "python3-ruamel.yaml", "numpy": "python3-numpy", "scipy": "python3-scipy",
@@ -124,6 +130,21 @@ def test_every_runtime_import_is_declared_for_its_generation() -> None:
                and not gens <= have.get(ROSDEP_KEYS.get(m, m), set())]
     assert not missing, missing
     assert {"rospy", "rclpy", "numpy", "ruamel"} <= set(third_party_imports())  # it looked
+
+
+def test_only_the_tools_draw() -> None:
+    """matplotlib is declared for the tools' figures: the node and the emulator never
+    import it (the report, plot's page and PNG are the tools')."""
+    drawers = set()
+    for folder, _, names in os.walk(os.path.join(ROOT, "mctrl_node")):
+        for name in (n for n in names if n.endswith(".py")):
+            path = os.path.join(folder, name)
+            for node in ast.walk(ast.parse(open(path, encoding="utf-8").read())):
+                found = ([a.name for a in node.names] if isinstance(node, ast.Import) else
+                         [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+                if any(m.split(".")[0] == "matplotlib" for m in found):
+                    drawers.add(os.path.relpath(path, ROOT))
+    assert drawers == {os.path.join("mctrl_node", "tools", "drawing.py")}, drawers
 
 
 def package_module(parts: List[str], root: str = ROOT) -> Optional[str]:

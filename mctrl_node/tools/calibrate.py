@@ -15,7 +15,7 @@ Each step uses what the steps before it found.
 from __future__ import annotations
 
 import math
-from typing import Callable, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 from ..common.driver import geometry_of, make_drive, make_odometry
 from ..core import chassis, kinematics, protocol
@@ -305,6 +305,7 @@ class Calibration:
         geo = self.driver.geo
         errors = umbmark.solve(done, geo.track)
         e_max = umbmark.e_max(errors_before[-1.0], errors_before[1.0])
+        self.report.data["umbmark"] = squares_drawn(done, geo.track, errors, size, runs)
         self.report.measured.update(umbmark_e_max_m=round(e_max, 4),
                                     diameter_ratio=round(errors.e_d, 5),
                                     track_ratio=round(errors.e_b, 5))
@@ -342,6 +343,7 @@ class Calibration:
                        "each time (the track's calibration; wheel_separation_multiplier "
                        "x{:.4f} would take it): left out of the variances".format(
                            share, 1.0 / (1.0 + share)))
+        self.report.data["noise"] = noise_drawn(done, track, travel.value, turn.value, share)
         alphas = [round(a, 4) for a in noise.amcl_alphas(travel.value, turn.value, track)]
         self.report.measured["amcl_alpha1_4"] = alphas
         self.asker.say("noise: travel {:.3g} m^2/m (95 % {}), turn {:.3g} rad^2/rad (95 % {}) "
@@ -391,6 +393,45 @@ class Calibration:
                                         "actually turned".format(k + 1, way))
             out.append(noise.Run(list(d.steps), (true - counted,), (noise.YAW,)))
         return out
+
+
+def squares_drawn(done: List[umbmark.Run], track: float, errors: umbmark.Errors, size: float,
+                  runs: int) -> Dict[str, Any]:
+    """The squares as the report draws them: each run's end error (measured less the
+    odometry's) before the correction and replayed after it, clockwise runs first."""
+    rows: List[Dict[str, Any]] = []
+    for k, run in enumerate(done):
+        row: Dict[str, Any] = {"direction": "cw" if k < runs else "ccw",
+                               "end": [round(v, 5) for v in run.end]}
+        for when, errs in (("before", umbmark.Errors(1.0, 1.0)), ("after", errors)):
+            odo = umbmark.replay(run.steps, track, errs)
+            row[when] = [round(run.end[0] - odo[0], 5), round(run.end[1] - odo[1], 5)]
+        rows.append(row)
+
+    def e_max(when: str) -> float:
+        ends = {d: [(r[when][0], r[when][1]) for r in rows if r["direction"] == d]
+                for d in ("cw", "ccw")}
+        return round(umbmark.e_max(ends["cw"], ends["ccw"]), 5)
+    return {"size": size, "runs": rows, "e_max_before": e_max("before"),
+            "e_max_after": e_max("after")}
+
+
+def noise_drawn(done: List[noise.Run], track: float, travel: float, turn: float,
+                share: float) -> Dict[str, Any]:
+    """The noise runs as the report draws them: each out-and-back run's x/y end error
+    with the model's covariance of it, and each turn's heading error less the share
+    every turn erred by alike, with the model's variance of it."""
+    runs, turns = [], []
+    for run in done:
+        cov = noise.predicted(run, track, travel, turn)
+        if list(run.observed[:2]) == [noise.X, noise.Y]:
+            runs.append({"error": [round(e, 6) for e in run.error[:2]],
+                         "cov": [[float(cov[i][j]) for j in (0, 1)] for i in (0, 1)]})
+        elif list(run.observed) == [noise.YAW]:
+            systematic = share * noise.counted_turn(run.steps, track)
+            turns.append({"residual": round(run.error[0] - systematic, 6),
+                          "variance": float(cov[0][0])})
+    return {"runs": runs, "turns": turns}
 
 
 def _interval(est: noise.Estimate) -> str:

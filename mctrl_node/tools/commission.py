@@ -11,7 +11,7 @@ says what each number means.
 from __future__ import annotations
 
 import math
-from typing import Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 from ..core import chassis, kinematics
 from . import measure
@@ -21,6 +21,8 @@ from .session import Aborted, Asker, Session
 #: After a step, the speed counts as steady this much later (s); then measured this long.
 SETTLE = 0.8
 WINDOW = 1.0
+#: A step's record for the report starts this long before its command (s): at rest.
+BEFORE = 0.2
 #: A move's cap (s); while the person looks at a turning side, this long at most.
 MOVE = 4.0
 LOOK = 20.0
@@ -93,6 +95,8 @@ class Commission:
         self.physical = [1, 0] if report.settings.swap_sides else [0, 1]
         self.measured: Dict[str, Dict[str, float]] = {
             key: {} for key in ("deadband_rpm", "max_rpm", "step_s")}
+        #: Each address's step, as the report draws it (``run_figures.step_response``).
+        self.steps: Dict[str, Dict[str, Any]] = {}
 
     def run(self, confirmed: bool) -> None:
         listen(self.session, self.asker, self.report)
@@ -110,8 +114,13 @@ class Commission:
         self.conclude_top()
         self.watchdog()
         for key, per_address in self.measured.items():   # by the physical side's name
-            self.report.measured[key] = {SIDES[self.physical[int(a)]]: v
-                                         for a, v in sorted(per_address.items())}
+            self.report.measured[key] = self.by_side(per_address)
+        self.report.data["step"] = self.by_side(self.steps)
+
+    def by_side(self, per_address: Dict[str, Any]) -> Dict[str, Any]:
+        """Values kept per address (``"0"``: 100) under their physical side's name."""
+        named = {SIDES[self.physical[int(a)]]: v for a, v in per_address.items()}
+        return {side: named[side] for side in SIDES if side in named}
 
     # --- the steps -------------------------------------------------------------------
     def steady(self, a100: int, a101: int, limit: float) -> List[float]:
@@ -142,9 +151,18 @@ class Commission:
             steady = sum(abs(speeds[w]) for w in moving) / len(moving)
             t90 = measure.time_to(self.session.since(t0), t0, moving, 0.9, steady)
             self.measured["step_s"][str(side)] = -1.0 if t90 is None else round(t90, 3)
+            self.keep_step(side, t0, moving)
             if self.look:
                 self.eye(side)
         self.session.halt()
+
+    def keep_step(self, side: int, t0: float, wheels: List[int]) -> None:
+        """The step's speed frame by frame, in motor RPM, for the report."""
+        cpr = sum(self.cpr[w] for w in wheels) / len(wheels)
+        series = measure.speeds(self.session.since(t0 - BEFORE), t0, wheels)
+        self.steps[str(side)] = {"command_rpm": self.cruise,
+                                 "t": [round(t, 4) for t, _ in series],
+                                 "rpm": [round(v * 60.0 / cpr, 2) for _, v in series]}
 
     def eye(self, side: int) -> None:
         """Two questions while the side turns slowly: where it is, which way it turns."""

@@ -6,8 +6,9 @@ explains a frame field by field, ``encode`` prints a control frame, and ``plot``
 a recorded bag (path, wheel speeds, battery) into one PNG; ``urdf`` prints the chassis
 model from a parameter file (or checks a URDF against one), ``controllers`` the
 ros2_control controllers' parameter file; ``commission`` (on blocks) and ``calibrate``
-(on the floor) measure what the manual leaves open (docs/commissioning.md). Each
-subcommand is a module of ``tools.commands``.
+(on the floor) measure what the manual leaves open (docs/commissioning.md), and
+``report`` makes their HTML report from their JSON files. Each subcommand is a module
+of ``tools.commands``.
 """
 from __future__ import annotations
 
@@ -51,6 +52,7 @@ def main(argv: Optional[List[str]] = None,
     ``calibrate --reference`` (handed in by scripts/mctrl-tool)."""
     args = parse_args(argv)
     args.reference_side = reference
+    args.argv = list(sys.argv[1:] if argv is None else argv)    # for the reports' record
     try:
         return int(args.fn(args, sys.stdout))
     except ToolError as err:

@@ -125,16 +125,25 @@ def run_on(before: Sequence[Sample], after: Sequence[Sample], event: float,
     return sum(out) / len(out)
 
 
+def speeds(samples: Sequence[Sample], start: float, wheels: Sequence[int]
+           ) -> List[Tuple[float, float]]:
+    """The mean speed of ``wheels`` over each frame gap (counts/s), at the gap's middle
+    in seconds from ``start``."""
+    rows = unwrapped(samples)
+    out = []
+    for (t_a, a), (t_b, b) in zip(rows, rows[1:]):
+        if t_b > t_a:
+            speed = sum(abs(b[w] - a[w]) for w in wheels) / len(wheels) / (t_b - t_a)
+            out.append(((t_a + t_b) / 2.0 - start, speed))
+    return out
+
+
 def time_to(samples: Sequence[Sample], start: float, wheels: Sequence[int],
             fraction: float, steady: float) -> Optional[float]:
     """Seconds from ``start`` until the mean speed of ``wheels`` (counts/s, over each
     frame gap) first reaches ``fraction`` of ``steady``; None if it never does."""
-    rows = unwrapped(samples)
     goal = abs(steady) * fraction
-    for (t_a, a), (t_b, b) in zip(rows, rows[1:]):
-        if t_b <= t_a:
-            continue
-        speed = sum(abs(b[w] - a[w]) for w in wheels) / len(wheels) / (t_b - t_a)
+    for t, speed in speeds(samples, start, wheels):
         if speed >= goal:
-            return max(0.0, (t_a + t_b) / 2.0 - start)
+            return max(0.0, t)
     return None

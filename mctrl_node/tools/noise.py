@@ -59,18 +59,42 @@ class Estimate(NamedTuple):
     runs: int
 
 
+def growth(steps: Sequence[Tuple[float, float]], track: float,
+           model: ErrorModel) -> List[Block]:
+    """The covariance after each of the run's steps, propagated from zero as the node's
+    odometry propagates it (``core.covariance``)."""
+    c, th, out = Block(0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0, []
+    for dl, dr in steps:
+        th, ds, dth, mid = midpoint_step(0.0, 0.0, th, dl, dr, track)[2:]
+        c = propagated(c, ds, dth, mid, dl, dr, track, model)
+        out.append(c)
+    return out
+
+
+def matrix(c: Block) -> numpy.ndarray:
+    return numpy.array([[c.xx, c.xy, c.xt], [c.xy, c.yy, c.yt], [c.xt, c.yt, c.tt]])
+
+
 def unit_blocks(steps: Sequence[Tuple[float, float]], track: float
                 ) -> Tuple[numpy.ndarray, numpy.ndarray]:
     """The run's end covariance for a unit travel variance, and for a unit turn one."""
-    out = []
-    for model in (ErrorModel(1.0, 0.0), ErrorModel(0.0, 1.0)):
-        c, th = Block(0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0
-        for dl, dr in steps:
-            th, ds, dth, mid = midpoint_step(0.0, 0.0, th, dl, dr, track)[2:]
-            c = propagated(c, ds, dth, mid, dl, dr, track, model)
-        out.append(numpy.array([[c.xx, c.xy, c.xt], [c.xy, c.yy, c.yt],
-                                [c.xt, c.yt, c.tt]]))
-    return out[0], out[1]
+    zero = Block(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    ends = [(growth(steps, track, model) or [zero])[-1]
+            for model in (ErrorModel(1.0, 0.0), ErrorModel(0.0, 1.0))]
+    return matrix(ends[0]), matrix(ends[1])
+
+
+def measurement(observed: Sequence[int]) -> numpy.ndarray:
+    """The measurement's own covariance of the ``observed`` components."""
+    return numpy.diag([MEASURED_YAW if i == YAW else MEASURED_XY for i in observed])
+
+
+def predicted(run: Run, track: float, travel: float, turn: float) -> numpy.ndarray:
+    """The model's covariance of the run's measured components at these variances, the
+    measurement's own included: what its error is a draw of."""
+    a, b = unit_blocks(run.steps, track)
+    o = list(run.observed)
+    return travel * a[numpy.ix_(o, o)] + turn * b[numpy.ix_(o, o)] + measurement(o)
 
 
 def counted_turn(steps: Sequence[Tuple[float, float]], track: float) -> float:
@@ -87,7 +111,7 @@ class Likelihood:
         for run in runs:
             a, b = unit_blocks(run.steps, track)
             o = list(run.observed)
-            r = numpy.diag([MEASURED_YAW if i == YAW else MEASURED_XY for i in o])
+            r = measurement(o)
             g = numpy.array([counted_turn(run.steps, track) if i == YAW else 0.0 for i in o])
             self.parts.append((a[numpy.ix_(o, o)], b[numpy.ix_(o, o)], r,
                                numpy.array(run.error, dtype=float), g))
