@@ -50,6 +50,8 @@
   <exec_depend>python3-numpy</exec_depend>
   <!-- mctrl-tool calibrate's maximum likelihood and intervals of the odometry's noise -->
   <exec_depend>python3-scipy</exec_depend>
+  <!-- mctrl-tool's figures: plot's PNG and page, the commissioning report (the node never
+       imports it) -->
   <exec_depend>python3-matplotlib</exec_depend>
   <!-- the launch files start it with the model (robot_state_publisher:=false does not) -->
   <exec_depend>robot_state_publisher</exec_depend>

@@ -30,8 +30,9 @@ status=0
 # The tests are modules of their own folders (pytest puts each on sys.path), so the two
 # conftest.py are checked apart; and without strict Optional: a test that meets None
 # where it expects a value fails at once, as an assert before each use would.
-"$venv/bin/mypy" --no-strict-optional test --exclude '^test/ros2/conftest\.py$' || status=1
+"$venv/bin/mypy" --no-strict-optional test --exclude '^test/(ros2|tools)/conftest\.py$' || status=1
 "$venv/bin/mypy" --no-strict-optional test/ros2/conftest.py || status=1
+"$venv/bin/mypy" --no-strict-optional test/tools/conftest.py || status=1
 # Commit subjects (docs/development.md, "Commits"): 72 characters at most from 0feeb78
 # on; "prefix: what it does", in the imperative, from the commit before the rule.
 length_from=0feeb78 rule_from=8bcd212

@@ -3,12 +3,14 @@ truly did."""
 from __future__ import annotations
 
 import os
+import re
 import sys
 import threading
 from typing import Callable, Dict, List, Optional
 
 from helpers import ROOT
 from mctrl_node.sim import emulator
+from mctrl_node.sim.truth import Truth
 
 
 class Technician:
@@ -81,4 +83,20 @@ def start_pose_answers(emu: emulator.Emulator) -> Callable[[str], Optional[str]]
         if "[deg]" in question:
             return "{:.3f}".format(math.degrees(pose.theta - s.theta))
         return "{:.4f}".format(math.hypot(dx, dy))
+    return answer
+
+
+def eye(truth: Truth) -> Callable[[str], Optional[str]]:
+    """A person looking at the turning side of this chassis."""
+    def answer(question: str) -> Optional[str]:
+        if "[yes/no]" not in question:
+            return "0"
+        m = re.search(r"Address (\d+)", question)
+        if m is None:
+            return "yes"                                     # on blocks: yes
+        side = 0 if int(m.group(1)) == 100 else 1
+        if "left side" in question:
+            return "yes" if truth.physical_side(side) == 0 else "no"
+        assert "forward" in question
+        return "yes" if truth.motor_sign(side) > 0 else "no"
     return answer

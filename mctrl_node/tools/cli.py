@@ -51,6 +51,8 @@ def measuring_parent() -> argparse.ArgumentParser:
     ap.add_argument("--json", metavar="FILE", help="write params, measured and problems")
     ap.add_argument("--write", metavar="FILE", help="set the measured values in this "
                     "parameter file (made from --config when it does not exist)")
+    ap.add_argument("--report", metavar="FILE.html", help="write the commissioning report: "
+                    "the values, the problems and the figures, one self-contained HTML file")
     ap.add_argument("--yes", action="store_true", help="do not ask before moving")
     return ap
 

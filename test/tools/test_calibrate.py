@@ -11,6 +11,7 @@ import signal
 from typing import Optional, cast
 
 import pytest
+from seeded import FAST, ROUGH, Made
 
 from helpers import LONG_ROS_FREE, ROOT, wait_until
 from mctrl_node.core.settings import make_settings
@@ -25,7 +26,6 @@ from technician import Technician, start_pose_answers
 #: Half a millimetre per count, gear 20, a skid of 1.6, a left wheel 1 % larger.
 FLOOR = Truth(gear_ratio=20.0, mm_per_count=(0.5,) * 4, skid=1.6,
               left_wheel_diameter=0.26 * 1.01)
-FAST = ["--speed", "0.5", "--turn-rate", "1.0"]
 #: These drive the emulated chassis in real time: the ROS 1 legs run them (the longest,
 #: LONG_ROS_FREE, once per machine), not again beside the ROS 2 node.
 pytestmark = pytest.mark.skipif(os.environ.get("ROS_VERSION") == "2",
@@ -173,10 +173,6 @@ def test_full_umbmark_at_the_defaults(tmp_path) -> None:
     assert got["wheel_separation_multiplier"] == pytest.approx(1.6, rel=0.02)
 
 
-#: A floor of known random errors (and the manual's chassis otherwise).
-ROUGH = Truth(floor_travel_variance=1e-3, floor_turn_variance=5e-3, floor_seed=7)
-
-
 def noise_run(tmp_path, runs: int, timeout: float):
     out = str(tmp_path / "c.json")
     with Emulator(truth=ROUGH) as emu:
@@ -190,12 +186,12 @@ def noise_run(tmp_path, runs: int, timeout: float):
         return code, json.load(f), tech
 
 
-def test_noise_runs_measure_both_variances_with_intervals(tmp_path) -> None:
-    """Two runs of each kind: the tool asks, fits, and reports both variances, each with
-    its interval, and AMCL's four alphas (how exact 30 runs are: make soak and
-    test/tools/test_noise.py)."""
-    code, got, tech = noise_run(tmp_path, 2, 240.0)
-    assert code in (0, 1), tech.transcript
+def test_noise_runs_measure_both_variances_with_intervals(seeded_calibrate: Made) -> None:
+    """Two runs of each kind (after a UMBmark square each way): the tool asks, fits, and
+    reports both variances, each with its interval, and AMCL's four alphas (how exact 30
+    runs are: make soak and test/tools/test_noise.py)."""
+    got, tech = seeded_calibrate.json(), seeded_calibrate
+    assert tech.code in (0, 1), tech.transcript
     for name in ("odom_travel_variance", "odom_turn_variance"):
         assert got["params"][name] > 0
         low, high = got["measured"][name + "_95"]

@@ -4,43 +4,23 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import signal
-from typing import Callable, Optional
+from typing import Optional
 
 import pytest
 import yaml
+from seeded import WRONG, Made
 
 from helpers import LONG_ROS_FREE, wait_until
 from mctrl_node.core.link import open_port
 from mctrl_node.sim.emulator import Emulator
 from mctrl_node.sim.truth import Truth
-from technician import Technician
+from technician import Technician, eye
 
 #: These drive the emulated chassis for a minute in real time: once per Python and OS
 #: (make test, the 3.8 and Debian 13 legs), not again beside the ROS 2 node.
 pytestmark = pytest.mark.skipif(os.environ.get("ROS_VERSION") == "2",
                                 reason="ROS-free and run by the ROS 1 legs")
-#: Different from the manual in every value commissioning measures.
-WRONG = Truth(gear_ratio=20.0, mm_per_count=(0.5,) * 4, swap_sides=True,
-              inverted_motors=(101,), length_byte=0x31, feedback_rate=20.0, watchdog=0.3,
-              deadband=40.0)
-
-
-def eye(truth: Truth) -> Callable[[str], Optional[str]]:
-    """A person looking at the turning side of this chassis."""
-    def answer(question: str) -> Optional[str]:
-        if "[yes/no]" not in question:
-            return "0"
-        m = re.search(r"Address (\d+)", question)
-        if m is None:
-            return "yes"                                     # on blocks: yes
-        side = 0 if int(m.group(1)) == 100 else 1
-        if "left side" in question:
-            return "yes" if truth.physical_side(side) == 0 else "no"
-        assert "forward" in question
-        return "yes" if truth.motor_sign(side) > 0 else "no"
-    return answer
 
 
 def commission(truth: Truth, tmp_path, *more: str):
@@ -54,10 +34,9 @@ def commission(truth: Truth, tmp_path, *more: str):
 
 
 @LONG_ROS_FREE
-def test_finds_every_value_of_a_chassis_unlike_the_manual(tmp_path) -> None:
-    code, got, tech, last = commission(WRONG, tmp_path)
-    assert code == 1, tech.transcript                     # differs from the defaults
-    assert last is not None and last.is_stop
+def test_finds_every_value_of_a_chassis_unlike_the_manual(seeded_commission: Made) -> None:
+    got, tech = seeded_commission.json(), seeded_commission
+    assert tech.code == 1, tech.transcript                # differs from the defaults
     params, measured = got["params"], got["measured"]
     assert params["feedback_length_bytes"] == [0x31]
     assert params["swap_sides"] is True
@@ -72,7 +51,7 @@ def test_finds_every_value_of_a_chassis_unlike_the_manual(tmp_path) -> None:
         assert measured["deadband_rpm"][side] == pytest.approx(40.0, abs=10.0)
         assert measured["max_rpm"][side] == pytest.approx(300.0, rel=0.03)
     assert not got["problems"], got["problems"]
-    assert len(tech.questions) == 5             # on blocks, then two per address
+    assert tech.questions == 5                  # on blocks, then two per address
     assert any("gear_ratio" in d for d in got["differences"])
 
 
@@ -153,7 +132,8 @@ def test_a_port_held_by_a_node_is_refused_with_its_sentence(tmp_path) -> None:
 def test_usage_errors_exit_2(tmp_path) -> None:
     for args in (["commission", "/dev/null", "gear_ratioo:=3"],
                  ["commission", "/dev/null", "--max-rpm", "0"],
-                 ["calibrate", "/dev/null", "--runs", "0"]):
+                 ["calibrate", "/dev/null", "--runs", "0"],
+                 ["commission", "/dev/null", "--report", "/no-such-folder/r.html"]):
         assert Technician(args, lambda q: None).wait(30.0) == 2
 
 

@@ -13,10 +13,11 @@ from . import (
                monitor,
                panel,
                plot,
+               report,
                stop,
                urdf,
 )
 
 #: In the order ``mctrl-tool --help`` lists them.
 COMMANDS = (monitor, drive, stop, decode, panel, capture, encode, plot, urdf, controllers,
-            commission, calibrate)
+            commission, calibrate, report)
