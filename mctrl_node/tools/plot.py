@@ -1,22 +1,24 @@
 """``mctrl-tool plot``: one PNG of a recorded run: the odom path, wheel speeds, battery.
 
 Reads the bag with rosbags (pip install rosbags, Python >= 3.10) or, where that is not
-importable (Noetic's Python 3.8), with ROS's own rosbag module; draws with matplotlib.
-All are imported only here, so the node never needs them.
+importable (Noetic's Python 3.8), with ROS's own rosbag module; draws with matplotlib in
+the tools' look (``drawing``), and with ``--html`` also a self-contained page of the same
+figure as SVG. All are imported only here, so the node never needs them.
 """
 from __future__ import annotations
 
 import math
-from typing import Any, Dict, List, Tuple
+import os
+from html import escape
+from typing import Any, Dict, List, Optional, Tuple
 
 from .. import imports
+from ..version import VERSION
+from . import drawing
+from .drawing import LOAD_ERRORS
 
 # How each optional module is installed, said when it is missing.
 INSTALL_ROSBAGS = "pip install rosbags (Python >= 3.10), or apt install python3-rosbag"
-INSTALL_MATPLOTLIB = "apt install python3-matplotlib (or pip install matplotlib)"
-# What a module that is there but fails as it loads raises: a binary mismatch comes as
-# either (numpy 2 beside a build for numpy 1 raises AttributeError).
-LOAD_ERRORS = (ImportError, AttributeError)
 
 
 class PlotError(Exception):
@@ -78,66 +80,86 @@ def _load(path: str, topics: Tuple[str, ...]) -> Messages:
 
 
 def plot_bag(path: str, output: str, *, odom: str = "/odom", joints: str = "/joint_states",
-             battery: str = "/battery") -> str:
-    """Draw the bag at ``path`` into ``output``; returns a one-line summary."""
+             battery: str = "/battery", html: Optional[str] = None) -> str:
+    """Draw the bag at ``path`` into ``output`` (and, with ``html``, that page); returns a
+    one-line summary."""
     data = _load(path, (odom, joints, battery))
     if not any(data.values()):
         raise PlotError("{} has none of {}, {}, {}: record them with rosbag record".format(
             path, odom, joints, battery))
     try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except LOAD_ERRORS as err:
-        raise PlotError("plot: " + imports.explain(err, "matplotlib", INSTALL_MATPLOTLIB)) \
-            from err
-
+        plt = drawing.pyplot()
+    except drawing.DrawingError as err:
+        raise PlotError("plot: {}".format(err)) from err
     t0 = min(v[0][0] for v in data.values() if v)
     fig, (ax_path, ax_wheel, ax_bat) = plt.subplots(3, 1, figsize=(8, 12),
                                                     gridspec_kw={"height_ratios": [2, 1, 1]})
-    fig.suptitle("MCtrlNode run: {}".format(path.rsplit("/", 1)[-1]))
+    length = draw_path(ax_path, data[odom], odom)
+    draw_wheels(ax_wheel, data[joints], joints, t0)
+    draw_battery(ax_bat, data[battery], battery, t0)
+    title = "MCtrlNode run: {}".format(os.path.basename(path))
+    drawing.finished(fig, title)
+    summary = "{} odom, {} joint_states, {} battery messages; path {:.2f} m".format(
+        len(data[odom]), len(data[joints]), len(data[battery]), length)
+    try:
+        fig.savefig(output, dpi=80)
+        if html is not None:
+            write_page(html, path, summary, drawing.Figure(
+                "run", title, READING, drawing.svg_text(fig, "run", title)))
+    finally:
+        plt.close(fig)
+    return summary
 
-    xs = [m.pose.pose.position.x for _, m in data[odom]]
-    ys = [m.pose.pose.position.y for _, m in data[odom]]
+
+READING = ("The path is the odometry's, from the green start to the red end, with equal "
+           "scales on both axes; the wheel speeds are the joint states' (rad/s, each "
+           "wheel a line), the battery its voltage and its state of charge.")
+
+
+def draw_path(ax: Any, odom: List[Tuple[float, Any]], topic: str) -> float:
+    """The odometry's path; its length, m."""
+    xs = [m.pose.pose.position.x for _, m in odom]
+    ys = [m.pose.pose.position.y for _, m in odom]
     length = sum(math.hypot(x1 - x0, y1 - y0) for x0, y0, x1, y1 in zip(xs, ys, xs[1:], ys[1:]))
     if xs:
-        ax_path.plot(xs, ys, "-", color="tab:blue", label="odom")
-        ax_path.plot(xs[0], ys[0], "o", color="tab:green", label="start")
-        ax_path.plot(xs[-1], ys[-1], "s", color="tab:red", label="end")
-        ax_path.legend(loc="best")
-    ax_path.set_title("path from {} ({:.2f} m)".format(odom, length))
-    ax_path.set_xlabel("x (m)")
-    ax_path.set_ylabel("y (m)")
-    ax_path.set_aspect("equal", adjustable="datalim")
-    ax_path.grid(True)
+        ax.plot(xs, ys, "-", color=drawing.LEFT, label="odom")
+        ax.plot(xs[0], ys[0], "o", color=drawing.MARK, label="start")
+        ax.plot(xs[-1], ys[-1], "s", color=drawing.RIGHT, label="end")
+        ax.legend(loc="best")
+    drawing.labelled(ax, 0, "path from {} ({:.2f} m)".format(topic, length), "x (m)", "y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    return length
 
-    if data[joints]:
-        names = list(data[joints][0][1].name)
-        ts = [t - t0 for t, _ in data[joints]]
+
+def draw_wheels(ax: Any, joints: List[Tuple[float, Any]], topic: str, t0: float) -> None:
+    if joints:
+        names = list(joints[0][1].name)
+        ts = [t - t0 for t, _ in joints]
         for i, name in enumerate(names):
-            ax_wheel.plot(ts, [m.velocity[i] if len(m.velocity) > i else float("nan")
-                               for _, m in data[joints]], label=name)
-        ax_wheel.legend(loc="best", fontsize="small")
-    ax_wheel.set_title("wheel speeds from " + joints)
-    ax_wheel.set_xlabel("time (s)")
-    ax_wheel.set_ylabel("rad/s")
-    ax_wheel.grid(True)
+            ax.plot(ts, [m.velocity[i] if len(m.velocity) > i else float("nan")
+                         for _, m in joints], label=name)
+        ax.legend(loc="best", fontsize="small")
+    drawing.labelled(ax, 1, "wheel speeds from " + topic, "time (s)", "wheel speed (rad/s)")
 
-    if data[battery]:
-        ts = [t - t0 for t, _ in data[battery]]
-        ax_bat.plot(ts, [m.voltage for _, m in data[battery]], color="tab:orange", label="V")
-        ax_soc = ax_bat.twinx()
-        ax_soc.plot(ts, [m.percentage * 100.0 for _, m in data[battery]], color="tab:green",
+
+def draw_battery(ax: Any, battery: List[Tuple[float, Any]], topic: str, t0: float) -> None:
+    if battery:
+        ts = [t - t0 for t, _ in battery]
+        ax.plot(ts, [m.voltage for _, m in battery], color=drawing.CCW, label="V")
+        ax_soc = ax.twinx()
+        ax_soc.plot(ts, [m.percentage * 100.0 for _, m in battery], color=drawing.MARK,
                     label="SOC")
-        ax_soc.set_ylabel("SOC (%)", color="tab:green")
+        ax_soc.set_ylabel("SOC (%)", color=drawing.MARK)
         ax_soc.set_ylim(0, 105)
-    ax_bat.set_title("battery from " + battery)
-    ax_bat.set_xlabel("time (s)")
-    ax_bat.set_ylabel("voltage (V)", color="tab:orange")
-    ax_bat.grid(True)
+    drawing.labelled(ax, 2, "battery from " + topic, "time (s)", "voltage (V)")
+    ax.yaxis.label.set_color(drawing.CCW)
 
-    fig.tight_layout()
-    fig.savefig(output, dpi=80)
-    plt.close(fig)
-    return "{} odom, {} joint_states, {} battery messages; path {:.2f} m".format(
-        len(data[odom]), len(data[joints]), len(data[battery]), length)
+
+def write_page(html: str, bag: str, summary: str, figure: drawing.Figure) -> None:
+    """The run's page: what was read, and the figure."""
+    from .atomic import write_beside
+    from .html_report import document, figure_html
+    intro = "Recorded run {} ({}), drawn by mctrl-tool {}.".format(
+        escape(bag), escape(summary), escape(VERSION))
+    write_beside(html, document("MCtrlNode run: {}".format(os.path.basename(bag)), intro,
+                                figure_html(figure)))

@@ -11,6 +11,7 @@ import sys
 
 import pytest
 
+import browser
 from helpers import ROOT, wait_until
 from mctrl_node.sim import emulator, harness
 from processes import NodeProcess, up
@@ -112,6 +113,28 @@ def test_plot_of_the_recorded_bag(square_run) -> None:
     assert "path" in res.stdout and "odom" in res.stdout
     length = float(res.stdout.split("path ")[1].split(" m")[0])
     assert 7.0 < length < 9.0
+
+
+def test_plot_writes_the_same_look_as_a_page_beside_its_png(square_run) -> None:
+    """--html: the run's figure as SVG in a self-contained page, as the commissioning
+    report's: opened in a real browser, its panels titled and labelled, nothing loaded."""
+    out, page_file = square_run["tmp"] / "run2.png", square_run["tmp"] / "run.html"
+    res = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "mctrl-tool"), "plot",
+                          square_run["bag"], "-o", str(out), "--html", str(page_file)],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert out.exists() and "and {}".format(page_file) in res.stdout
+    if browser.missing():
+        pytest.skip(browser.missing())
+    with browser.Chromium() as chromium:
+        page = chromium.open(str(page_file))
+        labels = page.evaluate("""Array.from(document.querySelectorAll(
+            'figure#run svg g[id$="label"] text, figure#run svg g[id$="-title"] text'))
+            .map(t => t.textContent)""")
+        assert page.requests == [page.url] and not page.console and not page.errors
+    for word in ("path from /odom", "x (m)", "wheel speeds from /joint_states",
+                 "wheel speed (rad/s)", "battery from /battery", "voltage (V)"):
+        assert any(word in label for label in labels), (word, labels)
 
 
 def test_both_bag_readers_read_the_same(square_run) -> None:

@@ -6,7 +6,7 @@ from typing import Any, TextIO
 
 from ..cli import ToolError
 
-HELP = "draw a recorded bag: path, wheel speeds, battery"
+HELP = "draw a recorded bag: path, wheel speeds, battery (PNG, and an HTML page)"
 
 
 def register(sub: Any, parameters: argparse.ArgumentParser) -> None:
@@ -16,6 +16,8 @@ def register(sub: Any, parameters: argparse.ArgumentParser) -> None:
     pl.add_argument("--odom", default="/odom", help="odometry topic (%(default)s)")
     pl.add_argument("--joints", default="/joint_states", help="joint states topic (%(default)s)")
     pl.add_argument("--battery", default="/battery", help="battery topic (%(default)s)")
+    pl.add_argument("--html", metavar="FILE.html", help="also a self-contained page of the "
+                    "same figure (SVG, its words as text), as the commissioning report's")
     pl.set_defaults(fn=run)
 
 
@@ -23,8 +25,9 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     from ..plot import PlotError, plot_bag
     try:
         summary = plot_bag(args.bag, args.output, odom=args.odom, joints=args.joints,
-                           battery=args.battery)
+                           battery=args.battery, html=args.html)
     except PlotError as err:
         raise ToolError(str(err)) from None
-    print("wrote {} ({})".format(args.output, summary), file=out)
+    print("wrote {}{} ({})".format(args.output, " and " + args.html if args.html else "",
+                                    summary), file=out)
     return 0
