@@ -37,6 +37,9 @@ DEBIAN_PKGS="python3-rospy python3-rostopic python3-roslaunch python3-rosbag pyt
   python3-std-srvs tmux ros-robot-state-publisher liburdfdom-tools"
 # For view.launch and its headless check (tests skip the RViz check without them).
 DEBIAN_VIEW_PKGS="rviz xvfb"
+# A real browser for the commissioning report's tests, and the figures' font (tests skip
+# the browser checks where apt has no chromium: Ubuntu ships it as a snap).
+BROWSER_PKGS="chromium fonts-dejavu-core"
 OPT_ROS_PKGS="rospy rostopic roslaunch rosbag rosmsg rosnode rosunit rosbash catkin
   message-generation message-runtime std-msgs geometry-msgs nav-msgs sensor-msgs std-srvs diagnostic-msgs
   tf2-msgs robot-state-publisher rviz"
@@ -79,6 +82,7 @@ fi
 if [ -z "$ros_setup" ]; then
   for p in $DEBIAN_VIEW_PKGS; do installable "$p" && pkgs="$pkgs $p"; done
 fi
+for p in $BROWSER_PKGS; do installed "$p" || ! installable "$p" || pkgs="$pkgs $p"; done
 # shellcheck disable=SC2086
 need=$(missing_pkgs $pkgs | tr '\n' ' ')
 # shellcheck disable=SC2086
