@@ -6,7 +6,7 @@ PYTEST := .venv/bin/python -m pytest
 # The suite waits on real-time drives more than it computes: two at a time by default.
 TEST_JOBS ?= 2
 
-.PHONY: setup lint demo sim view test test-debian12 test-debian13 test-py38 test-build-tools bench soak clean \
+.PHONY: setup lint demo sim view report-figures test test-debian12 test-debian13 test-py38 test-build-tools bench soak clean \
   setup-ros2 demo-ros2 sim-ros2 test-ros2 test-ros2-fresh
 
 setup:
@@ -28,6 +28,10 @@ view: setup
 
 test: setup
 	@$(RUN) $(PYTEST) test -n $(TEST_JOBS)
+
+# docs/commissioning.md's report, made from an emulated chassis (about five minutes).
+report-figures: setup
+	@$(RUN) .venv/bin/python dev/report_figures.py docs/report
 
 # The CI legs: a fresh Debian 13 root, the suite on Noetic's Python 3.8, every build tool
 # (and a fresh Debian 12 root, as CI's own machine is, for trying by hand).
