@@ -87,7 +87,7 @@ def umbmark_squares(doc: Doc, key: str) -> Optional[Figure]:
     if not um or not um["runs"]:
         return None
     plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=WIDE)
+    fig, axes = plt.subplots(1, 2, figsize=WIDE, sharex=True, sharey=True)
     for n, (ax, when, e_max) in enumerate(zip(axes, ("before", "after"),
                                               (um["e_max_before"], um["e_max_after"]))):
         for direction, colour, marker in (("cw", CW, "o"), ("ccw", CCW, "s")):
@@ -103,7 +103,7 @@ def umbmark_squares(doc: Doc, key: str) -> Optional[Figure]:
         ax.plot([0], [0], "+", color="black", markersize=14, label="no error")
         labelled(ax, n, "{} the correction: E_max,syst {:.3f} m".format(when, e_max),
                  "x error, forward (m)", "y error, left (m)")
-        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_aspect("equal", adjustable="box")        # one scale, both panels
         legend_below(ax)
     title = "UMBmark: where the {:g} m squares ended".format(um["size"])
     return Figure(key, title, "Each point is where one square really ended less where the "
