@@ -9,9 +9,9 @@ import signal
 import subprocess
 import sys
 
-import browser
 import pytest
 
+import browser
 from helpers import ROOT, wait_until
 from mctrl_node.sim import emulator, harness
 from processes import NodeProcess, up

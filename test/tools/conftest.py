@@ -8,9 +8,9 @@ from pathlib import Path
 from typing import Tuple
 
 import pytest
-from seeded import FAST, NODE, ROUGH, WRONG, Made, hostile_folder, outputs, settings_file, shared
 
 from mctrl_node.sim.emulator import Emulator
+from seeded import FAST, NODE, ROUGH, WRONG, Made, hostile_folder, outputs, settings_file, shared
 from technician import Technician, eye, start_pose_answers
 
 

@@ -11,7 +11,6 @@ import signal
 from typing import Optional, cast
 
 import pytest
-from seeded import FAST, ROUGH, Made
 
 from helpers import LONG_ROS_FREE, ROOT, wait_until
 from mctrl_node.core.settings import make_settings
@@ -21,6 +20,7 @@ from mctrl_node.tools import umbmark
 from mctrl_node.tools.calibrate import OdometryDriver
 from mctrl_node.tools.params_file import read_params
 from mctrl_node.tools.session import Session
+from seeded import FAST, ROUGH, Made
 from technician import Technician, start_pose_answers
 
 #: Half a millimetre per count, gear 20, a skid of 1.6, a left wheel 1 % larger.

@@ -9,12 +9,12 @@ from typing import Optional
 
 import pytest
 import yaml
-from seeded import WRONG, Made
 
 from helpers import LONG_ROS_FREE, wait_until
 from mctrl_node.core.link import open_port
 from mctrl_node.sim.emulator import Emulator
 from mctrl_node.sim.truth import Truth
+from seeded import WRONG, Made
 from technician import Technician, eye
 
 #: These drive the emulated chassis for a minute in real time: once per Python and OS

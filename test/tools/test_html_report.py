@@ -11,14 +11,14 @@ import sys
 from pathlib import Path
 from typing import Any, Dict, List
 
-import browser
 import pytest
-from seeded import HOSTILE, NODE, Made
 
+import browser
 from helpers import LONG_ROS_FREE, ROOT
 from mctrl_node.core.settings import make_settings
 from mctrl_node.tools.params_file import show
 from mctrl_node.tools.report import Report
+from seeded import HOSTILE, NODE, Made
 
 #: The seeded runs drive the emulated chassis in real time, and the browser is the
 #: ROS 1 set-up's: the ROS 1 legs run these.
