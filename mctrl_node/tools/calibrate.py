@@ -31,6 +31,12 @@ DECEL = 0.4
 ANGULAR_DECEL = 1.2
 CREEP = 0.02
 CREEP_TURN = 0.05
+#: A move short of its goal that has not come this much nearer (m, rad) in this long
+#: (s) stands still: a command below the chassis' deadband does not turn its wheels, so
+#: the least speed is raised by this factor, up to the cruise.
+PROGRESS = 1e-4
+STALLED = 0.3
+BOOST = 1.5
 HEADING_GAIN = 2.0
 #: Each command frame lives this long unless renewed (s): a stalled loop stops the robot.
 FRAME_LIFE = 0.5
@@ -134,10 +140,10 @@ class OdometryDriver:
             x, y, _ = self.pose()
             return sign * ((x - x0) * math.cos(h0) + (y - y0) * math.sin(h0))
 
-        def step(left: float) -> Tuple[float, float]:
+        def step(left: float, boost: float) -> Tuple[float, float]:
             err = kinematics.wrap(self.pose()[2] - h0)
-            return (sign * max(CREEP, min(self.speed, math.sqrt(2.0 * DECEL * left))),
-                    -HEADING_GAIN * err)
+            v = min(self.speed, max(CREEP * boost, math.sqrt(2.0 * DECEL * left)))
+            return sign * v, -HEADING_GAIN * err
         self._go(lambda: abs(distance) - along(), step, abs(distance) / self.speed,
                  "the straight run did not reach {:.2f} m".format(distance))
         return sign * along()
@@ -154,28 +160,33 @@ class OdometryDriver:
         h0 = self.heading
         sign = 1.0 if angle >= 0 else -1.0
 
-        def step(left: float) -> Tuple[float, float]:
-            w = max(CREEP_TURN, min(self.turn_rate, math.sqrt(2.0 * ANGULAR_DECEL * left)))
+        def step(left: float, boost: float) -> Tuple[float, float]:
+            w = min(self.turn_rate, max(CREEP_TURN * boost,
+                                        math.sqrt(2.0 * ANGULAR_DECEL * left)))
             return 0.0, sign * w
         self._go(lambda: abs(angle) - sign * (self.heading - h0), step,
                  abs(angle) / self.turn_rate,
                  "the turn did not reach {:.0f} deg".format(math.degrees(angle)))
         return self.heading - h0
 
-    def _go(self, remaining: Callable[[], float], step: Callable[[float], Tuple[float, float]],
-            planned: float, failure: str) -> None:
-        """The one drive-by-odometry loop: ``step(left)``'s (v, w) while ``remaining()``
-        is above zero, then at rest; Aborted(``failure``) after ``OVERTIME`` times the
-        ``planned`` seconds (and two more)."""
-        until = self.session.clock() + OVERTIME * (planned + 2.0)
+    def _go(self, remaining: Callable[[], float],
+            step: Callable[[float, float], Tuple[float, float]], planned: float,
+            failure: str) -> None:
+        """The one drive-by-odometry loop: ``step(left, boost)``'s (v, w) while
+        ``remaining()`` is above zero, then at rest; Aborted(``failure``) after
+        ``OVERTIME`` times the ``planned`` seconds (and two more)."""
+        now = self.session.clock()
+        until = now + OVERTIME * (planned + 2.0)
+        creep = Creep(now)
         while True:
             self.update()
             left = remaining()
             if left <= 0.0:
                 break
-            if self.session.clock() > until:
+            now = self.session.clock()
+            if now > until:
                 raise Aborted(failure)
-            self.command(*step(left))
+            self.command(*step(left, creep.boost(left, now)))
             self.session.wait(0.02)
         self.settle()
 
@@ -203,6 +214,26 @@ class OdometryDriver:
             return None
         return sum(abs(speeds[w]) * 60.0 * span / rpm_s[chassis.SIDE_OF[w]]
                    for w in range(4)) / 4.0
+
+
+class Creep:
+    """How much a move's least speed is raised: more each ``STALLED`` s the robot stands
+    short of its goal (a command below the deadband does not turn the wheels, and the
+    slow-down would end in one)."""
+
+    def __init__(self, now: float) -> None:
+        self._factor = 1.0
+        self._best = float("inf")
+        self._since = now
+
+    def boost(self, left: float, now: float) -> float:
+        """The factor for the command that ``left`` remains of the goal at ``now``."""
+        if left < self._best - PROGRESS:
+            self._best, self._since = left, now
+        elif now - self._since > STALLED:
+            self._factor *= BOOST
+            self._since = now
+        return self._factor
 
 
 class Calibration:

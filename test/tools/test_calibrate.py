@@ -111,6 +111,18 @@ def test_a_tool_held_up_in_the_cruise_still_finds_the_gear(tmp_path) -> None:
     assert got["gear_ratio"] == pytest.approx(20.0 / ((1.01 + 1.0) / 2.0), rel=0.005)
 
 
+def test_a_slow_down_below_the_deadband_does_not_stall_short_of_the_goal() -> None:
+    """A 100 RPM deadband (the settings' gear makes the least speed 23 motor RPM) and
+    20 Hz feedback: the slow-down at a goal ends below the deadband and the wheels stop
+    short of it; the least speed is raised while the robot stands, and the run and the
+    turn end where they should."""
+    with Emulator(truth=Truth(deadband=100.0, feedback_rate=20.0)) as emu:
+        tech = Technician(["calibrate", emu.path, "--yes", "--distance", "0.5", "--turns",
+                           "0.25"] + FAST, start_pose_answers(emu))
+        assert tech.wait(120.0) == 0, tech.transcript
+    assert "straight: " in tech.transcript and "rotate: " in tech.transcript
+
+
 class Recorded:
     """A session's record, read back: samples in arrival order."""
 
