@@ -269,6 +269,20 @@ def first_frames(emu: emulator.Emulator, sent: Dict[int, float]) -> Dict[int, fl
 LATENCY_VALUES = Settings().stall_rpm - 1
 
 
+def paced(nxt: float, period: float) -> float:
+    """Sleep until the next command's moment, ``period`` after ``nxt``; from now on when
+    that is past. Never a burst to catch up: commands closer than a frame's time on the
+    wire are superseded by the newest (the node writes the latest, never a queue), so a
+    burst measures the line, not a driver, and took every driver's p99 (15 commands a
+    block, 5 % of the samples, published 0.4 ms apart after each 0.3 s collection)."""
+    nxt += period
+    delay = nxt - time.monotonic()
+    if delay <= 0:
+        return time.monotonic()
+    time.sleep(delay)
+    return nxt
+
+
 def bench_latency(side: SideBase, commands: int, rate: float) -> Dict[str, Dict]:
     """Paired /CtrlCmd -> pty and pty -> DriverEncounterS latencies, per driver."""
     names = [d.name for d in side.drivers]
@@ -282,14 +296,14 @@ def bench_latency(side: SideBase, commands: int, rate: float) -> Dict[str, Dict]
         rpm = 1 + (i % LATENCY_VALUES)
         for name, t in side.command(rpm).items():
             sent[name][rpm] = t
-        nxt += 1.0 / rate
-        time.sleep(max(0.0, nxt - time.monotonic()))
+        nxt = paced(nxt, 1.0 / rate)
         if i % LATENCY_VALUES == LATENCY_VALUES - 1 or i == commands - 1:
             time.sleep(0.3)
             for d in side.drivers:
                 cmd[d.name] += first_frames(d.emu, sent[d.name]).values()
                 d.emu.received.clear()        # values repeat: keep them unique
                 sent[d.name].clear()
+            nxt = time.monotonic()            # on from now: no burst to catch up
     stop.set()
     pacer.join()
     time.sleep(0.5)
