@@ -52,6 +52,7 @@ def text(value: Any) -> str:
 
 
 def interval(pair: Optional[Sequence[Optional[float]]]) -> str:
+    """A measured 95 % interval (None: unbounded that way), escaped; "" if none."""
     if not pair:
         return ""
     low, high = pair
@@ -60,6 +61,7 @@ def interval(pair: Optional[Sequence[Optional[float]]]) -> str:
 
 
 def differs(doc: Doc, name: str) -> bool:
+    """Whether the run named ``name`` a difference from its setting."""
     return any(str(d).startswith(name + ":") for d in doc["differences"])
 
 
@@ -117,6 +119,7 @@ META = (("date", "date"), ("mctrl-tool", "version"), ("port", "port"),
 
 
 def meta_list(doc: Doc) -> str:
+    """When and how the run was made, as a definition list."""
     meta = doc["meta"]
     items = []
     for label, key in META:
@@ -129,11 +132,13 @@ def meta_list(doc: Doc) -> str:
 
 
 def figure_html(fig: Figure) -> str:
+    """A figure with its caption: its title and how to read it."""
     return '<figure id="{}">\n{}<figcaption><strong>{}.</strong> {}</figcaption></figure>'.format(
         fig.key, fig.svg, escape(fig.title), escape(fig.reading))
 
 
 def run_section(doc: Doc, n: int) -> str:
+    """Run ``n``'s section: how it was made, findings, values, figures."""
     key = "run{}".format(n)
     title = "{} {}: {}".format(n, doc["tool"], doc["meta"].get("date", ""))
     parts = ['<section id="{}"><h2>{}</h2>'.format(key, escape(title)), meta_list(doc),

@@ -44,6 +44,7 @@ def setting(doc: Doc, name: str) -> Any:
 
 
 def step_response(doc: Doc, key: str) -> Optional[Figure]:
+    """Commission's steps, a panel a side, with its deadband, top speed and 90 % time."""
     steps = doc["data"].get("step") or {}
     if not steps:
         return None
@@ -79,10 +80,12 @@ def step_response(doc: Doc, key: str) -> Optional[Figure]:
 
 
 def centroid(points: Sequence[Sequence[float]]) -> Tuple[float, float]:
+    """The mean of (x, y) points."""
     return (sum(p[0] for p in points) / len(points), sum(p[1] for p in points) / len(points))
 
 
 def umbmark_squares(doc: Doc, key: str) -> Optional[Figure]:
+    """The squares' end errors before and after the correction, on one scale."""
     um = doc["data"].get("umbmark")
     if not um or not um["runs"]:
         return None
@@ -132,6 +135,7 @@ def ellipse(cov: Sequence[Sequence[float]], r2: float, n: int = 90
 
 
 def inside(point: Sequence[float], cov: Sequence[Sequence[float]], r2: float) -> bool:
+    """Whether ``point`` x' cov^-1 x <= r2 (inside the ellipse ``ellipse`` draws)."""
     a, b, d = cov[0][0], cov[0][1], cov[1][1]
     det = a * d - b * b
     x, y = point[0], point[1]
@@ -139,10 +143,12 @@ def inside(point: Sequence[float], cov: Sequence[Sequence[float]], r2: float) ->
 
 
 def mean_cov(runs: Sequence[Doc]) -> List[List[float]]:
+    """The runs' model covariances averaged (they drive the same path)."""
     return [[sum(r["cov"][i][j] for r in runs) / len(runs) for j in (0, 1)] for i in (0, 1)]
 
 
 def noise_runs(doc: Doc, key: str) -> Optional[Figure]:
+    """The noise runs' errors against the fitted model's 95 % region, and the count."""
     nz = doc["data"].get("noise")
     if not nz or not nz["runs"]:
         return None
@@ -184,16 +190,19 @@ def noise_runs(doc: Doc, key: str) -> Optional[Figure]:
 
 
 def straight(distance: float) -> List[Tuple[float, float]]:
+    """The (left, right) steps of a straight run of ``distance`` m."""
     d = distance / GROWTH_STEPS
     return [(d, d)] * GROWTH_STEPS
 
 
 def turn_in_place(angle: float, track: float) -> List[Tuple[float, float]]:
+    """The (left, right) steps of a turn in place of ``angle`` rad on ``track``."""
     side = angle * track / 2.0 / GROWTH_STEPS
     return [(-side, side)] * GROWTH_STEPS
 
 
 def uncertainty_growth(doc: Doc, key: str) -> Optional[Figure]:
+    """One sigma of the pose the node's covariance gives along a run and a turn."""
     if doc["tool"] != "calibrate":
         return None
     plt = pyplot()
