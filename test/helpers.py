@@ -5,9 +5,11 @@ demos started by a test), ``wire`` (the emulated line: injecting and reading),
 messages of either generation). Fixtures are in ``conftest.py``."""
 from __future__ import annotations
 
+import importlib.util
 import os
 import sys
 import time
+from types import ModuleType
 from typing import Callable
 
 import pytest
@@ -72,3 +74,13 @@ def settled(count: Callable[[], int], quiet: float = 0.3, timeout: float = 5.0) 
     while not holds_for(lambda: count() == last, quiet):
         assert time.monotonic() < end, "still changing after {} s".format(timeout)
         last = count()
+
+
+def bench_module(name: str) -> ModuleType:
+    """bench/NAME.py loaded by its path (bench/ is not a package), under its own name."""
+    spec = importlib.util.spec_from_file_location(
+        "bench_" + name, os.path.join(ROOT, "bench", name + ".py"))
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

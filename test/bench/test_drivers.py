@@ -1,27 +1,15 @@
 """The C++ twin's build: where it cannot be built, one line says why and what to install."""
 from __future__ import annotations
 
-import importlib.util
 import os
 import shutil
-from types import ModuleType
 from typing import Optional
 
 import pytest
 
-from helpers import ROOT
+from helpers import bench_module
 
-
-def load_drivers() -> ModuleType:
-    spec = importlib.util.spec_from_file_location(
-        "bench_drivers", os.path.join(ROOT, "bench", "drivers.py"))
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-drivers = load_drivers()
+drivers = bench_module("drivers")
 real_which = shutil.which
 
 

@@ -2,25 +2,13 @@
 than the wire measures the line, and the node rightly sends only the newest of it)."""
 from __future__ import annotations
 
-import importlib.util
-import os
 import time
-from types import ModuleType
 
-from helpers import ROOT
-
-
-def load_bench() -> ModuleType:
-    spec = importlib.util.spec_from_file_location(
-        "ros1_bench", os.path.join(ROOT, "bench", "ros1_bench.py"))
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from helpers import bench_module
 
 
 def test_after_a_pause_the_next_command_is_a_period_from_now() -> None:
-    paced = load_bench().paced
+    paced = bench_module("ros1_bench").paced
     behind = time.monotonic() - 0.3              # a 0.3 s collection between blocks
     start = time.monotonic()
     moments = [paced(behind, 0.02)]
