@@ -23,7 +23,7 @@ from ..core.kinematics import Geometry
 from ..core.odometry import OdomState
 from ..core.settings import Settings
 from . import measure, noise, umbmark
-from .report import Report
+from .report import INTERVAL, Report, interval_text
 from .session import Aborted, Asker, Session
 
 #: Slowing down before the goal (m/s^2, rad/s^2), the least speed, the heading hold gain.
@@ -319,7 +319,6 @@ class Calibration:
 
     def umbmark(self, size: float, runs: int, pause: float) -> None:
         done: List[umbmark.Run] = []
-        errors_before: Dict[float, List[Tuple[float, float]]] = {-1.0: [], 1.0: []}
         total = 2 * runs
         for direction, name in ((-1.0, "clockwise"), (1.0, "counter-clockwise")):
             for _ in range(runs):
@@ -329,14 +328,13 @@ class Calibration:
                     self.driver.session.wait(pause)
                 run_name = "run {} of {} ({})".format(len(done) + 1, total, name)
                 self.asker.say(run_name + ": a {:g} m square".format(size))
-                run = self.square(size, direction, run_name)
-                odo = umbmark.replay(run.steps, self.driver.geo.track, umbmark.Errors(1.0, 1.0))
-                errors_before[direction].append((run.end[0] - odo[0], run.end[1] - odo[1]))
-                done.append(run)
+                done.append(self.square(size, direction, run_name))
         geo = self.driver.geo
         errors = umbmark.solve(done, geo.track)
-        e_max = umbmark.e_max(errors_before[-1.0], errors_before[1.0])
-        self.report.data["umbmark"] = squares_drawn(done, geo.track, errors, size, runs)
+        before, after = square_errors(done, geo.track, errors)
+        e_max = umbmark.e_max(before[:runs], before[runs:])     # clockwise ones first
+        self.report.data["umbmark"] = squares_drawn(
+            done, before, after, runs, size, (e_max, umbmark.e_max(after[:runs], after[runs:])))
         self.report.measured.update(umbmark_e_max_m=round(e_max, 4),
                                     diameter_ratio=round(errors.e_d, 5),
                                     track_ratio=round(errors.e_b, 5))
@@ -366,7 +364,7 @@ class Calibration:
         travel, turn = noise.estimate(done, track)
         for name, est in (("odom_travel_variance", travel), ("odom_turn_variance", turn)):
             self.report.found(name, float("{:.3g}".format(est.value)), NOISE_AGREES)
-            self.report.measured[name + "_95"] = [est.low, est.high]
+            self.report.measured[name + INTERVAL] = [est.low, est.high]
         self.report.measured["noise_runs"] = len(done)
         share = noise.heading_share(done, track, travel, turn)
         self.report.measured["noise_heading_share"] = round(share, 4)
@@ -379,8 +377,8 @@ class Calibration:
         self.report.measured["amcl_alpha1_4"] = alphas
         self.asker.say("noise: travel {:.3g} m^2/m (95 % {}), turn {:.3g} rad^2/rad (95 % {}) "
                        "from {} runs; nav2 AMCL alpha1-alpha4 {}".format(
-                           travel.value, _interval(travel), turn.value, _interval(turn),
-                           len(done), alphas))
+                           travel.value, interval_text(travel.low, travel.high),
+                           turn.value, interval_text(turn.low, turn.high), len(done), alphas))
 
     def _noise_run(self, k: int, count: int, distance: float) -> noise.Run:
         d = self.driver
@@ -426,25 +424,30 @@ class Calibration:
         return out
 
 
-def squares_drawn(done: List[umbmark.Run], track: float, errors: umbmark.Errors, size: float,
-                  runs: int) -> Dict[str, Any]:
-    """The squares as the report draws them: each run's end error (measured less the
-    odometry's) before the correction and replayed after it, clockwise runs first."""
-    rows: List[Dict[str, Any]] = []
-    for k, run in enumerate(done):
-        row: Dict[str, Any] = {"direction": "cw" if k < runs else "ccw",
-                               "end": [round(v, 5) for v in run.end]}
-        for when, errs in (("before", umbmark.Errors(1.0, 1.0)), ("after", errors)):
-            odo = umbmark.replay(run.steps, track, errs)
-            row[when] = [round(run.end[0] - odo[0], 5), round(run.end[1] - odo[1], 5)]
-        rows.append(row)
+Point = Tuple[float, float]
 
-    def e_max(when: str) -> float:
-        ends = {d: [(r[when][0], r[when][1]) for r in rows if r["direction"] == d]
-                for d in ("cw", "ccw")}
-        return round(umbmark.e_max(ends["cw"], ends["ccw"]), 5)
-    return {"size": size, "runs": rows, "e_max_before": e_max("before"),
-            "e_max_after": e_max("after")}
+
+def square_errors(done: List[umbmark.Run], track: float, errors: umbmark.Errors
+                  ) -> Tuple[List[Point], List[Point]]:
+    """Each square's end error (where it really stopped less where the odometry said):
+    as it was driven, and replayed with the correction ``errors``."""
+    out: Tuple[List[Point], List[Point]] = ([], [])
+    for run in done:
+        for kept, errs in zip(out, (umbmark.Errors(1.0, 1.0), errors)):
+            odo = umbmark.replay(run.steps, track, errs)
+            kept.append((run.end[0] - odo[0], run.end[1] - odo[1]))
+    return out
+
+
+def squares_drawn(done: List[umbmark.Run], before: List[Point], after: List[Point],
+                  runs: int, size: float, e_max: Point) -> Dict[str, Any]:
+    """The squares as the report draws them (``square_errors``'s, clockwise runs first),
+    with E_max,syst before and after the correction."""
+    rows = [{"direction": "cw" if k < runs else "ccw", "end": [round(v, 5) for v in run.end],
+             "before": [round(v, 5) for v in b], "after": [round(v, 5) for v in a]}
+            for k, (run, b, a) in enumerate(zip(done, before, after))]
+    return {"size": size, "runs": rows, "e_max_before": round(e_max[0], 5),
+            "e_max_after": round(e_max[1], 5)}
 
 
 def noise_drawn(done: List[noise.Run], track: float, travel: float, turn: float,
@@ -463,9 +466,3 @@ def noise_drawn(done: List[noise.Run], track: float, travel: float, turn: float,
             turns.append({"residual": round(run.error[0] - systematic, 6),
                           "variance": float(cov[0][0])})
     return {"runs": runs, "turns": turns}
-
-
-def _interval(est: noise.Estimate) -> str:
-    low = "0" if est.low is None else "{:.3g}".format(est.low)
-    high = "unbounded" if est.high is None else "{:.3g}".format(est.high)
-    return "{} to {}".format(low, high)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import io
 import re
+from html import escape
 from typing import Any, Dict, NamedTuple
 
 from .. import imports
@@ -100,7 +101,6 @@ def inline_svg(text: str, key: str, title: str) -> str:
     """A matplotlib SVG file made an element of a page (see ``svg_text``); it stays a
     file of its own too (docs/commissioning.md shows them so). The page's style fits
     its width to the page's."""
-    from html import escape
     text = text[text.index("<svg"):]
     ids = set(re.findall(r'\bid="([^"]+)"', text))
 

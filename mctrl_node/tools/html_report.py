@@ -16,6 +16,7 @@ from . import accuracy
 from .atomic import write_beside
 from .drawing import Figure
 from .params_file import show
+from .report import INTERVAL, differs, interval_text
 from .run_figures import figures_of
 
 Doc = Dict[str, Any]
@@ -36,8 +37,6 @@ figure { margin: 1.5em 0; } figure svg { max-width: 100%; height: auto; }
 figcaption { margin-top: 0.4em; } code { font-size: 0.95em; }
 @media print { h2 { break-before: page; } figure { break-inside: avoid; } }
 """
-#: Measured entries that are said in another row's column, not as rows of their own.
-IN_INTERVAL = "_95"
 
 
 class ReportError(Exception):
@@ -52,17 +51,8 @@ def text(value: Any) -> str:
 
 
 def interval(pair: Optional[Sequence[Optional[float]]]) -> str:
-    """A measured 95 % interval (None: unbounded that way), escaped; "" if none."""
-    if not pair:
-        return ""
-    low, high = pair
-    return escape("{} to {}".format("0" if low is None else "{:.3g}".format(low),
-                                    "unbounded" if high is None else "{:.3g}".format(high)))
-
-
-def differs(doc: Doc, name: str) -> bool:
-    """Whether the run named ``name`` a difference from its setting."""
-    return any(str(d).startswith(name + ":") for d in doc["differences"])
+    """A measured 95 % interval, escaped; "" if none."""
+    return escape(interval_text(*pair)) if pair else ""
 
 
 def values_table(doc: Doc) -> str:
@@ -74,10 +64,11 @@ def values_table(doc: Doc) -> str:
             ' <span class="note"># {}</span>'.format(escape(note)) if note else "")
         rows.append('<tr{}><td><code>{}</code></td><td class="num">{}</td><td>{}</td>'
                     '<td>{}</td><td>{}</td><td>{}</td></tr>'.format(
-                        ' class="differs"' if differs(doc, name) else "", escape(name),
+                        ' class="differs"' if differs(doc["differences"], name) else "",
+                        escape(name),
                         text(value), setting, escape(accuracy.unit(name)),
                         escape(accuracy.how_exact(name, doc["tool"]) or ""),
-                        interval(doc["measured"].get(name + IN_INTERVAL))))
+                        interval(doc["measured"].get(name + INTERVAL))))
     if not rows:
         return "<p>This run measured no parameter.</p>"
     return ('<table class="values"><thead><tr><th>parameter</th><th>measured</th>'
@@ -90,7 +81,7 @@ def measured_table(doc: Doc) -> str:
     rows = ['<tr><td><code>{}</code></td><td class="num">{}</td><td>{}</td><td>{}</td></tr>'
             .format(escape(name), text(value), escape(accuracy.unit(name)),
                     escape(accuracy.how_exact(name, doc["tool"]) or ""))
-            for name, value in doc["measured"].items() if not name.endswith(IN_INTERVAL)]
+            for name, value in doc["measured"].items() if not name.endswith(INTERVAL)]
     if not rows:
         return ""
     return ('<table class="measured"><thead><tr><th>measured</th><th>value</th><th>unit</th>'

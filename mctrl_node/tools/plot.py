@@ -15,6 +15,7 @@ from typing import Any, Dict, List, Optional, Tuple
 from .. import imports
 from ..version import VERSION
 from . import drawing
+from .atomic import write_beside
 from .drawing import LOAD_ERRORS
 
 # How each optional module is installed, said when it is missing.
@@ -157,8 +158,7 @@ def draw_battery(ax: Any, battery: List[Tuple[float, Any]], topic: str, t0: floa
 
 def write_page(html: str, bag: str, summary: str, figure: drawing.Figure) -> None:
     """The run's page: what was read, and the figure."""
-    from .atomic import write_beside
-    from .html_report import document, figure_html
+    from .html_report import document, figure_html  # its figures need scipy; plot's not
     intro = "Recorded run {} ({}), drawn by mctrl-tool {}.".format(
         escape(bag), escape(summary), escape(VERSION))
     write_beside(html, document("MCtrlNode run: {}".format(os.path.basename(bag)), intro,

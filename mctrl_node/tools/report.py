@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import json
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, TextIO
+from typing import Any, Dict, List, Optional, TextIO
 
 from ..core.settings import Settings
 from .atomic import write_beside
@@ -23,10 +23,28 @@ FORMAT = "mctrl-tool run"
 FORMAT_VERSION = 1
 TOOLS = ("commission", "calibrate")
 
+#: ``measured[name + INTERVAL]``: the 95 % interval (low, high) of parameter ``name``.
+INTERVAL = "_95"
 #: Relative difference under which a measured number agrees with the setting.
 AGREES = 0.005
 #: Exit statuses: all agree, something differs; 2 is a usage error, 3 a stopped run.
 AGREE, DIFFER = 0, 1
+
+
+def names(difference: str, name: str) -> bool:
+    """Whether a difference (``name: measured X, set Y``) is of parameter ``name``."""
+    return difference.startswith(name + ":")
+
+
+def differs(differences: List[str], name: str) -> bool:
+    """Whether ``name``'s measured value differs from its setting."""
+    return any(names(d, name) for d in differences)
+
+
+def interval_text(low: Optional[float], high: Optional[float]) -> str:
+    """A 95 % interval as the tools say it: None below is 0, None above unbounded."""
+    return "{} to {}".format("0" if low is None else "{:.3g}".format(low),
+                             "unbounded" if high is None else "{:.3g}".format(high))
 
 
 @dataclass
@@ -51,7 +69,7 @@ class Report:
         """A parameter measured: kept, and named as a difference when it is not the
         current setting (numbers within ``rel`` agree)."""
         self.params[name] = value
-        self.differences[:] = [d for d in self.differences if not d.startswith(name + ":")]
+        self.differences[:] = [d for d in self.differences if not names(d, name)]
         now = getattr(self.settings, name)
         if isinstance(value, float) and not isinstance(now, bool):
             same = abs(value - float(now)) <= rel * max(abs(float(now)), 1e-9)
@@ -84,7 +102,7 @@ def print_report(report: Report, out: TextIO) -> None:
     print("{:<32} {:>14} {:>14}".format("parameter", "measured", "set now"), file=out)
     for name, value in report.params.items():
         now = getattr(report.settings, name)
-        mark = "" if not any(d.startswith(name + ":") for d in report.differences) else "  <-"
+        mark = "  <-" if differs(report.differences, name) else ""
         print("{:<32} {:>14} {:>14}{}".format(name, show(value), show(now), mark), file=out)
     for name, value in report.measured.items():
         print("{:<32} {}".format(name, json.dumps(value)), file=out)
