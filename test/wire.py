@@ -70,6 +70,14 @@ def frames_since(emu: emulator.Emulator, t: float) -> List[str]:
     return [p.hexdump(c.encode()) for c in emu.commands_since(t)]
 
 
+def from_the_stop(emu: emulator.Emulator, t: float) -> List[str]:
+    """In wire order, the frames from the first stop after the first moving command
+    received at or after ``t``: what the timeout sent and everything after it."""
+    moved = emu.commands_from(t, lambda c: not c.is_stop)
+    start = next((i for i, c in enumerate(moved) if c.is_stop), len(moved))
+    return [p.hexdump(c.encode()) for c in moved[start:]]
+
+
 def sides_since(emu: emulator.Emulator, t: float) -> List[Tuple[int, int]]:
     return [(c.left_rpm, c.right_rpm) for c in emu.commands_since(t)]
 

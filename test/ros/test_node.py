@@ -13,7 +13,7 @@ import pytest
 from helpers import ROOT, holds_for, wait_until
 from processes import up
 from ros_messages import cmd
-from wire import frames_since, sides_since
+from wire import frames_since, from_the_stop, sides_since
 
 FORWARD_100 = "66 AA 0B 03 05 00 64 00 64 00 00 00 00 EB"
 STOP = "66 AA 0B 03 00 00 00 00 00 00 00 00 00 1E"
@@ -82,8 +82,10 @@ def test_pub_once_moves_briefly_then_the_timeout_stops(roscore, emu, start_node,
     assert emu.wait_for(lambda: frames_since(emu, t_cmd)[-1] == STOP, 3.0)
     t_stop = next(r.time for r in emu.received_since(0.0) if r.time > t_cmd and r.command.is_stop)
     assert 0.4 <= t_stop - t_cmd <= 1.0          # ~cmd_timeout 0.5 s, generous bound
-    assert emu.wait_for(lambda: len(emu.commands_since(t_stop)) >= 4, 3.0)
-    assert set(frames_since(emu, t_stop)) == {STOP}
+    # in wire order from the first stop: frames read in one go share a time, so the
+    # frames "since t_stop" could hold the keepalives just before it
+    assert emu.wait_for(lambda: len(from_the_stop(emu, t0)) >= 4, 3.0)
+    assert set(from_the_stop(emu, t0)) == {STOP}
 
 
 def test_pub_rate_10_drives_continuously(roscore, emu, start_node) -> None:
