@@ -1,7 +1,8 @@
 """The three drivers the benchmark runs side by side, and what it reads off their processes.
 
 ``node`` is MCtrlNode with every feature on; ``floor`` is bench/rospy_floor.py, the lean rospy
-driver; ``twin`` is bench/roscpp_floor.cpp, the same in roscpp; on ROS 2, the rclpy node and
+driver; ``twin`` is bench/roscpp_floor.cpp, the same in roscpp; ``relay`` is
+bench/rospy_relay.py, a command's frame written and nothing else; on ROS 2, the rclpy node and
 bench/rclpy_floor.py, and ``managed``, the ROS 2 node as a lifecycle node (activated).
 Each has its own emulated port and namespace. On ROS 2 all subscribe to the one global
 /CtrlCmd, so a single publish reaches every driver in the same instant (paired samples);
@@ -19,6 +20,7 @@ from typing import Callable, Dict, List, Optional, Tuple
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
+from mctrl_node.core import chassis  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 
 TWIN_SOURCE = os.path.join(ROOT, "bench", "roscpp_floor.cpp")
@@ -79,10 +81,11 @@ def ros1_command(name: str, twin: Optional[str] = None) -> Callable[[str], List[
             return ["rosrun", "MCtrlNode", "MCtrlNode", tty, "115200", "1", "1"] + remap
         if name == "base":
             return baseline_node(tty) + remap
-        if name == "floor":
-            return [sys.executable, os.path.join(ROOT, "bench", "rospy_floor.py"), tty] + remap
+        if name in ("floor", "relay"):
+            script = "rospy_floor.py" if name == "floor" else "rospy_relay.py"
+            return [sys.executable, os.path.join(ROOT, "bench", script), tty] + remap
         assert twin is not None
-        return [twin, tty] + remap
+        return [twin, tty, repr(chassis.MM_PER_COUNT), repr(chassis.WHEEL_SEPARATION)] + remap
     return command
 
 
@@ -101,12 +104,18 @@ def ros2_command(name: str) -> Callable[[str], List[str]]:
     return command
 
 
+#: The drivers that read nothing and publish no feedback: the bench writes none to them
+#: (a port nobody reads fills, and the write that blocks would hold up every driver's).
+FEEDBACKLESS = ("relay",)
+
+
 class Driver:
     """One driver process on its own emulated port, started with ``command(tty)``."""
 
     def __init__(self, name: str, command: Callable[[str], List[str]], env: Dict[str, str],
                  workdir: str) -> None:
         self.name = name
+        self.feedback = name not in FEEDBACKLESS
         self.emu = emulator.Emulator(history=400000).start()
         self.emu.faults.silent = True           # the benchmark writes the feedback itself
         self.proc = harness.spawn(command(self.emu.path), env,

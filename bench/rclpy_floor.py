@@ -3,7 +3,7 @@
 
 ``rclpy_floor.py PORT [--ros-args ...]``: bench/rospy_floor.py on rclpy. Subscribe CtrlCmd and
 write the frame at once, repeat it at 10 Hz, read and parse the port (bench/floor_io.py)
-and publish DriverEncounterS.
+and publish DriverEncounterS, odom and the odom -> base_link transform on /tf.
 """
 from __future__ import annotations
 
@@ -13,8 +13,11 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import rclpy  # noqa: E402
-from floor_io import Lean, encounters  # noqa: E402
+from floor_io import Lean, Odometer, encounters, odometry  # noqa: E402
+from geometry_msgs.msg import TransformStamped  # noqa: E402
+from nav_msgs.msg import Odometry  # noqa: E402
 from rclpy.utilities import remove_ros_args  # noqa: E402
+from tf2_msgs.msg import TFMessage  # noqa: E402
 
 from dgvmsg.msg import DriverVelocity, Encounter, EncounterV  # noqa: E402
 from mctrl_node.core import protocol  # noqa: E402
@@ -25,10 +28,19 @@ def main() -> int:
     rclpy.init()
     node = rclpy.create_node("MCtrlNode")
     pub = node.create_publisher(EncounterV, "DriverEncounterS", 10)
+    odom_pub = node.create_publisher(Odometry, "odom", 10)
+    tf_pub = node.create_publisher(TFMessage, "/tf", 100)
     clock = node.get_clock()
+    odometer = Odometer()
 
     def publish(fb: protocol.Feedback) -> None:
-        pub.publish(encounters(EncounterV, Encounter, fb, clock.now().to_msg(), "driv_status"))
+        now = clock.now()
+        stamp = now.to_msg()
+        pub.publish(encounters(EncounterV, Encounter, fb, stamp, "driv_status"))
+        twist = odometer.step(fb, now.nanoseconds / 1e9)
+        odom, tf = odometry((Odometry, TransformStamped, TFMessage), odometer.pose, twist, stamp)
+        odom_pub.publish(odom)
+        tf_pub.publish(tf)
 
     lean = Lean(port, publish)
     node.create_subscription(DriverVelocity, "CtrlCmd",

@@ -26,7 +26,7 @@ def latency_rows(lat: Dict[str, Dict]) -> List[Row]:
         node = lat["node"][kind]
         floor = lat["floor"][kind]
         rows.append(("{} latency".format(kind), "node " + ms(node),
-                     others({k: ms(v[kind]) for k, v in lat.items()}),
+                     others({k: ms(v[kind]) for k, v in lat.items() if kind in v}),
                      "p99 <= 1.0x floor ({:.2f}x)".format(ratio(node["p99"], floor["p99"])),
                      node["p99"] <= floor["p99"]))
     return rows
@@ -77,15 +77,15 @@ def cpu_rows(name: str, cpu: Dict[str, Dict]) -> List[Row]:
 
 
 def odom_row(on: Dict[str, Dict], off: Dict[str, Dict], fps: float = 50.0) -> Row:
-    """What one subscriber on odom costs the node: the same load with and without it,
-    the window without it scaled by the floor's own drift between the two windows."""
-    floor_on, floor_off = on["floor"]["cpu_percent"], off["floor"]["cpu_percent"]
-    without = off["node"]["cpu_percent"] * ratio(floor_on, floor_off)
-    extra = on["node"]["cpu_percent"] - without
-    return ("odom topic, one subscriber", "node +{:.2f} % = {:.0f} us/frame".format(
-        extra, extra / 100.0 / fps * 1e6), "node/floor {:.2f}x with it, {:.2f}x without".format(
-            ratio(on["node"]["cpu_percent"], floor_on),
-            ratio(off["node"]["cpu_percent"], floor_off)), "", None)
+    """What one subscriber on odom costs the node and the floor (both publish it): the
+    same load with and without one on each driver's odom, two windows of one run."""
+    def extra(who: str) -> str:
+        d = on[who]["cpu_percent"] - off[who]["cpu_percent"]
+        return "{} +{:.2f} % = {:.0f} us/frame".format(who, d, d / 100.0 / fps * 1e6)
+    return ("odom topic, one subscriber", extra("node"), extra("floor") + "; node/floor "
+            "{:.2f}x with it, {:.2f}x without".format(
+                ratio(on["node"]["cpu_percent"], on["floor"]["cpu_percent"]),
+                ratio(off["node"]["cpu_percent"], off["floor"]["cpu_percent"])), "", None)
 
 
 def threads_line(cpu: Dict[str, Dict], who: str, names: Dict[str, str]) -> str:
@@ -156,7 +156,8 @@ def table(r: Dict) -> List[str]:
                 out.append(key + ": " + threads_line(side[key], who, names))
     lat = side["latency"]
     out.append("lost (commands / feedback): " + "; ".join(
-        "{} {} / {}".format(k, v["lost_commands"], v["lost_feedback"]) for k, v in lat.items()))
+        "{} {} / {}".format(k, v["lost_commands"], v.get("lost_feedback", "-"))
+        for k, v in lat.items()))
     return out
 
 
@@ -222,70 +223,6 @@ def table2(r: Dict, ros1: Optional[Dict]) -> List[str]:
         names = s.get("{}_thread_names".format(who), {})
         out.append("cpu_10hz_cmd_50hz_fb: " + threads_line(cpu, who, names))
     out.append("lost (commands / feedback): " + "; ".join(
-        "{} {} / {}".format(k, v["lost_commands"], v["lost_feedback"]) for k, v in lat.items()))
+        "{} {} / {}".format(k, v["lost_commands"], v.get("lost_feedback", "-"))
+        for k, v in lat.items()))
     return out
-
-
-# --- the lean round's goals (docs/performance.md, "Goals") --------------------------------
-Goal = Tuple[str, float, float, str]      # figure, value, limit, unit ("x" or "MiB" ...)
-
-
-def ros1_goals(r: Dict) -> List[Goal]:
-    """The ROS 1 node against its floors, from ros1_bench.py's results."""
-    side = r["side"]
-    cpu, lat = side["cpu_10hz_cmd_50hz_fb"], side["latency"]
-    node_cpu = cpu["node"]["cpu_percent"]
-    out: List[Goal] = [
-        ("ROS 1 CPU 10/50 Hz vs rospy floor", ratio(node_cpu, cpu["floor"]["cpu_percent"]),
-         1.1, "x")]
-    if "twin" in cpu:
-        out.append(("ROS 1 CPU 10/50 Hz vs roscpp twin",
-                    ratio(node_cpu, cpu["twin"]["cpu_percent"]), 1.8, "x"))
-    for q in ("p50", "p99"):
-        out.append(("ROS 1 CtrlCmd->wire {} vs floor".format(q), ratio(
-            lat["node"]["command"][q], lat["floor"]["command"][q]), 1.0, "x"))
-    obeyed = r["startup"].get("obeyed")
-    if obeyed and obeyed["node"].get("n") and obeyed["floor"].get("n"):
-        out.append(("ROS 1 start -> 1st command obeyed vs floor", ratio(
-            obeyed["node"]["p50"], obeyed["floor"]["p50"]), 1.1, "x"))
-    out.append(("ROS 1 keepalive max beside 2 CPU hogs",
-                r["keepalive_cpu_hog"]["max"] * 1e3, 110.0, "ms"))
-    return out
-
-
-def ros2_goals(r: Dict, ros1: Optional[Dict]) -> List[Goal]:
-    """The ROS 2 node against its floor (and the ROS 1 node of the same bench)."""
-    s = r["ros2"]
-    with_odom, without = s["cpu_10hz_cmd_50hz_fb"], s["cpu_10hz_cmd_50hz_fb_no_odom"]
-    lat = s["latency"]
-    out: List[Goal] = [
-        ("ROS 2 CPU 10/50 Hz vs rclpy floor", ratio(without["node"]["cpu_percent"],
-                                                    without["floor"]["cpu_percent"]), 1.2, "x"),
-        ("ROS 2 CPU, odom subscribed, vs floor", ratio(with_odom["node"]["cpu_percent"],
-                                                       with_odom["floor"]["cpu_percent"]),
-         1.25, "x"),
-        ("ROS 2 RSS over rclpy floor", (with_odom["node"]["rss_kib"] -
-                                        with_odom["floor"]["rss_kib"]) / 1024, 10.0, "MiB"),
-        ("ROS 2 CtrlCmd->wire p99 vs floor", ratio(lat["node"]["command"]["p99"],
-                                                   lat["floor"]["command"]["p99"]), 1.1, "x"),
-        ("ROS 2 keepalive max beside 2 CPU hogs", s["keepalive_cpu_hog"]["max"] * 1e3,
-         110.0, "ms")]
-    if ros1 is not None:
-        c1 = ros1["side"]["cpu_10hz_cmd_50hz_fb"]["node"]["cpu_percent"]
-        out.append(("ROS 2 node CPU vs ROS 1 node", ratio(
-            with_odom["node"]["cpu_percent"], c1), 1.5, "x"))
-    return out
-
-
-def goal_lines(goals: List[Goal]) -> List[str]:
-    """Each goal with its value, its limit and pass or MISS."""
-    out = ["{:<44} {:>10} {:>10}  {}".format("goal", "now", "limit", "")]
-    for name, value, limit, unit in goals:
-        out.append("{:<44} {:>8.2f}{:<2} {:>8.2f}{:<2}  {}".format(
-            name, value, unit, limit, unit, "pass" if value <= limit else "MISS"))
-    return out
-
-
-def goal_records(goals: List[Goal]) -> List[Dict]:
-    return [{"goal": name, "value": value, "limit": limit, "unit": unit,
-             "pass": value <= limit} for name, value, limit, unit in goals]

@@ -27,6 +27,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
+from goals import Goal, ros1_goals  # noqa: E402
+from goals import lines as goal_lines  # noqa: E402
+from goals import records as goal_records  # noqa: E402
+
 import meter as meter_mod  # noqa: E402
 from drivers import (  # noqa: E402
     BASELINE,
@@ -42,11 +46,9 @@ from mctrl_node.core import protocol as p  # noqa: E402
 from mctrl_node.core.settings import Settings  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from mctrl_node.sim.roscore import RosCore  # noqa: E402
-from report import Goal, goal_lines, goal_records, ros1_goals, table  # noqa: E402
+from report import table  # noqa: E402
 
 LINE_FPS = p.BAUD_DEFAULT / (p.FEEDBACK_LEN * p.BITS_PER_BYTE)     # 221.5 frames/s
-#: The drivers that are MCtrlNode (this clone's, and a baseline clone's).
-NODES = ("node", "base", "managed")
 
 
 def pct(values: List[float], q: float) -> float:
@@ -194,10 +196,10 @@ class Side(SideBase):
         self._turn = 0
         self.subs = [rospy.Subscriber("/{}/DriverEncounterS".format(d.name), EncounterV,
                                       self._on_fb, callback_args=d.name, queue_size=500,
-                                      tcp_nodelay=True) for d in drivers]
-        # every feature on: one subscriber on each node's odometry
+                                      tcp_nodelay=True) for d in drivers if d.feedback]
+        # every feature on: one subscriber on each driver's odometry
         self.odom = [rospy.Subscriber("/{}/odom".format(d.name), Odometry, lambda _m: None,
-                                      queue_size=10) for d in drivers if d.name in NODES]
+                                      queue_size=10) for d in drivers if d.feedback]
         self.subs += self.odom
 
     @staticmethod
@@ -232,14 +234,17 @@ class Side(SideBase):
 
 def feedback_pacer(side: SideBase, rate: float, stop: threading.Event, sent: Dict[int, float],
                    start_id: int) -> threading.Thread:
-    """The same feedback frame (a unique LF count) to every port in the same instant."""
+    """The same feedback frame (a unique LF count) to every port that is read, in the same
+    instant."""
+    readers = [d for d in side.drivers if d.feedback]
+
     def run() -> None:
         k, period, nxt = start_id, 1.0 / rate, time.monotonic()
         while not stop.is_set():
             frame = p.encode_feedback(p.make_feedback((k, 0, 0, 0)))
             sent[k] = time.monotonic()
-            turn = k % len(side.drivers)       # each driver's port first in turn
-            for d in side.drivers[turn:] + side.drivers[:turn]:
+            turn = k % len(readers)            # each driver's port first in turn
+            for d in readers[turn:] + readers[:turn]:
                 d.emu.inject(frame)
             k += 1
             nxt += period
@@ -309,11 +314,12 @@ def bench_latency(side: SideBase, commands: int, rate: float) -> Dict[str, Dict]
     time.sleep(0.5)
     out: Dict[str, Dict] = {}
     with side._lock:
-        for n in names:
-            fb = [side.recv[n][k] - t for k, t in sent_fb.items() if k in side.recv[n]]
-            out[n] = {"command": summary(cmd[n]), "feedback": summary(fb),
-                      "lost_commands": commands - len(cmd[n]),
-                      "lost_feedback": len(sent_fb) - len(fb)}
+        for d in side.drivers:
+            n = d.name
+            out[n] = {"command": summary(cmd[n]), "lost_commands": commands - len(cmd[n])}
+            if d.feedback:
+                fb = [side.recv[n][k] - t for k, t in sent_fb.items() if k in side.recv[n]]
+                out[n].update(feedback=summary(fb), lost_feedback=len(sent_fb) - len(fb))
     return out
 
 
@@ -361,7 +367,7 @@ def thread_names(pid: int) -> Dict[str, str]:
 
 def run_side(core: RosCore, workdir: str, rospy, args: argparse.Namespace,
              twin: Optional[str]) -> Dict:
-    names = with_baseline(["node", "floor"] + (["twin"] if twin else []))
+    names = with_baseline(["node", "floor", "relay"] + (["twin"] if twin else []))
     drivers = [Driver(n, ros1_command(n, twin), core.env(), workdir) for n in names]
     side = Side(rospy, drivers)
     try:
@@ -531,9 +537,12 @@ def machine() -> str:
 def arguments(doc: str) -> argparse.ArgumentParser:
     """The options of both benchmarks (ros1_bench.py, ros2_bench.py)."""
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
-    ap.add_argument("--commands", type=int, default=2000, help="latency samples (2000)")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="rounds of the side-by-side drivers, each started afresh (3)")
+    ap.add_argument("--commands", type=int, default=1500,
+                    help="latency samples per round (1500)")
     ap.add_argument("--rate", type=float, default=50.0, help="command/feedback rate (50 Hz)")
-    ap.add_argument("--cpu-seconds", type=float, default=30.0, help="each CPU window (30 s)")
+    ap.add_argument("--cpu-seconds", type=float, default=20.0, help="each CPU window (20 s)")
     ap.add_argument("--keepalive-seconds", type=float, default=60.0,
                     help="each keepalive window (60 s)")
     ap.add_argument("--startup-runs", type=int, default=5, help="start-up samples (5)")
@@ -560,10 +569,17 @@ def main(argv: Optional[List[str]] = None) -> int:
             print("bench: no C++ twin: {}; going on without it".format(why), flush=True)
         import rospy
         rospy.init_node("mctrl_bench", anonymous=True, disable_signals=True)
-        print("bench: node, floor{} side by side ({} paired commands at {:g} Hz, then two "
-              "{:g} s CPU runs) ...".format(", twin" if twin else "", args.commands, args.rate,
-                                             args.cpu_seconds), flush=True)
-        results["side"] = run_side(core, workdir, rospy, args, twin)
+        results["rounds"] = []
+        for i in range(args.rounds):
+            print("bench: round {} of {}: node, floor, relay{} side by side ({} paired "
+                  "commands at {:g} Hz, three {:g} s CPU runs), then start-up to the first "
+                  "command obeyed ...".format(i + 1, args.rounds, ", twin" if twin else "",
+                                              args.commands, args.rate, args.cpu_seconds),
+                  flush=True)
+            results["rounds"].append({
+                "side": run_side(core, workdir, rospy, args, twin),
+                "obeyed": bench_obeyed(rospy, core.env(), workdir, args.startup_runs)})
+        results["side"] = results["rounds"][-1]["side"]      # the detailed table's
         print("bench: keepalive, {0:g} s idle and {0:g} s beside two CPU hogs ...".format(
             args.keepalive_seconds), flush=True)
         for key, hog in (("keepalive_idle", False), ("keepalive_cpu_hog", True)):
@@ -572,19 +588,23 @@ def main(argv: Optional[List[str]] = None) -> int:
                 core.env(), workdir, args.keepalive_seconds, hog=hog)
         print("bench: start-up ...", flush=True)
         results["startup"] = bench_startup(core, workdir, args.startup_runs)
-        results["startup"]["obeyed"] = bench_obeyed(rospy, core.env(), workdir,
-                                                    args.startup_runs)
+        results["startup"]["obeyed"] = results["rounds"][-1]["obeyed"]
     finally:
         core.stop()
     results["seconds"] = time.monotonic() - t_start
-    report("MCtrlNode benchmark", results, table(results), args.out, "bench", "latest.json")
-    write_goals(ros1_goals(results), args.out)
+    goals = ros1_goals(results)
+    results["goals"] = goal_records(goals)
+    report("MCtrlNode benchmark (the detail: round {})".format(args.rounds), results,
+           table(results), args.out, "bench", "latest.json")
+    write_goals(goals, args.out)
     return 0
 
 
 def write_goals(goals: List[Goal], out: str) -> None:
-    """Print the goals with pass / MISS and write them to goals.json."""
-    print("\n" + "\n".join(goal_lines(goals)))
+    """Print the goals round by round with pass / MISS, and write them to goals.json."""
+    print("\nEach figure of the node over its floor's in the same round; the median of "
+          "the rounds against the limit:")
+    print("\n".join(goal_lines(goals)))
     with open(os.path.join(out, "goals.json"), "w") as f:
         json.dump(goal_records(goals), f, indent=2)
 

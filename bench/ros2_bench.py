@@ -20,8 +20,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
+from goals import from_records, records, ros2_goals  # noqa: E402
 from ros1_bench import (  # noqa: E402
-    NODES,
     SideBase,
     arguments,
     bench_cpu,
@@ -36,7 +36,7 @@ from ros1_bench import (  # noqa: E402
 
 from drivers import Driver, ros2_command, with_baseline  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
-from report import ros1_goals, ros2_goals, table2  # noqa: E402
+from report import table2  # noqa: E402
 
 
 class Side2(SideBase):
@@ -59,7 +59,7 @@ class Side2(SideBase):
             lambda m, n=d.name: self._on_fb(m, n), 500) for d in drivers]
         self.odom = [self.node.create_subscription(Odometry, "/{}/odom".format(d.name),
                                                    lambda _m: None, 10)
-                     for d in drivers if d.name in NODES]
+                     for d in drivers if d.feedback]
         self.subs += self.odom
         self._executor = SingleThreadedExecutor()
         self._executor.add_node(self.node)
@@ -120,7 +120,8 @@ def bench_startup2(workdir: str, runs: int) -> Dict[str, Dict]:
     return {"node": summary(out)}
 
 
-def run(args: argparse.Namespace, workdir: str) -> Dict:
+def run_round(args: argparse.Namespace, workdir: str) -> Dict:
+    """The drivers side by side, started afresh: latency and the two CPU windows."""
     drivers = [Driver(n, ros2_command(n), dict(os.environ), workdir)
                for n in with_baseline(["node", "floor", "managed"])]
     side = Side2(drivers)
@@ -144,6 +145,17 @@ def run(args: argparse.Namespace, workdir: str) -> Dict:
         side.close()
         for d in drivers:
             d.stop()
+    return out
+
+
+def run(args: argparse.Namespace, workdir: str) -> Dict:
+    """The rounds, then the node alone: keepalive, start-up. The last round's figures
+    are the detailed table's."""
+    rounds = []
+    for i in range(args.rounds):
+        print("bench2: round {} of {} ...".format(i + 1, args.rounds), flush=True)
+        rounds.append(run_round(args, workdir))
+    out = dict(rounds[-1], rounds=rounds)
     for key, hog in (("keepalive_idle", False), ("keepalive_cpu_hog", True)):
         out[key] = bench_keepalive(lambda tty: ros2_command("node")(tty)[:5],
                                    dict(os.environ), workdir, args.keepalive_seconds, hog)
@@ -158,21 +170,25 @@ def main(argv: Optional[List[str]] = None) -> int:
     workdir = os.path.join(args.out, "logs2")
     os.makedirs(workdir, exist_ok=True)
     t_start = time.monotonic()
-    print("bench2: ROS 2 {} node and rclpy floor side by side ({} paired commands at {:g} "
-          "Hz, two {:g} s CPU runs, keepalive {:g} s idle and beside two CPU hogs) ...".format(
-              os.environ.get("ROS_DISTRO", "?"), args.commands, args.rate, args.cpu_seconds,
-              args.keepalive_seconds), flush=True)
+    print("bench2: ROS 2 {} node and rclpy floor side by side, {} rounds ({} paired commands "
+          "at {:g} Hz, two {:g} s CPU runs each), then keepalive {:g} s idle and beside two "
+          "CPU hogs ...".format(os.environ.get("ROS_DISTRO", "?"), args.rounds, args.commands,
+                                args.rate, args.cpu_seconds, args.keepalive_seconds),
+          flush=True)
     results: Dict = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S"),
                      "distro": os.environ.get("ROS_DISTRO", "?")}
     results["ros2"] = run(args, workdir)
+    results["rounds"] = results["ros2"].pop("rounds")
     results["seconds"] = time.monotonic() - t_start
     ros1 = None
     if args.ros1 and os.path.exists(args.ros1):
         with open(args.ros1) as f:
             ros1 = json.load(f)
-    report("MCtrlNode ROS 2 benchmark", results, table2(results, ros1), args.out, "bench2",
-           "latest2.json")
-    write_goals((ros1_goals(ros1) if ros1 else []) + ros2_goals(results, ros1), args.out)
+    goals = ros2_goals(results, ros1)
+    results["goals"] = records(goals)
+    report("MCtrlNode ROS 2 benchmark (the detail: round {})".format(args.rounds), results,
+           table2(results, ros1), args.out, "bench2", "latest2.json")
+    write_goals((from_records(ros1["goals"]) if ros1 else []) + goals, args.out)
     return 0
 
 
