@@ -13,6 +13,7 @@ here too.
 """
 from __future__ import annotations
 
+import gc
 import platform
 import sys
 from typing import Callable, List, Optional, Protocol, Tuple
@@ -138,6 +139,14 @@ def serve(settings: Settings, opened: Optional[serial.Serial],
 
 #: The exit status of a node a lasting internal fault ended.
 FAULT_STATUS = 1
+
+
+def freeze() -> None:
+    """Keep the objects of start-up out of every later collection: a full one walks the
+    ROS client's and the messages' objects holding the GIL, long enough to stretch a
+    keepalive gap, and the ROS 1 node's collections were 5-7 % of its CPU
+    (docs/performance.md, "Measured choices")."""
+    gc.freeze()
 
 
 def exit_status(node: Node) -> int:

@@ -112,5 +112,10 @@ def run(args: dict, opened: Optional[serial.Serial]) -> int:
         return startup.bad_settings(err, USAGE, opened, rospy.logfatal)
     for name in unknown(params):
         rospy.logwarn("unknown parameter ~%s is ignored (a typo? see config/mctrl.yaml)", name)
-    return startup.serve(settings, opened, Driver, lambda _node: rospy.spin(),
-                         rospy.loginfo, rospy.logfatal)
+    return startup.serve(settings, opened, Driver, wait, rospy.loginfo, rospy.logfatal)
+
+
+def wait(_node: startup.Node) -> None:
+    """Until rospy shuts down, the objects of start-up frozen out of collections."""
+    startup.freeze()
+    rospy.spin()

@@ -9,7 +9,6 @@ only when they run changes: claim, make and start on configure (``lifecycle``).
 """
 from __future__ import annotations
 
-import gc
 import signal
 import sys
 import threading
@@ -151,7 +150,7 @@ def serve(maker: Maker, opened: Optional[serial.Serial]) -> int:
         spinner = Spinner(node)
         try:
             spinner.start()
-            freeze()
+            startup.freeze()
             signal.sigwait(signals.EXIT_SIGNALS)
         finally:
             end()                  # the stop frame first, whatever the state
@@ -214,12 +213,6 @@ def finalize(node: Node) -> None:
         node.trigger_shutdown()
     except (_rclpy.RCLError, RuntimeError):
         pass                       # finalized already
-
-
-def freeze() -> None:
-    """A full collection walks rclpy's and the messages' objects holding the GIL, long
-    enough to stretch a keepalive gap (docs/performance.md, "Measured choices")."""
-    gc.freeze()
 
 
 def overrides(given: dict, typed: Settings) -> List[rclpy.parameter.Parameter]:
