@@ -96,6 +96,22 @@ def threads_line(cpu: Dict[str, Dict], who: str, names: Dict[str, str]) -> str:
     return "{} threads (CPU % of a core, wakeups/s): {}".format(who, ", ".join(parts))
 
 
+def gil_line(gil: Dict, label: str) -> str:
+    """What held the node's GIL at 10/50 Hz, thread by thread and within each thread the
+    modules above 0.05 %: a command's chance of waiting behind each."""
+    head = "node GIL held at 10/50 Hz, {} (% of the time)".format(label)
+    if "why" in gil:
+        return head + ": not sampled, " + gil["why"]
+    total = sum(causes["all"] for causes in gil["shares"].values())
+    parts = []
+    for thread, causes in gil["shares"].items():
+        inner = ", ".join("{} {:.2f}".format(why, share) for why, share in causes.items()
+                          if why != "all" and share >= 0.05)
+        parts.append("{} {:.2f} %{}".format(thread, causes["all"],
+                                             " ({})".format(inner) if inner else ""))
+    return "{}: all {:.2f} %; {}".format(head, total, "; ".join(parts))
+
+
 def frame_path_rows(path: Dict[str, Dict[str, float]]) -> List[Row]:
     """The node's Python per frame, in process (bench/frame_path.py), and against the
     baseline clone's."""
@@ -154,6 +170,9 @@ def table(r: Dict) -> List[str]:
             if key in side:
                 names = side.get("{}_thread_names".format(who), {})
                 out.append(key + ": " + threads_line(side[key], who, names))
+    for key, label in (("gil", "odom subscribed"), ("gil_no_odom", "odom unsubscribed")):
+        if key in side:
+            out.append(gil_line(side[key], label))
     lat = side["latency"]
     out.append("lost (commands / feedback): " + "; ".join(
         "{} {} / {}".format(k, v["lost_commands"], v.get("lost_feedback", "-"))

@@ -27,6 +27,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
+import gil_share  # noqa: E402
 from goals import Goal, ros1_goals  # noqa: E402
 from goals import lines as goal_lines  # noqa: E402
 from goals import records as goal_records  # noqa: E402
@@ -351,6 +352,21 @@ def bench_cpu(side: SideBase, cmd_rate: float, fb_rate: float,
     return out
 
 
+def bench_gil(side: SideBase, seconds: float, workdir: str) -> Dict:
+    """What holds the node's GIL under the 10/50 Hz load (bench/gil_share.py): the causes
+    and their shares of the time, or why they could not be sampled."""
+    raw = os.path.join(workdir, "gil-{}.raw".format(side.drivers[0].name))
+    why: List[Optional[str]] = []
+    spy = threading.Thread(target=lambda: why.append(
+        gil_share.record(side.drivers[0].pid, seconds, raw)), daemon=True)
+    spy.start()
+    bench_cpu(side, 10.0, 50.0, seconds + 1.0)     # the same load; its figures not kept
+    spy.join()
+    if why[0] is not None:
+        return {"why": why[0]}
+    return {"seconds": seconds, "shares": gil_share.shares(raw, seconds)}
+
+
 def thread_names(pid: int) -> Dict[str, str]:
     """Native thread id -> Python thread name, from py-spy where it is installed."""
     spy = shutil.which("py-spy") or os.path.join(os.path.dirname(sys.executable), "py-spy")
@@ -366,7 +382,9 @@ def thread_names(pid: int) -> Dict[str, str]:
 
 
 def run_side(core: RosCore, workdir: str, rospy, args: argparse.Namespace,
-             twin: Optional[str]) -> Dict:
+             twin: Optional[str], gil: bool = False) -> Dict:
+    """One round: the drivers started afresh, the latency and CPU windows; ``gil``, what
+    holds the node's GIL too (py-spy beside it: not in the windows timed)."""
     names = with_baseline(["node", "floor", "relay"] + (["twin"] if twin else []))
     drivers = [Driver(n, ros1_command(n, twin), core.env(), workdir) for n in names]
     side = Side(rospy, drivers)
@@ -378,12 +396,16 @@ def run_side(core: RosCore, workdir: str, rospy, args: argparse.Namespace,
         out["latency"] = bench_latency(side, args.commands, args.rate)
         out["cpu_10hz_cmd_50hz_fb"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
         out["cpu_line_rate_fb"] = bench_cpu(side, 0.0, LINE_FPS, args.cpu_seconds)
+        if gil:
+            out["gil"] = bench_gil(side, args.cpu_seconds, workdir)
         # what the odometry topic costs: the same load with nobody on /node/odom
         for sub in side.odom:
             side.subs.remove(sub)
             sub.unregister()
         time.sleep(1.0)
         out["cpu_10hz_cmd_50hz_fb_no_odom"] = bench_cpu(side, 10.0, 50.0, args.cpu_seconds)
+        if gil:
+            out["gil_no_odom"] = bench_gil(side, args.cpu_seconds, workdir)
         out["node_thread_names"] = thread_names(drivers[0].pid)
         out["floor_thread_names"] = thread_names(drivers[1].pid)
         return out
@@ -577,7 +599,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                                               args.commands, args.rate, args.cpu_seconds),
                   flush=True)
             results["rounds"].append({
-                "side": run_side(core, workdir, rospy, args, twin),
+                "side": run_side(core, workdir, rospy, args, twin, gil=i == args.rounds - 1),
                 "obeyed": bench_obeyed(rospy, core.env(), workdir, args.startup_runs)})
         results["side"] = results["rounds"][-1]["side"]      # the detailed table's
         print("bench: keepalive, {0:g} s idle and {0:g} s beside two CPU hogs ...".format(

@@ -17,7 +17,8 @@ ROWS = ("frame path, in process", "command latency", "feedback latency",
         "ROS 1 CPU 10/50 Hz vs rospy floor", "ROS 1 CtrlCmd->wire p99 vs rospy floor",
         "ROS 1 CtrlCmd->wire p99 vs bare relay", "ROS 1 CtrlCmd->wire p50 vs rospy floor",
         "ROS 1 RSS vs rospy floor", "ROS 1 start -> 1st command obeyed vs floor",
-        "ROS 1 keepalive max beside 2 CPU hogs", "round 1", "round 2", "median")
+        "ROS 1 keepalive max beside 2 CPU hogs", "round 1", "round 2", "median",
+        "node GIL held at 10/50 Hz, odom subscribed")
 
 
 @LONG_ROS_FREE
@@ -56,3 +57,6 @@ def test_a_short_bench_reports_every_figure(tmp_path) -> None:
     assert all(len(g["rounds"]) == 2 for g in ratios)      # one value a round
     assert all(("pass" if g["pass"] else "MISS") in res.stdout for g in goals)
     assert r["goals"] == goals
+    assert "gil" in side and "gil" not in r["rounds"][0]["side"]    # sampled in the last
+    if "why" not in side["gil"]:
+        assert "mctrl-link-reader" in side["gil"]["shares"]
