@@ -6,7 +6,7 @@ from helpers import bench_module
 
 gil_share = bench_module("gil_share")
 
-OURS = "/work/clone/mctrl_node/"
+OURS = "/tmp/clone/mctrl_node/"
 THREADING = "Thread.run (/usr/lib/python3.11/threading.py:982)"
 ROSPY = "/usr/lib/python3/dist-packages/rospy/impl/tcpros_base.py"
 
