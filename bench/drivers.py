@@ -1,4 +1,4 @@
-"""The three drivers the benchmark runs side by side, and what it reads off their processes.
+"""The drivers the benchmark runs side by side, and what it reads off their processes.
 
 ``node`` is MCtrlNode with every feature on; ``floor`` is bench/rospy_floor.py, the lean rospy
 driver; ``twin`` is bench/roscpp_floor.cpp, the same in roscpp; ``relay`` is

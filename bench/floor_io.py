@@ -4,7 +4,6 @@ one ``os.read`` per burst and parse it, and dead-reckon odometry from the counts
 timeout, no checks, no covariance, no extras."""
 from __future__ import annotations
 
-import math
 import os
 import select
 import threading
@@ -12,6 +11,7 @@ from typing import Any, Callable, Iterable, Tuple
 
 import serial
 
+from mctrl_node.common import messages
 from mctrl_node.core import chassis, kinematics, protocol
 
 KEEPALIVE = 1.0 / chassis.KEEPALIVE_RATE
@@ -57,7 +57,7 @@ def odometry(types: Tuple[type, type, type], pose: Tuple[float, float, float],
     this ROS's (Odometry, TransformStamped, TFMessage)."""
     odom_cls, transform_cls, tf_cls = types
     x, y, th = pose
-    z, w = math.sin(th / 2.0), math.cos(th / 2.0)
+    z, w = messages.yaw_quaternion(th)
     odom, t = odom_cls(), transform_cls()
     odom.header.stamp = t.header.stamp = stamp
     odom.header.frame_id = t.header.frame_id = "odom"

@@ -30,11 +30,13 @@ def record(pid: int, seconds: float, out: str) -> Optional[str]:
     spy = py_spy()
     if spy is None:
         return "no py-spy (make bench installs it into .venv)"
-    res = subprocess.run([spy, "record", "--gil", "--nonblocking", "--threads", "--full-filenames",
-                          "--rate",
-                          str(RATE), "--duration", str(int(seconds)), "--format", "raw",
-                          "--output", out, "--pid", str(pid)], capture_output=True, text=True,
-                         timeout=seconds + 60)
+    cmd = [spy, "record", "--gil", "--nonblocking", "--threads", "--full-filenames", "--rate",
+           str(RATE), "--duration", str(int(seconds)), "--format", "raw", "--output", out,
+           "--pid", str(pid)]
+    try:
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=seconds + 60)
+    except subprocess.TimeoutExpired:
+        return "py-spy record did not end within {:g} s".format(seconds + 60)
     if res.returncode != 0 or not os.path.exists(out):
         lines = (res.stderr or res.stdout).strip().splitlines() or ["(no message)"]
         return "py-spy record failed: " + lines[-1]
@@ -54,7 +56,8 @@ def cause(stack: str) -> Tuple[str, str]:
         path = f.group("path")
         last = os.path.splitext(os.path.basename(path))[0]
         if "mctrl_node" in path:
-            ours = "mctrl_node." + path.split("mctrl_node/")[-1][:-3].replace("/", ".")
+            inner = os.path.splitext(path.split("mctrl_node/")[-1])[0]
+            ours = "mctrl_node." + inner.replace("/", ".")
     return thread, ours or last or "?"
 
 

@@ -10,6 +10,21 @@ from __future__ import annotations
 import statistics
 from typing import Callable, Dict, List, NamedTuple, Optional, Sequence
 
+# The limits (docs/performance.md, "Goals"); report.py's tables hold their rows to these.
+P99_VS_FLOOR = 1.0          # ROS 1 CtrlCmd -> wire p99 over the rospy floor's
+P99_VS_RELAY = 1.2          # ... over the bare relay's
+P50_VS_FLOOR = 1.0
+CPU_VS_FLOOR = 1.1          # ROS 1 CPU over the rospy floor's
+CPU_VS_TWIN = 1.8           # ... over the roscpp twin's
+RSS_VS_FLOOR = 1.0
+STARTUP_VS_FLOOR = 1.1      # process start -> first command obeyed
+KEEPALIVE_MAX_MS = 110.0    # the longest keepalive gap beside two CPU hogs, either node
+ROS2_CPU_VS_FLOOR = 1.2     # nobody on odom, over the rclpy floor's
+ROS2_CPU_ODOM_VS_FLOOR = 1.25
+ROS2_RSS_OVER_MIB = 10.0
+ROS2_P99_VS_FLOOR = 1.1
+ROS2_VS_ROS1_CPU = 1.5
+
 #: One round's measure of one goal: the node's figure over the reference driver's, and
 #: over the baseline node's (None without one).
 Ratio = NamedTuple("Ratio", [("name", str), ("value", float), ("limit", float),
@@ -123,38 +138,41 @@ def median_time(d: Dict) -> float:
 def ros1_round(rnd: Dict) -> List[Ratio]:
     """One ROS 1 round's ratios (``{"side": ..., "obeyed": ...}`` of ros1_bench.py)."""
     lat, load = rnd["side"]["latency"], rnd["side"]["cpu_10hz_cmd_50hz_fb"]
-    out = (paired("ROS 1 CtrlCmd->wire p99 vs rospy floor", lat, p99, "floor", 1.0) +
-           paired("ROS 1 CtrlCmd->wire p99 vs bare relay", lat, p99, "relay", 1.2) +
-           paired("ROS 1 CtrlCmd->wire p50 vs rospy floor", lat, p50, "floor", 1.0) +
-           paired("ROS 1 CPU 10/50 Hz vs rospy floor", load, cpu, "floor", 1.1) +
-           paired("ROS 1 CPU 10/50 Hz vs roscpp twin", load, cpu, "twin", 1.8) +
+    out = (paired("ROS 1 CtrlCmd->wire p99 vs rospy floor", lat, p99, "floor", P99_VS_FLOOR) +
+           paired("ROS 1 CtrlCmd->wire p99 vs bare relay", lat, p99, "relay", P99_VS_RELAY) +
+           paired("ROS 1 CtrlCmd->wire p50 vs rospy floor", lat, p50, "floor", P50_VS_FLOOR) +
+           paired("ROS 1 CPU 10/50 Hz vs rospy floor", load, cpu, "floor", CPU_VS_FLOOR) +
+           paired("ROS 1 CPU 10/50 Hz vs roscpp twin", load, cpu, "twin", CPU_VS_TWIN) +
            paired("ROS 1 RSS vs rospy floor", rnd["side"]["cpu_line_rate_fb"], rss, "floor",
-                  1.0))
+                  RSS_VS_FLOOR))
     obeyed = rnd.get("obeyed", {})
     if all(obeyed.get(k, {}).get("n") for k in ("node", "floor")):
         out += paired("ROS 1 start -> 1st command obeyed vs floor", obeyed, median_time,
-                      "floor", 1.1)
+                      "floor", STARTUP_VS_FLOOR)
     return out
 
 
 def ros1_goals(r: Dict) -> List[Goal]:
     """The ROS 1 goals of ros1_bench.py's results: its rounds, and the keepalive."""
     return gather([ros1_round(rnd) for rnd in r["rounds"]] + [[absolute(
-        "ROS 1 keepalive max beside 2 CPU hogs", r["keepalive_cpu_hog"]["max"] * 1e3, 110.0,
-        "ms")]])
+        "ROS 1 keepalive max beside 2 CPU hogs", r["keepalive_cpu_hog"]["max"] * 1e3,
+        KEEPALIVE_MAX_MS, "ms")]])
 
 
 def ros2_round(rnd: Dict, ros1_cpu: Optional[float]) -> List[Ratio]:
     """One ROS 2 round's ratios; ``ros1_cpu``, the ROS 1 node's median CPU at 10/50 Hz."""
     with_odom, without = rnd["cpu_10hz_cmd_50hz_fb"], rnd["cpu_10hz_cmd_50hz_fb_no_odom"]
-    out = (paired("ROS 2 CPU 10/50 Hz vs rclpy floor", without, cpu, "floor", 1.2) +
-           paired("ROS 2 CPU, odom subscribed, vs floor", with_odom, cpu, "floor", 1.25) +
-           [absolute("ROS 2 RSS over rclpy floor", (rss(with_odom["node"]) -
-                                                    rss(with_odom["floor"])) / 1024, 10.0, "MiB")] +
-           paired("ROS 2 CtrlCmd->wire p99 vs floor", rnd["latency"], p99, "floor", 1.1))
+    over_mib = (rss(with_odom["node"]) - rss(with_odom["floor"])) / 1024
+    out = (paired("ROS 2 CPU 10/50 Hz vs rclpy floor", without, cpu, "floor",
+                  ROS2_CPU_VS_FLOOR) +
+           paired("ROS 2 CPU, odom subscribed, vs floor", with_odom, cpu, "floor",
+                  ROS2_CPU_ODOM_VS_FLOOR) +
+           [absolute("ROS 2 RSS over rclpy floor", over_mib, ROS2_RSS_OVER_MIB, "MiB")] +
+           paired("ROS 2 CtrlCmd->wire p99 vs floor", rnd["latency"], p99, "floor",
+                  ROS2_P99_VS_FLOOR))
     if ros1_cpu is not None:
         out.append(Ratio("ROS 2 node CPU vs ROS 1 node", ratio(cpu(with_odom["node"]), ros1_cpu),
-                         1.5, "x", None))
+                         ROS2_VS_ROS1_CPU, "x", None))
     return out
 
 
@@ -166,4 +184,4 @@ def ros2_goals(r: Dict, ros1: Optional[Dict]) -> List[Goal]:
                                      for rnd in ros1["rounds"])
     return gather([ros2_round(rnd, ros1_cpu) for rnd in r["rounds"]] + [[absolute(
         "ROS 2 keepalive max beside 2 CPU hogs", r["ros2"]["keepalive_cpu_hog"]["max"] * 1e3,
-        110.0, "ms")]])
+        KEEPALIVE_MAX_MS, "ms")]])

@@ -4,16 +4,25 @@ from __future__ import annotations
 
 from typing import Dict, List, Optional, Tuple
 
+from goals import (
+    CPU_VS_FLOOR,
+    CPU_VS_TWIN,
+    KEEPALIVE_MAX_MS,
+    P99_VS_FLOOR,
+    ROS2_CPU_ODOM_VS_FLOOR,
+    ROS2_CPU_VS_FLOOR,
+    ROS2_P99_VS_FLOOR,
+    ROS2_RSS_OVER_MIB,
+    RSS_VS_FLOOR,
+    ratio,
+)
+
 Row = Tuple[str, str, str, str, Optional[bool]]
 
 
 def ms(s: Dict[str, float]) -> str:
     return "p50 {:.2f} / p99 {:.2f} / max {:.2f} ms".format(
         s["p50"] * 1e3, s["p99"] * 1e3, s["max"] * 1e3)
-
-
-def ratio(a: float, b: float) -> float:
-    return a / b if b else float("inf")
 
 
 def others(values: Dict[str, str]) -> str:
@@ -27,8 +36,9 @@ def latency_rows(lat: Dict[str, Dict]) -> List[Row]:
         floor = lat["floor"][kind]
         rows.append(("{} latency".format(kind), "node " + ms(node),
                      others({k: ms(v[kind]) for k, v in lat.items() if kind in v}),
-                     "p99 <= 1.0x floor ({:.2f}x)".format(ratio(node["p99"], floor["p99"])),
-                     node["p99"] <= floor["p99"]))
+                     "p99 <= {:g}x floor ({:.2f}x)".format(P99_VS_FLOOR,
+                                                           ratio(node["p99"], floor["p99"])),
+                     node["p99"] <= P99_VS_FLOOR * floor["p99"]))
     return rows
 
 
@@ -63,13 +73,14 @@ def cpu_rows(name: str, cpu: Dict[str, Dict]) -> List[Row]:
     node, floor = cpu["node"]["cpu_percent"], cpu["floor"]["cpu_percent"]
     rows: List[Row] = [("CPU, " + name, "node {:.2f} %".format(node),
                         others({k: "{:.2f} %".format(v["cpu_percent"]) for k, v in cpu.items()}),
-                        "<= 1.1x floor ({:.2f}x)".format(ratio(node, floor)),
-                        node <= 1.1 * floor)]
+                        "<= {:g}x floor ({:.2f}x)".format(CPU_VS_FLOOR, ratio(node, floor)),
+                        node <= CPU_VS_FLOOR * floor)]
     if "twin" in cpu:
         twin = cpu["twin"]["cpu_percent"]
         rows.append(("CPU vs the C++ twin, " + name, "node {:.2f} %".format(node),
                      "twin {:.2f} %".format(twin),
-                     "<= 2.0x twin ({:.2f}x)".format(ratio(node, twin)), node <= 2.0 * twin))
+                     "<= {:g}x twin ({:.2f}x)".format(CPU_VS_TWIN, ratio(node, twin)),
+                     node <= CPU_VS_TWIN * twin))
     rows.append(("wakeups/s, " + name, "node {:.0f}".format(cpu["node"]["wakeups_per_s"]),
                  others({k: "{:.0f}".format(v["wakeups_per_s"]) for k, v in cpu.items()}),
                  "", None))
@@ -146,11 +157,13 @@ def table(r: Dict) -> List[str]:
         rows.append(odom_row(side["cpu_10hz_cmd_50hz_fb"], side["cpu_10hz_cmd_50hz_fb_no_odom"]))
     rows.append(("RSS after the run", "node {:.1f} MiB".format(rss["node"]["rss_kib"] / 1024),
                  others({k: "{:.1f} MiB".format(v["rss_kib"] / 1024) for k, v in rss.items()}),
-                 "<= floor", rss["node"]["rss_kib"] <= rss["floor"]["rss_kib"]))
+                 "<= {:g}x floor".format(RSS_VS_FLOOR),
+                 rss["node"]["rss_kib"] <= RSS_VS_FLOOR * rss["floor"]["rss_kib"]))
     for key, label in (("keepalive_idle", "idle"), ("keepalive_cpu_hog", "beside 2 CPU hogs")):
         k = r[key]
         rows.append(("keepalive gap, " + label, ms(k), "meter " + str(k["meter_priority"]),
-                     "max <= 110 ms", k["max"] <= 0.110))
+                     "max <= {:g} ms".format(KEEPALIVE_MAX_MS),
+                     k["max"] * 1e3 <= KEEPALIVE_MAX_MS))
     rows.append(("start-up, rosrun -> 1st frame", "p50 {:.2f} s / max {:.2f} s".format(
         start["node"]["p50"], start["node"]["max"]),
         "rosrun trivial tool p50 {:.2f} s; import rospy+msgs p50 {:.2f} s".format(
@@ -202,23 +215,26 @@ def table2(r: Dict, ros1: Optional[Dict]) -> List[str]:
     rows: List[Row] = [
         ("command latency", "node " + ms(lat["node"]["command"]),
          "floor " + ms(lat["floor"]["command"]),
-         "p99 <= 1.1x floor ({:.2f}x)".format(ratio(p99, floor_p99)), p99 <= 1.1 * floor_p99),
+         "p99 <= {:g}x floor ({:.2f}x)".format(ROS2_P99_VS_FLOOR, ratio(p99, floor_p99)),
+         p99 <= ROS2_P99_VS_FLOOR * floor_p99),
         ("feedback latency", "node " + ms(lat["node"]["feedback"]),
          "floor " + ms(lat["floor"]["feedback"]), "", None),
         ("CPU, 10 Hz cmd + 50 Hz fb", "node {:.2f} %".format(node_cpu),
-         "floor {:.2f} %".format(floor_cpu), "<= 1.2x floor ({:.2f}x)".format(
-             ratio(node_cpu, floor_cpu)), node_cpu <= 1.2 * floor_cpu),
+         "floor {:.2f} %".format(floor_cpu), "<= {:g}x floor ({:.2f}x)".format(
+             ROS2_CPU_ODOM_VS_FLOOR, ratio(node_cpu, floor_cpu)),
+         node_cpu <= ROS2_CPU_ODOM_VS_FLOOR * floor_cpu),
         cpu_rows("10/50 Hz, odom unsubscribed", s["cpu_10hz_cmd_50hz_fb_no_odom"])[0][:3] +
-        ("<= 1.2x floor ({:.2f}x)".format(ratio(
+        ("<= {:g}x floor ({:.2f}x)".format(ROS2_CPU_VS_FLOOR, ratio(
             s["cpu_10hz_cmd_50hz_fb_no_odom"]["node"]["cpu_percent"],
             s["cpu_10hz_cmd_50hz_fb_no_odom"]["floor"]["cpu_percent"])), None),
         odom_row(cpu, s["cpu_10hz_cmd_50hz_fb_no_odom"]),
         ("wakeups/s, 10/50", "node {:.0f}".format(cpu["node"]["wakeups_per_s"]),
          "floor {:.0f}".format(cpu["floor"]["wakeups_per_s"]), "", None),
         ("RSS after the run", "node {:.1f} MiB".format(rss), "floor {:.1f} MiB".format(floor_rss),
-         "<= floor + 10 MiB", rss <= floor_rss + 10),
+         "<= floor + {:g} MiB".format(ROS2_RSS_OVER_MIB), rss <= floor_rss + ROS2_RSS_OVER_MIB),
         ("keepalive gap, idle", ms(s["keepalive_idle"]), "", "", None),
-        ("keepalive gap, beside 2 CPU hogs", ms(hog), "", "max <= 110 ms", hog["max"] <= 0.110),
+        ("keepalive gap, beside 2 CPU hogs", ms(hog), "", "max <= {:g} ms".format(
+            KEEPALIVE_MAX_MS), hog["max"] * 1e3 <= KEEPALIVE_MAX_MS),
         ("start-up, command -> 1st frame", "p50 {:.2f} s / max {:.2f} s".format(
             s["startup"]["node"]["p50"], s["startup"]["node"]["max"]), "", "", None),
     ]

@@ -355,10 +355,11 @@ def bench_cpu(side: SideBase, cmd_rate: float, fb_rate: float,
 def bench_gil(side: SideBase, seconds: float, workdir: str) -> Dict:
     """What holds the node's GIL under the 10/50 Hz load (bench/gil_share.py): the causes
     and their shares of the time, or why they could not be sampled."""
-    raw = os.path.join(workdir, "gil-{}.raw".format(side.drivers[0].name))
+    node = side.drivers[0]
+    raw = os.path.join(workdir, "gil-{}.raw".format(node.name))
     why: List[Optional[str]] = []
-    spy = threading.Thread(target=lambda: why.append(
-        gil_share.record(side.drivers[0].pid, seconds, raw)), daemon=True)
+    spy = threading.Thread(target=lambda: why.append(gil_share.record(node.pid, seconds, raw)),
+                           daemon=True)
     spy.start()
     bench_cpu(side, 10.0, 50.0, seconds + 1.0)     # the same load; its figures not kept
     spy.join()

@@ -14,7 +14,7 @@ import os
 import sys
 import threading
 import time
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
@@ -148,19 +148,19 @@ def run_round(args: argparse.Namespace, workdir: str) -> Dict:
     return out
 
 
-def run(args: argparse.Namespace, workdir: str) -> Dict:
-    """The rounds, then the node alone: keepalive, start-up. The last round's figures
-    are the detailed table's."""
+def run(args: argparse.Namespace, workdir: str) -> Tuple[Dict, List[Dict]]:
+    """The rounds, then the node alone: keepalive, start-up. The detailed table's figures
+    (the last round's, and the node alone), and the rounds."""
     rounds = []
     for i in range(args.rounds):
         print("bench2: round {} of {} ...".format(i + 1, args.rounds), flush=True)
         rounds.append(run_round(args, workdir))
-    out = dict(rounds[-1], rounds=rounds)
+    out = dict(rounds[-1])
     for key, hog in (("keepalive_idle", False), ("keepalive_cpu_hog", True)):
         out[key] = bench_keepalive(lambda tty: ros2_command("node")(tty)[:5],
                                    dict(os.environ), workdir, args.keepalive_seconds, hog)
     out["startup"] = bench_startup2(workdir, args.startup_runs)
-    return out
+    return out, rounds
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -177,8 +177,7 @@ def main(argv: Optional[List[str]] = None) -> int:
           flush=True)
     results: Dict = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S"),
                      "distro": os.environ.get("ROS_DISTRO", "?")}
-    results["ros2"] = run(args, workdir)
-    results["rounds"] = results["ros2"].pop("rounds")
+    results["ros2"], results["rounds"] = run(args, workdir)
     results["seconds"] = time.monotonic() - t_start
     ros1 = None
     if args.ros1 and os.path.exists(args.ros1):

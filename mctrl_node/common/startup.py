@@ -144,8 +144,7 @@ FAULT_STATUS = 1
 def freeze() -> None:
     """Keep the objects of start-up out of every later collection: a full one walks the
     ROS client's and the messages' objects holding the GIL, long enough to stretch a
-    keepalive gap, and the ROS 1 node's collections were 5-7 % of its CPU
-    (docs/performance.md, "Measured choices")."""
+    keepalive gap, and costs CPU on every pass (docs/performance.md, "Measured choices")."""
     gc.freeze()
 
 

@@ -2,11 +2,12 @@
 held to the limit, and the same ratio to a baseline clone's node beside it."""
 from __future__ import annotations
 
+import os
 from typing import Dict
 
 import pytest
 
-from helpers import bench_module
+from helpers import ROOT, bench_module
 
 goals = bench_module("goals")
 
@@ -62,3 +63,17 @@ def test_records_read_back_as_the_same_goals() -> None:
     assert [(g.name, g.values, g.limit, g.unit) for g in back] == \
         [(g.name, g.values, g.limit, g.unit) for g in found]
     assert [g.passed for g in back] == [g.passed for g in found]
+
+
+def test_the_detailed_table_holds_a_row_to_its_goal_limit(monkeypatch) -> None:
+    monkeypatch.syspath_prepend(os.path.join(ROOT, "bench"))    # report imports goals
+    report = bench_module("report")
+    load = {name: dict(cpu(percent), wakeups_per_s=100.0)            # 1.27x floor, 1.9x twin
+            for name, percent in (("node", 3.8), ("floor", 3.0), ("twin", 2.0))}
+    rows = {row[0]: row for row in report.cpu_rows("10/50", load)}
+    table = [rows["CPU, 10/50"][4], rows["CPU vs the C++ twin, 10/50"][4]]
+    rnd = a_round(2.0, 3.8)
+    rnd["side"]["cpu_10hz_cmd_50hz_fb"] = load
+    found = {g.name: g.passed for g in goals.gather([goals.ros1_round(rnd)])}
+    assert table == [found["ROS 1 CPU 10/50 Hz vs rospy floor"],
+                     found["ROS 1 CPU 10/50 Hz vs roscpp twin"]] == [False, False]
