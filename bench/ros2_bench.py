@@ -163,10 +163,28 @@ def run(args: argparse.Namespace, workdir: str) -> Tuple[Dict, List[Dict]]:
     return out, rounds
 
 
+def ros1_results(path: str) -> Tuple[Optional[Dict], str]:
+    """ros1_bench.py's results, or why they cannot stand beside this run's goals."""
+    try:
+        with open(path) as f:
+            ros1 = json.load(f)
+    except (OSError, ValueError) as err:
+        return None, "cannot be read ({})".format(err)
+    if "rounds" not in ros1 or "goals" not in ros1:
+        return None, ("written by a bench without rounds: run bench/ros1_bench.py again "
+                      "(make bench runs both)")
+    return ros1, ""
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     ap = arguments(__doc__)
     ap.add_argument("--ros1", help="ros1_bench.py's JSON, to print the ROS 1 node beside")
     args = ap.parse_args(argv)
+    ros1 = None
+    if args.ros1:
+        ros1, why = ros1_results(args.ros1)
+        if why:
+            ap.error("--ros1 {}: {}".format(args.ros1, why))
     workdir = os.path.join(args.out, "logs2")
     os.makedirs(workdir, exist_ok=True)
     t_start = time.monotonic()
@@ -179,10 +197,6 @@ def main(argv: Optional[List[str]] = None) -> int:
                      "distro": os.environ.get("ROS_DISTRO", "?")}
     results["ros2"], results["rounds"] = run(args, workdir)
     results["seconds"] = time.monotonic() - t_start
-    ros1 = None
-    if args.ros1 and os.path.exists(args.ros1):
-        with open(args.ros1) as f:
-            ros1 = json.load(f)
     goals = ros2_goals(results, ros1)
     results["goals"] = records(goals)
     report("MCtrlNode ROS 2 benchmark (the detail: round {})".format(args.rounds), results,

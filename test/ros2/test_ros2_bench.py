@@ -25,17 +25,22 @@ def test_a_short_ros2_bench_reports_every_figure(tmp_path) -> None:
                                      "floor": {"cpu_percent": 1.6}},
             "latency": {"node": {"command": {"p50": 0.001, "p99": 0.002}},
                         "floor": {"command": {"p50": 0.001, "p99": 0.002}}}}
-    ros1.write_text(json.dumps({"side": side, "startup": {},
+    ros1_goals = [{"goal": "ROS 1 CPU 10/50 Hz vs rospy floor", "rounds": [1.1, 1.2],
+                   "value": 1.15, "limit": 1.1, "unit": "x", "pass": False, "baseline": None}]
+    ros1.write_text(json.dumps({"side": side, "rounds": [{"side": side}, {"side": side}],
+                                "goals": ros1_goals, "startup": {},
                                 "keepalive_cpu_hog": {"max": 0.101}}))
     res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "ros2_bench.py"),
-                          "--commands", "100", "--cpu-seconds", "2", "--keepalive-seconds", "2",
-                          "--startup-runs", "1", "--ros1", str(ros1), "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=300)
+                          "--rounds", "2", "--commands", "100", "--cpu-seconds", "2",
+                          "--keepalive-seconds", "2", "--startup-runs", "1", "--ros1", str(ros1),
+                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr
     for row in ROWS:
         assert row in res.stdout, row
     with open(str(tmp_path / "latest2.json")) as f:
-        r = json.load(f)["ros2"]
+        whole = json.load(f)
+    r = whole["ros2"]
+    assert len(whole["rounds"]) == 2 and "keepalive_idle" not in whole["rounds"][0]
     drivers = ("node", "floor", "managed")      # managed: configured and activated
     for window in ("cpu_10hz_cmd_50hz_fb", "cpu_10hz_cmd_50hz_fb_no_odom"):
         assert set(r[window]) == set(drivers)
@@ -44,8 +49,21 @@ def test_a_short_ros2_bench_reports_every_figure(tmp_path) -> None:
         assert r["latency"][d]["command"]["n"] > 50 and r["latency"][d]["feedback"]["n"] > 50
     assert r["startup"]["node"]["n"] == 1 and r["keepalive_cpu_hog"]["n"] > 0
     with open(str(tmp_path / "goals.json")) as f:
-        goals = [g["goal"] for g in json.load(f)]
-    assert len(goals) == 4 + 6 and goals[0].startswith("ROS 1")   # the file's ROS 1 ones
+        goals = json.load(f)
+    assert [g["goal"] for g in goals[:1]] == [ros1_goals[0]["goal"]]   # the file's ROS 1 one
+    assert len(goals) == 1 + 6
+    assert all(len(g["rounds"]) == 2 for g in goals[1:] if g["unit"] == "x")
+
+
+def test_results_of_a_ros1_bench_without_rounds_are_refused_at_once(tmp_path) -> None:
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps({"side": {}, "startup": {}}))
+    res = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "ros2_bench.py"),
+                          "--ros1", str(old), "--out", str(tmp_path)], capture_output=True,
+                         text=True, timeout=60)
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert "written by a bench without rounds: run bench/ros1_bench.py again" in res.stderr
+    assert not (tmp_path / "logs2").exists()                   # nothing was run
 
 
 def test_a_baseline_clone_runs_beside_the_node_paired(tmp_path) -> None:
