@@ -40,14 +40,33 @@ class Recorder:
         self._rcl.node.destroy_subscription(self.sub)
 
 
+#: How long a request waits for its answer before it goes again. A server drops its
+#: answer when it has not yet discovered the client's reader (rmw_fastrtps waits the
+#: writer's 100 ms max_blocking_time for that), and a loaded machine's discovery can
+#: take longer than that: a client that waits on the one request then waits forever.
+RESEND_S = 2.0
+
+
+def answer(client, request, timeout: float = 10.0):
+    """The response to ``request``, sent again each RESEND_S until one is answered: only
+    for a request that does the same when it comes twice."""
+    futures = []
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        futures.append(client.call_async(request))
+        if wait_until(lambda: any(f.done() for f in futures),
+                      min(RESEND_S, end - time.monotonic())):
+            return next(f for f in futures if f.done()).result()
+    raise AssertionError("no answer from {} in {} s".format(client.srv_name, timeout))
+
+
 def call(rcl, srv_type, name: str, request, timeout: float = 10.0):
-    """One service call as `ros2 service call` makes it: the response."""
+    """One service call as `ros2 service call` makes it, for a service that may take it
+    twice: the response."""
     client = rcl.node.create_client(srv_type, name)
     try:
         assert client.wait_for_service(timeout_sec=timeout), name
-        future = client.call_async(request)
-        assert wait_until(future.done, timeout), name
-        return future.result()
+        return answer(client, request, timeout)
     finally:
         rcl.node.destroy_client(client)
 
@@ -107,28 +126,36 @@ def send_twist(node, pub, v: float, w: float = 0.0, age: float = 0.0, zero: bool
 class Lifecycle:
     """A managed node's standard services, called as `ros2 lifecycle` calls them."""
 
+    #: A label no state has: the node answers it with success false and does nothing (rcl
+    #: logs one warning), which proves change_state's answers reach this client before a
+    #: transition, which cannot be sent twice, is.
+    PROBE = "probe"
+
     def __init__(self, rcl, node: str = "/MCtrlNode") -> None:
         from lifecycle_msgs.srv import ChangeState, GetState
         self._change = rcl.node.create_client(ChangeState, node + "/change_state")
         self._get = rcl.node.create_client(GetState, node + "/get_state")
         self._rcl = rcl
         assert self._change.wait_for_service(timeout_sec=20.0), "no " + node + "/change_state"
+        assert not answer(self._change, self._request(self.PROBE), 20.0).success
 
-    def _call(self, client, request, timeout: float = 15.0):
-        future = client.call_async(request)
-        assert wait_until(future.done, timeout), "no answer from " + client.srv_name
-        return future.result()
-
-    def set(self, label: str) -> bool:
-        """``ros2 lifecycle set NODE label``: did the transition succeed?"""
+    @staticmethod
+    def _request(label: str):
         from lifecycle_msgs.srv import ChangeState
         request = ChangeState.Request()
         request.transition.label = label
-        return bool(self._call(self._change, request).success)
+        return request
+
+    def set(self, label: str) -> bool:
+        """``ros2 lifecycle set NODE label``: did the transition succeed? Sent once: a
+        transition is not a request to send twice."""
+        future = self._change.call_async(self._request(label))
+        assert wait_until(future.done, 15.0), "no answer from " + self._change.srv_name
+        return bool(future.result().success)
 
     def state(self) -> str:
         from lifecycle_msgs.srv import GetState
-        return str(self._call(self._get, GetState.Request()).current_state.label)
+        return str(answer(self._get, GetState.Request(), 15.0).current_state.label)
 
     def close(self) -> None:
         self._rcl.node.destroy_client(self._change)

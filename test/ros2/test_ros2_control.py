@@ -16,6 +16,7 @@ from mctrl_node.common import parameters
 from mctrl_node.core import control, joints
 from mctrl_node.core.settings import Settings
 from processes import subscribers, up
+from ros2_helpers import call
 from wire import sides_since
 
 NAMES = list(Settings().joint_names)                # LF RF LB RB
@@ -101,17 +102,13 @@ def test_the_motors_switch_holds_for_joint_commands_too(rcl, emu, start_node2) -
     pub = joint_publisher(rcl)
     node = start_node2(emu.path)
     up(node, emu, pub)
-    client = rcl.node.create_client(SetBool, "/MCtrlNode/set_motors_enabled")
-    assert client.wait_for_service(timeout_sec=10.0)
-    future = client.call_async(SetBool.Request(data=False))
-    assert wait_until(future.done, 10.0)
+    assert call(rcl, SetBool, "/MCtrlNode/set_motors_enabled", SetBool.Request(data=False)).success
     t0 = time.monotonic()
     for _ in range(5):
         send(rcl, pub, [3.0] * 4)
         time.sleep(0.05)   # pacing: a commander at 20 Hz
     assert all(s == (0, 0) for s in sides_since(emu, t0))
     assert wait_until(lambda: "joint_commands ignored: motors are disabled" in node.log(), 5.0)
-    rcl.node.destroy_client(client)
 
 
 # --- control mode: the launch file's command lines ----------------------------------------

@@ -13,7 +13,7 @@ import yaml
 from helpers import ROOT, holds_for, send_until, wait_until
 from mctrl_node.sim import emulator
 from processes import up
-from ros2_helpers import Recorder, command_publisher, drive_until, send_twist, twist_publisher
+from ros2_helpers import Recorder, call, command_publisher, drive_until, send_twist, twist_publisher
 
 CONFIG = os.path.join(ROOT, "config", "mctrl.ros2.yaml")
 IN_OPEN = 0x20
@@ -144,15 +144,9 @@ def test_qos_overrides_apply_to_the_state_publishers(rcl, emu, start_node2) -> N
     joints = rcl.node.get_publishers_info_by_topic("/joint_states")[0]
     assert joints.qos_profile.reliability == ReliabilityPolicy.RELIABLE
     from rcl_interfaces.srv import GetParameters
-    client = rcl.node.create_client(GetParameters, "/MCtrlNode/get_parameters")
-    try:
-        assert client.wait_for_service(timeout_sec=10.0)
-        future = client.call_async(GetParameters.Request(
-            names=["qos_overrides./odom.publisher.depth"]))
-        assert wait_until(future.done, 10.0)
-        assert future.result().values[0].integer_value == 5
-    finally:
-        rcl.node.destroy_client(client)
+    got = call(rcl, GetParameters, "/MCtrlNode/get_parameters",
+               GetParameters.Request(names=["qos_overrides./odom.publisher.depth"]))
+    assert got.values[0].integer_value == 5
     assert wait_until(lambda: "/CtrlCmd.subscription.depth is not applied" in node.log(), 5.0)
     assert "unknown parameter qos_overrides./odom" not in node.log()
 
