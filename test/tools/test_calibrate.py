@@ -64,7 +64,7 @@ def test_straight_rotate_and_umbmark_find_the_truth_and_close_the_square(tmp_pat
     target = str(tmp_path / "robot.yaml")
     with Emulator(truth=FLOOR) as emu:
         tech = Technician(["calibrate", emu.path, "--yes", "--umbmark", "--runs", "1",
-                           "--size", "0.5", "--distance", "1", "--turns", "1", "--pause", "0",
+                           "--size", "0.5", "--distance", "2", "--turns", "1", "--pause", "0",
                            "--json", str(tmp_path / "c.json"),
                            "-c", ROOT + "/config/mctrl.yaml", "--write", target] + FAST,
                           start_pose_answers(emu))
@@ -87,10 +87,12 @@ def test_a_tool_held_up_in_the_cruise_still_finds_the_gear(tmp_path) -> None:
     """The tool stopped for 0.3 s as its cruise is measured from (a busy machine), less
     than the controller's watchdog: the frames of that time arrive in one burst, and the
     gear ratio is still within 0.5 % (a plain fit of the arrival times made it 22.4 to
-    23.3, up to 17 % off)."""
+    23.3, up to 17 % off). On the default 2 m run: after a stop in a 1 m run's cruise only
+    about 0.4 s of frames are left to fit: 16 runs spread from -0.22 to +0.43 % (one run
+    elsewhere +0.67 %); at 2 m, 32 runs (half beside a CPU hog) from -0.08 to +0.06 %."""
     out = str(tmp_path / "c.json")
     with Emulator(truth=FLOOR) as emu:
-        tech = Technician(["calibrate", emu.path, "--yes", "--distance", "1", "--turns",
+        tech = Technician(["calibrate", emu.path, "--yes", "--distance", "2", "--turns",
                            "0.25", "--json", out, "-c", ROOT + "/config/mctrl.yaml"] + FAST,
                           start_pose_answers(emu))
         assert wait_until(lambda: any(c.left_rpm or c.right_rpm
