@@ -71,6 +71,25 @@ def baseline_node(tty: str) -> List[str]:
             "1", "1"]
 
 
+def byte_compile() -> List[str]:
+    """Byte-compile every driver's Python, as an installed package is (setup.py install,
+    a Debian package) and as a clone's first run leaves it: the bench's environment
+    writes no byte code (dev/rosenv), and without it each start of the node compiled its
+    modules again, 0.07 s of start-up that no user's node spends (docs/performance.md,
+    "The floors that do the same work"). The trees compiled."""
+    import compileall
+    import importlib.util
+    trees = [os.path.join(ROOT, "mctrl_node"), os.path.join(ROOT, "bench")]
+    if BASELINE:
+        trees.append(os.path.join(BASELINE, "mctrl_node"))
+    spec = importlib.util.find_spec("dgvmsg")            # the generated messages
+    if spec is not None:
+        trees.extend(spec.submodule_search_locations or [])
+    for tree in trees:
+        compileall.compile_dir(tree, quiet=1)
+    return trees
+
+
 def ros1_command(name: str, twin: Optional[str] = None) -> Callable[[str], List[str]]:
     """The ROS 1 drivers, each in namespace ``/<name>`` (its CtrlCmd ``/<name>/CtrlCmd``:
     the bench publishes to each in turn)."""

@@ -38,6 +38,7 @@ from drivers import (  # noqa: E402
     Driver,
     baseline_node,
     build_twin,
+    byte_compile,
     ros1_command,
     thread_shares,
     with_baseline,
@@ -578,7 +579,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     workdir = os.path.join(args.out, "logs")
     os.makedirs(workdir, exist_ok=True)
     t_start = time.monotonic()
-    results: Dict = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S")}
+    results: Dict = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S"),
+                     "byte_compiled": byte_compile()}
     print("bench: parser ...", flush=True)
     results["parser"] = bench_parser()
     print("bench: the frame path in process ...", flush=True)

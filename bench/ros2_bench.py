@@ -34,7 +34,7 @@ from ros1_bench import (  # noqa: E402
     write_goals,
 )
 
-from drivers import Driver, ros2_command, with_baseline  # noqa: E402
+from drivers import Driver, byte_compile, ros2_command, with_baseline  # noqa: E402
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table2  # noqa: E402
 
@@ -194,7 +194,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                                 args.rate, args.cpu_seconds, args.keepalive_seconds),
           flush=True)
     results: Dict = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S"),
-                     "distro": os.environ.get("ROS_DISTRO", "?")}
+                     "distro": os.environ.get("ROS_DISTRO", "?"), "byte_compiled": byte_compile()}
     results["ros2"], results["rounds"] = run(args, workdir)
     results["seconds"] = time.monotonic() - t_start
     goals = ros2_goals(results, ros1)

@@ -51,3 +51,26 @@ def test_a_compile_error_is_one_line(monkeypatch, tmp_path) -> None:
     if not why.startswith("the twin does not compile: "):
         pytest.skip("the twin cannot be built here: " + why)
     assert "\n" not in why and "error" in why
+
+
+def test_every_drivers_python_is_byte_compiled_where_an_import_reads_it(monkeypatch,
+                                                                          tmp_path) -> None:
+    """The bench's environment writes no byte code (PYTHONDONTWRITEBYTECODE, as the tests
+    run here too): the node's, the floors', the baseline's and the messages' modules are
+    compiled before anything is timed, each where its import looks for it."""
+    import importlib.machinery
+    import importlib.util
+    trees = ("here/mctrl_node/core", "here/bench", "base/mctrl_node", "msgs/dgvmsg")
+    for tree in trees:
+        (tmp_path / tree).mkdir(parents=True)
+        (tmp_path / tree / "m.py").write_text("X = 1\n")
+    monkeypatch.setattr(drivers, "ROOT", str(tmp_path / "here"))
+    monkeypatch.setattr(drivers, "BASELINE", str(tmp_path / "base"))
+    spec = importlib.machinery.ModuleSpec("dgvmsg", None, is_package=True)
+    spec.submodule_search_locations = [str(tmp_path / "msgs" / "dgvmsg")]
+    real_find = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: spec if name == "dgvmsg" else real_find(name, *a))
+    drivers.byte_compile()
+    for tree in trees:
+        assert os.path.isfile(importlib.util.cache_from_source(str(tmp_path / tree / "m.py")))
