@@ -20,6 +20,7 @@ frame on the wire at once, says ``internal_fault`` and ends the node through
 from __future__ import annotations
 
 import logging
+import threading
 import time
 from typing import Callable, Iterable, List, NamedTuple, Optional, Sequence, Tuple
 
@@ -90,6 +91,7 @@ class NodeCore:
         self.feedback: Optional[protocol.Feedback] = None
         self.outputs: Optional[Outputs] = None
         self._shut = False
+        self._life = threading.RLock()      # start and shutdown, one at a time
         self.motion = MotionWatch(s, self.link, self.drive, self.writer, self.odometry,
                                   lambda: self.feedback, ways.warn, ways.info, ways.voice)
         self.tasks = Tasks(s, self.link, self.drive, self.odometry, lambda: self.feedback,
@@ -124,10 +126,14 @@ class NodeCore:
         """The link read, then ``subscribe`` (the commands last: one is obeyed only once
         the way out is in place; subscribed before the publishers, a command drove while
         they were made, and a signal then left the node hung without its stop frame),
-        then the diagnostics."""
-        self.link.start()
-        subscribe()
-        self.schedule.start()
+        then the diagnostics. Nothing, once shut down: a signal's shutdown can come
+        while the node is still being made (ROS 1 runs it on a thread of its own)."""
+        with self._life:
+            if self._shut:
+                return
+            self.link.start()
+            subscribe()
+            self.schedule.start()
 
     def say(self, warnings: List[Warning]) -> None:
         """Log each warning, at most once per WARN_PERIOD for its kind."""
@@ -243,10 +249,11 @@ class NodeCore:
     def shutdown(self) -> Optional[bool]:
         """Write a stop frame and flush it; no thread writes after it. Whether the frame
         reached the port; None when it was shut down before."""
-        if self._shut:
-            return None
-        self._shut = True
-        sent = self.parts.close()
+        with self._life:
+            if self._shut:
+                return None
+            self._shut = True
+            sent = self.parts.close()
         self.schedule.stop()
         self.fault_end.join()
         return sent

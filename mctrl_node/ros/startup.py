@@ -7,7 +7,9 @@ order is ``common.startup``'s.
 """
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 import time
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
@@ -79,6 +81,21 @@ def claim_port(full_argv: Sequence[str], args: Dict[str, Any]) -> Optional[seria
     return startup.claim(port, baud)
 
 
+def defer_signals() -> None:
+    """SIGINT and SIGTERM shut rospy down on a thread of their own, not in the handler.
+
+    rospy's handler runs the shutdown hooks wherever the signal found the main thread;
+    found in a call to the master (start-up's registrations, a log line's first
+    parameter lookup), that thread holds the lock every call to the master takes, and
+    the hooks' unregistering waited for it forever: the stop frame sent, the node never
+    gone. The thread is not a daemon: the process ends after the hooks have run."""
+    def shut_down(sig: int, _frame: Any) -> None:
+        threading.Thread(target=rospy.signal_shutdown, args=("signal-{}".format(sig),),
+                         name="signal-shutdown").start()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, shut_down)
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     startup.line_buffered()
     full_argv = list(sys.argv if argv is None else argv)
@@ -94,6 +111,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         wait_for_master()
         opened = claim_port(full_argv, args)
         rospy.init_node(NODE_NAME)
+        defer_signals()
     except KeyboardInterrupt:
         return 130
     except LinkError as err:

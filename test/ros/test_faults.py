@@ -22,6 +22,7 @@ from mctrl_node.sim import emulator, harness
 from mctrl_node.sim.roscore import RosCore
 from processes import node_rss_kib, up
 from ros_messages import cmd
+from slow_master import SlowMaster
 from wire import matched_both_ways, seeded_stream, sides_since, unplug_while_driving
 
 SOAK = os.environ.get("MCTRL_SOAK") == "1"
@@ -225,6 +226,37 @@ def test_stop_on_exit_every_time(roscore, rosclient, tmp_path, sig) -> None:
         ctrl.unregister()
         emu.stop()
     assert failures == []
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_signal_in_a_call_to_the_master_at_start_up_still_ends_the_node(
+        roscore, tmp_path, sig) -> None:
+    """A signal while the node's start-up waits on the master (its registrations, each
+    answer held 0.1 s here): rospy's own handler ran the shutdown on the main thread,
+    inside that call, and waited forever for the master's lock the call held (the stop
+    frame sent, the node never gone). Each start now ends, status 0, the port stopped."""
+    slow = SlowMaster(roscore.port, 0.1)
+    env = dict(roscore.env(), ROS_MASTER_URI=slow.uri)
+    emu = emulator.Emulator(link_path=str(tmp_path / "tty")).start()
+    failures = []
+    try:
+        for run in range(4):
+            node = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200",
+                                  "1", "1"], env, str(tmp_path / "n{}.log".format(run)))
+            logged = wait_until(lambda: "serial port" in open(node_log(tmp_path, run)).read(),
+                                30.0)        # registering its publishers now, 0.1 s each
+            time.sleep(0.05 * run)           # spread over the calls: a moment, not a wait
+            status = harness.stop_process(node, sig, timeout=20.0)
+            if not logged or status != 0:
+                failures.append((run, logged, status))
+    finally:
+        emu.stop()
+        slow.close()
+    assert failures == []
+
+
+def node_log(tmp_path, run: int) -> str:
+    return str(tmp_path / "n{}.log".format(run))
 
 
 # --- 8: kill -9 ---------------------------------------------------------------------------------
