@@ -38,6 +38,11 @@ from drivers import Driver, byte_compile, ros2_command, with_baseline  # noqa: E
 from mctrl_node.sim import emulator, harness  # noqa: E402
 from report import table2  # noqa: E402
 
+#: A lifecycle label no state has (the node answers success false and does nothing), and
+#: how long it waits for its answer before it goes again, s.
+PROBE = "probe"
+RESEND_S = 2.0
+
 
 class Side2(SideBase):
     """ROS 2: this process's CtrlCmd publisher and feedback subscribers (rclpy), spun on
@@ -77,22 +82,32 @@ class Side2(SideBase):
         return sub.get_publisher_count()
 
     def activate(self, name: str, timeout: float = 30.0) -> bool:
-        """configure, then activate, the managed node in namespace ``/<name>``."""
+        """configure, then activate, the managed node in namespace ``/<name>``. First a
+        label no state has, sent again each RESEND_S until answered: a server drops its
+        answer while it has not yet discovered this client's reader (rmw_fastrtps waits
+        100 ms for that), and a transition cannot be sent twice."""
         from lifecycle_msgs.srv import ChangeState
         client = self.node.create_client(ChangeState, "/{}/MCtrlNode/change_state".format(name))
-        try:
-            if not client.wait_for_service(timeout_sec=timeout):
-                return False
-            for label in ("configure", "activate"):
-                request = ChangeState.Request()
-                request.transition.label = label
-                future = client.call_async(request)
-                end = time.monotonic() + timeout
-                while not future.done() and time.monotonic() < end:
+
+        def answered(label: str, again: float) -> Optional[bool]:
+            request = ChangeState.Request()
+            request.transition.label = label
+            futures = []
+            end = time.monotonic() + timeout
+            while time.monotonic() < end:
+                futures.append(client.call_async(request))
+                until = min(end, time.monotonic() + again)
+                while not any(f.done() for f in futures) and time.monotonic() < until:
                     time.sleep(0.01)
-                if not future.done() or not future.result().success:
-                    return False
-            return True
+                done = [f for f in futures if f.done()]
+                if done:
+                    return bool(done[0].result().success)
+            return None
+        try:
+            if not client.wait_for_service(timeout_sec=timeout) or \
+                    answered(PROBE, RESEND_S) is None:
+                return False
+            return all(answered(label, timeout) for label in ("configure", "activate"))
         finally:
             self.node.destroy_client(client)
 
