@@ -40,8 +40,7 @@ def timed_node() -> int:
     t0 = float(os.environ["MCTRL_PHASES_T0"])
 
     def say(what: str) -> None:
-        # one system call, no buffered stream: a signal's handler that logs to stderr
-        # while a print is half done would find the stream's lock held (a reentrant call)
+        # one unbuffered write per line: lines from the node's threads never interleave
         os.write(2, "{} {:.1f} {}\n".format(PHASE, (time.time() - t0) * 1000.0,
                                              what).encode())
     say("the interpreter up")
