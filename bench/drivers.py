@@ -75,8 +75,8 @@ def byte_compile() -> List[str]:
     """Byte-compile every driver's Python, as an installed package is (setup.py install,
     a Debian package) and as a clone's first run leaves it: the bench's environment
     writes no byte code (dev/rosenv), and without it each start of the node compiled its
-    modules again, 0.07 s of start-up that no user's node spends (docs/performance.md,
-    "The floors that do the same work"). The trees compiled."""
+    modules again, about 25 ms that no user's node spends (docs/performance.md, "The
+    floors that do the same work"). The trees compiled."""
     import compileall
     import importlib.util
     trees = [os.path.join(ROOT, "mctrl_node"), os.path.join(ROOT, "bench")]

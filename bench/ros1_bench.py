@@ -10,6 +10,7 @@ paired samples. Prints a table and writes the same as JSON to bench-results/.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import platform
@@ -21,7 +22,7 @@ import subprocess
 import sys
 import threading
 import time
-from typing import Any, Callable, Dict, List, Optional
+from typing import Any, Callable, Dict, Iterator, List, Optional
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
@@ -477,16 +478,34 @@ def bench_obeyed(rospy, env: Dict[str, str], workdir: str, runs: int) -> Dict[st
     """Process start -> first command obeyed: the node (its script, started directly
     as the floor is) and the rospy floor, run by run in turn, each on a silent port
     while a publisher already on its CtrlCmd repeats a command every 5 ms."""
-    from dgvmsg.msg import DriverNode, DriverVelocity
     starts: Dict[str, Callable[[str], List[str]]] = {
         "node": lambda tty: [sys.executable, os.path.join(ROOT, "scripts", "MCtrlNode"), tty,
                              "115200", "1", "1", "__ns:=/obey"],
         "floor": lambda tty: [sys.executable, os.path.join(ROOT, "bench", "rospy_floor.py"),
                               tty, "__ns:=/obey"]}
+    times: Dict[str, List[float]] = {name: [] for name in starts}
+    with obey_commands(rospy):
+        for i in range(runs):
+            for name, start in starts.items():
+                t = first_obeyed(start, env, os.path.join(
+                    workdir, "obeyed-{}{}.log".format(name, i)))
+                if t is not None:
+                    times[name].append(t)
+    return {name: summary(t) for name, t in times.items()}
+
+
+#: The command bench_obeyed repeats: any RPM a stop frame does not carry.
+OBEY_RPM = 123
+
+
+@contextlib.contextmanager
+def obey_commands(rospy) -> Iterator[None]:
+    """While inside: a publisher on /obey/CtrlCmd repeating OBEY_RPM every 5 ms, there
+    before a driver starts, as a commander already running is."""
+    from dgvmsg.msg import DriverNode, DriverVelocity
     pub = rospy.Publisher("/obey/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
     msg = DriverVelocity(driver=[DriverNode(add=a, VRPM=OBEY_RPM)
                                  for a in (chassis.ADDR_LEFT, chassis.ADDR_RIGHT)])
-    times: Dict[str, List[float]] = {name: [] for name in starts}
     stop = threading.Event()
 
     def repeat() -> None:
@@ -495,21 +514,11 @@ def bench_obeyed(rospy, env: Dict[str, str], workdir: str, runs: int) -> Dict[st
     sender = threading.Thread(target=repeat, daemon=True)
     sender.start()
     try:
-        for i in range(runs):
-            for name, start in starts.items():
-                t = first_obeyed(start, env, os.path.join(
-                    workdir, "obeyed-{}{}.log".format(name, i)))
-                if t is not None:
-                    times[name].append(t)
+        yield
     finally:
         stop.set()
         sender.join()
         pub.unregister()
-    return {name: summary(t) for name, t in times.items()}
-
-
-#: The command bench_obeyed repeats: any RPM a stop frame does not carry.
-OBEY_RPM = 123
 
 
 def first_obeyed(start: Callable[[str], List[str]], env: Dict[str, str],

@@ -2,7 +2,7 @@
 """Where the ROS 1 node's start-up goes: process start -> first command obeyed, by phase.
 
 ``startup_phases.py [RUNS]`` (in dev/rosenv) starts a private roscore and a publisher
-repeating a command every 5 ms on /obey/CtrlCmd, as the bench's start-up goal does, then
+repeating a command every 5 ms on /obey/CtrlCmd (the bench's ``obey_commands``), then
 starts the node RUNS times (5) on a silent emulated port and prints, per phase, the
 median time since the process started: rospy imported, the node's modules imported,
 ``rospy.init_node``, each publisher, subscriber and service made (with its own time), the
@@ -18,7 +18,6 @@ import os
 import shutil
 import signal
 import statistics
-import subprocess
 import sys
 import tempfile
 import threading
@@ -29,8 +28,6 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: The node's process imports the node from here (a copy without byte code, or ROOT).
 TREE = "MCTRL_PHASES_TREE"
 
-#: The command the publisher repeats: a frame with it is the first command obeyed.
-OBEY_RPM = 77
 PHASE = "PHASE"
 
 
@@ -86,24 +83,23 @@ def timed_node() -> int:
 
 def one_start(env: Dict[str, str], log: str) -> Dict[str, float]:
     """Start the node once on a silent port: ms since its start per phase."""
-    from mctrl_node.sim import emulator
+    from ros1_bench import OBEY_RPM
+
+    from mctrl_node.sim import emulator, harness
     emu = emulator.Emulator().start()
     emu.faults.silent = True
     try:
         env = dict(env, MCTRL_PHASES_T0=repr(time.time()))
         t0 = time.monotonic()
-        with open(log, "w") as out:
-            proc = subprocess.Popen([sys.executable, os.path.abspath(__file__), "--in-node",
-                                     emu.path, "115200", "1", "1", "__ns:=/obey"],
-                                    env=env, stdout=out, stderr=out)
-            try:
-                if not emu.wait_for(lambda: any(r.command.left_rpm == OBEY_RPM
-                                                for r in emu.received), 30.0):
-                    raise SystemExit("the node obeyed no command in 30 s: see " + log)
-            finally:
-                proc.send_signal(signal.SIGINT)
-                proc.wait(15)
-        obeyed = next(r.time for r in emu.received if r.command.left_rpm == OBEY_RPM)
+        proc = harness.spawn([sys.executable, os.path.abspath(__file__), "--in-node",
+                              emu.path, "115200", "1", "1", "__ns:=/obey"], env, log)
+        obeyed = emu.wait_for(lambda: any(r.command.left_rpm == OBEY_RPM
+                                          for r in emu.received), 30.0)
+        status = harness.stop_process(proc, signal.SIGINT, timeout=15.0)
+        if not obeyed or status != 0:
+            raise SystemExit("the node {} (status {}): see {}".format(
+                "ended badly" if obeyed else "obeyed no command in 30 s", status, log))
+        at = next(r.time for r in emu.received if r.command.left_rpm == OBEY_RPM)
     finally:
         emu.stop()
     phases: Dict[str, float] = {}
@@ -115,28 +111,8 @@ def one_start(env: Dict[str, str], log: str) -> Dict[str, float]:
                 phases[what] = float(ms)
                 if took:
                     phases[what + ", its own ms"] = float(took.split()[0])
-    phases["the first frame obeying it"] = (obeyed - t0) * 1000.0
+    phases["the first frame obeying it"] = (at - t0) * 1000.0
     return phases
-
-
-def repeat_command() -> threading.Event:
-    """A publisher on the node's CtrlCmd repeating OBEY_RPM every 5 ms, as the bench's
-    start-up goal has; set the event to stop it."""
-    import rospy
-
-    from dgvmsg.msg import DriverNode, DriverVelocity
-    from mctrl_node.core import chassis
-    rospy.init_node("mctrl_phases", anonymous=True, disable_signals=True)
-    pub = rospy.Publisher("/obey/CtrlCmd", DriverVelocity, queue_size=1, tcp_nodelay=True)
-    msg = DriverVelocity(driver=[DriverNode(add=a, VRPM=OBEY_RPM)
-                                 for a in (chassis.ADDR_LEFT, chassis.ADDR_RIGHT)])
-    stop = threading.Event()
-
-    def repeat() -> None:
-        while not stop.wait(0.005):
-            pub.publish(msg)
-    threading.Thread(target=repeat, daemon=True).start()
-    return stop
 
 
 def main() -> int:
@@ -150,6 +126,9 @@ def main() -> int:
     args = ap.parse_args()
     sys.path.insert(0, ROOT)
     sys.path.insert(0, os.path.join(ROOT, "bench"))
+    import rospy
+    from ros1_bench import obey_commands
+
     from drivers import byte_compile
     from mctrl_node.sim.roscore import RosCore
     copy = tempfile.TemporaryDirectory()
@@ -163,12 +142,11 @@ def main() -> int:
         os.environ.update(core.env())
         env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1",
                    **{TREE: copy.name if args.no_byte_code else ROOT})
-        stop = repeat_command()
+        rospy.init_node("mctrl_phases", anonymous=True, disable_signals=True)
         runs: List[Dict[str, float]] = []
-        with tempfile.TemporaryDirectory() as logs:
+        with obey_commands(rospy), tempfile.TemporaryDirectory() as logs:
             for i in range(args.runs):
                 runs.append(one_start(env, os.path.join(logs, "node{}.log".format(i))))
-        stop.set()
     finally:
         core.stop()
         copy.cleanup()

@@ -5,7 +5,6 @@ from __future__ import annotations
 import socket
 import threading
 import time
-from typing import List
 
 from mctrl_node.sim.harness import free_port
 
@@ -18,9 +17,8 @@ class SlowMaster:
         self._server = socket.create_server(("127.0.0.1", free_port()))
         self.uri = "http://127.0.0.1:{}/".format(self._server.getsockname()[1])
         self._stop = threading.Event()
-        self._threads: List[threading.Thread] = [
-            threading.Thread(target=self._accept, name="slow-master", daemon=True)]
-        self._threads[0].start()
+        self._thread = threading.Thread(target=self._accept, name="slow-master", daemon=True)
+        self._thread.start()
 
     def _accept(self) -> None:
         self._server.settimeout(0.2)
@@ -56,4 +54,4 @@ class SlowMaster:
     def close(self) -> None:
         self._stop.set()
         self._server.close()
-        self._threads[0].join(2.0)
+        self._thread.join(2.0)

@@ -230,33 +230,30 @@ def test_stop_on_exit_every_time(roscore, rosclient, tmp_path, sig) -> None:
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_a_signal_in_a_call_to_the_master_at_start_up_still_ends_the_node(
-        roscore, tmp_path, sig) -> None:
+        roscore, start_node, tmp_path, sig) -> None:
     """A signal while the node's start-up waits on the master (its registrations, each
     answer held 0.1 s here): rospy's own handler ran the shutdown on the main thread,
     inside that call, and waited forever for the master's lock the call held (the stop
-    frame sent, the node never gone). Each start now ends, status 0, the port stopped."""
+    frame sent, the node never gone). Each start now ends, status 0, the stop frame last."""
     slow = SlowMaster(roscore.port, 0.1)
     env = dict(roscore.env(), ROS_MASTER_URI=slow.uri)
     emu = emulator.Emulator(link_path=str(tmp_path / "tty")).start()
     failures = []
     try:
         for run in range(4):
-            node = harness.spawn(["rosrun", "MCtrlNode", "MCtrlNode", emu.path, "115200",
-                                  "1", "1"], env, str(tmp_path / "n{}.log".format(run)))
-            logged = wait_until(lambda: "serial port" in open(node_log(tmp_path, run)).read(),
-                                30.0)        # registering its publishers now, 0.1 s each
-            time.sleep(0.05 * run)           # spread over the calls: a moment, not a wait
-            status = harness.stop_process(node, sig, timeout=20.0)
-            if not logged or status != 0:
-                failures.append((run, logged, status))
+            node = start_node(emu.path, "115200", "1", "1", env=env)
+            # the port open: the node subscribes and registers its services now, 0.1 s each
+            logged = wait_until(lambda: "serial port" in node.log(), 30.0)
+            time.sleep(0.05 * run)           # spread over those calls: a moment, not a wait
+            status = node.stop(sig)
+            last = emu.last_command()
+            if not logged or status != 0 or last is None or not last.is_stop:
+                failures.append((run, logged, status, last))
+            emu.received.clear()
     finally:
         emu.stop()
         slow.close()
     assert failures == []
-
-
-def node_log(tmp_path, run: int) -> str:
-    return str(tmp_path / "n{}.log".format(run))
 
 
 # --- 8: kill -9 ---------------------------------------------------------------------------------
